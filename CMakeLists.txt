@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.25)
+project(gltf-preview VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
+endif()
+
+option(GP_BUILD_TESTS "Build the test suite" ON)
+option(GP_BUILD_VIEWER "Build the GLFW window executable" ON)
+option(GP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+set(GP_WARNINGS -Wall -Wextra)
+if(GP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+include(GNUInstallDirs)
+find_package(TinyGLTF REQUIRED)
+find_package(glm REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+# pkg-config, not OpenImageIOConfig.cmake: Debian's config names /usr/include/opencv4,
+# which exists only with libopencv-dev installed.
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+find_program(GLAD_EXECUTABLE glad REQUIRED)
+
+add_subdirectory(loader)
+add_subdirectory(shaders)
+add_subdirectory(viewer)
+add_subdirectory(samples)
+if(GP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

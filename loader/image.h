@@ -1,0 +1,42 @@
+// The project's image module: the only code that includes image-library
+// headers. Decodes and encodes images with straight (unassociated) alpha.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "scene.h"
+
+namespace gp {
+
+// Decodes encoded bytes (PNG, JPEG; HDR and EXR as linear float) into `out`,
+// top row first. `what` names the source in messages. False + `err` on failure.
+bool decodeImage(const std::vector<uint8_t>& bytes, const std::string& what, Image* out,
+                 std::string* err);
+
+// Reads and decodes an image file. False + `err` (naming the file) on failure.
+bool readImageFile(const std::string& path, Image* out, std::string* err);
+
+// Writes 8-bit pixels (top row first, `channels` interleaved) to `path`; the
+// format follows the extension (PNG when there is none). False + `err` on failure.
+bool writeImage(const std::string& path, int width, int height, int channels,
+                const uint8_t* pixels, std::string* err);
+
+struct CompareStats {
+  int width = 0, height = 0;
+  double max_error = 0.0;      // largest RGB channel difference, in [0, 1]
+  int64_t failing_pixels = 0;  // pixels with some RGB channel over the threshold
+  double failing_percent = 0.0;
+  double rms_error = 0.0;
+  double psnr = 0.0;
+};
+
+// Compares the RGB channels of two image files of the same size with
+// OpenImageIO's comparison: a pixel fails where a channel differs by more than
+// `fail_threshold`. Writes an amplified difference image to `diff_path` when it
+// is not empty. False + `err` when a file cannot be read or the sizes differ.
+bool compareImageFiles(const std::string& a, const std::string& b, double fail_threshold,
+                       const std::string& diff_path, CompareStats* stats, std::string* err);
+
+}  // namespace gp

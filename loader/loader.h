@@ -1,0 +1,39 @@
+// Reads a .gltf / .glb file into a gp::Scene. CPU only.
+#pragma once
+
+#include <string>
+
+#include "scene.h"
+
+namespace gp {
+
+struct LoadOptions {
+  int scene = -1;             // glTF scene index; -1 = the file's default scene, else 0
+  std::string env;            // "" = the file's environment; "none"; or a folder of six faces
+  bool decode_normal_maps = true;   // false when no rendered feature reads them
+  bool decode_base_color = true;
+};
+
+// Exit codes of the command line (../shared/spec/cli.md) that a load can end in.
+enum class LoadStatus { Ok = 0, Input = 2, Unsupported = 5 };
+
+struct LoadError {
+  LoadStatus status = LoadStatus::Ok;
+  std::string message;  // one sentence: file, glTF path of the object, what is wrong
+};
+
+// Parses, validates and decodes what the chosen scene uses. On failure returns
+// false and fills `error`; warnings go to `scene->warnings`.
+bool loadScene(const std::string& path, const LoadOptions& options, Scene* scene,
+               LoadError* error);
+
+// Loads six cube faces from a folder (px nx py ny pz nz or posx ... negz, PNG or
+// JPEG) as an environment. False + `err` when a face is missing or unreadable.
+bool loadEnvironmentFolder(const std::string& dir, Environment* env, std::string* err);
+
+// Converts decoded faces to the environment's texel form: 4-channel faces are
+// RGBD (radiance = pow(rgb, 2.2) / a, in float); 3-channel faces stay sRGB.
+// Checks that all faces are square and of one size. False + `err` otherwise.
+bool prepareEnvironmentFaces(Environment* env, const std::string& what, std::string* err);
+
+}  // namespace gp

@@ -1,0 +1,134 @@
+// Renderer-neutral scene description: plain values with int indices.
+// No GL, no tinygltf and no image-library types appear here.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
+
+namespace gp {
+
+// A decoded image, top row first (glTF rule: texture coordinate (0,0) is the
+// first row). Exactly one of `pixels8` / `pixelsf` is filled.
+struct Image {
+  int width = 0;
+  int height = 0;
+  int channels = 0;            // 1..4
+  bool srgb = false;           // LDR colour data (sampled as an sRGB texture)
+  std::vector<uint8_t> pixels8;  // width * height * channels, LDR
+  std::vector<float> pixelsf;    // width * height * channels, linear HDR
+  bool isFloat() const { return !pixelsf.empty(); }
+};
+
+enum class TangentFrameRequest { Auto, Worksheet, Uv, Gltf };
+
+struct Sampler {
+  int min_filter = 0x2703;  // GL_LINEAR_MIPMAP_LINEAR
+  int mag_filter = 0x2601;  // GL_LINEAR
+  int wrap_s = 0x2901;      // GL_REPEAT
+  int wrap_t = 0x2901;
+};
+
+struct TextureRef {
+  int image = -1;  // index into Scene::images, -1 = none
+  int texcoord = 0;
+  Sampler sampler;
+  bool present() const { return image >= 0; }
+};
+
+struct Material {
+  std::string name;
+  glm::vec4 base_color_factor{1.0f};
+  TextureRef base_color_texture;
+  TextureRef normal_texture;
+  float normal_scale = 1.0f;
+  float metallic_factor = 1.0f;
+  float roughness_factor = 1.0f;
+  // extras.tangentFrame of the material ("worksheet" selects rotate_to_normal).
+  TangentFrameRequest tangent_frame = TangentFrameRequest::Auto;
+};
+
+// One drawable primitive, already expanded to triangles, attributes as float.
+struct Primitive {
+  std::vector<glm::vec3> positions;
+  std::vector<glm::vec3> normals;     // same count as positions
+  std::vector<glm::vec2> texcoords0;  // empty when absent
+  std::vector<glm::vec4> tangents;    // empty when absent (xyz, w = handedness)
+  std::vector<uint32_t> indices;      // triangle list
+  int material = -1;                  // -1 = default material
+  std::string path;                   // glTF path, e.g. "meshes[0].primitives[0]"
+  bool hasTexcoords() const { return !texcoords0.empty(); }
+  bool hasTangents() const { return !tangents.empty(); }
+};
+
+struct Mesh {
+  std::string name;
+  std::vector<Primitive> primitives;
+};
+
+struct Camera {
+  enum class Type { Perspective, Orthographic };
+  Type type = Type::Perspective;
+  std::string name;
+  double yfov = 0.7853981633974483;  // radians
+  double aspect_ratio = 0.0;         // 0 = not given
+  double znear = 0.1;
+  double zfar = 0.0;                 // 0 = infinite (glTF zfar absent)
+  double xmag = 1.0, ymag = 1.0;     // orthographic half extents
+};
+
+// A mesh placed in the world by its node.
+struct MeshInstance {
+  int mesh = -1;
+  int node = -1;
+  glm::dmat4 world{1.0};
+};
+
+// A camera posed by the first node that uses it.
+struct CameraInstance {
+  int camera = -1;
+  int node = -1;
+  glm::dmat4 world{1.0};
+};
+
+// Environment cube map (EXT_lights_image_based mip 0 or --env DIR).
+struct Environment {
+  std::array<Image, 6> faces;  // GL face slots +X, -X, +Y, -Y, +Z, -Z
+  glm::dquat rotation{1.0, 0.0, 0.0, 0.0};  // (w, x, y, z)
+  float intensity = 1.0f;
+  std::string source;  // where it came from, for messages
+};
+
+enum class EnvKind { BuiltIn, Cube, None };
+
+struct Scene {
+  std::string file;  // the path the scene was read from
+  std::vector<Image> images;  // decoded only where used; others stay empty
+  std::vector<Material> materials;
+  std::vector<Mesh> meshes;
+  std::vector<Camera> cameras;
+  std::vector<MeshInstance> instances;  // of the chosen glTF scene
+  std::vector<CameraInstance> camera_instances;  // of the chosen scene, by camera order of first use
+  EnvKind env_kind = EnvKind::BuiltIn;
+  std::optional<Environment> environment;  // set when env_kind == Cube
+  std::vector<std::string> extensions_used;
+  std::vector<std::string> extensions_required;
+  std::vector<std::string> warnings;
+  int decoded_images = 0;
+};
+
+// World-space bounding sphere of the transformed vertex positions
+// (Ritter's approximation refined to contain every vertex).
+struct BoundingSphere {
+  glm::dvec3 center{0.0};
+  double radius = 0.0;
+  bool empty = true;
+};
+BoundingSphere worldBoundingSphere(const Scene& scene);
+
+}  // namespace gp

@@ -1,0 +1,12 @@
+# cmake -DOUT=file.cpp -DSOURCES="a.vert;b.frag" -P embed.cmake
+set(body "// Generated from shaders/; do not edit.\n#include \"embedded_shaders.h\"\nnamespace gp::shaders {\n")
+string(REPLACE "|" ";" SOURCES "${SOURCES}")
+foreach(src IN LISTS SOURCES)
+  get_filename_component(name ${src} NAME)
+  string(MAKE_C_IDENTIFIER ${name} id)
+  file(READ ${src} text)
+  string(APPEND body "const char* const k_${id} = R\"glsl_src(${text})glsl_src\";\n")
+endforeach()
+string(APPEND body "}  // namespace gp::shaders\n")
+file(WRITE ${OUT}.tmp "${body}")
+file(COPY_FILE ${OUT}.tmp ${OUT} ONLY_IF_DIFFERENT)

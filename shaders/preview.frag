@@ -1,0 +1,122 @@
+// preview.frag: the worksheet's four parts.
+// Defines honoured:
+//   ENV_CUBE | ENV_BUILTIN | ENV_NONE  where the environment comes from (cube texture on
+//                                      unit 0, the analytic default, or the background colour)
+//   HAS_NORMAL_MAP                     bump mapping (Part 4): normal map on unit 1
+//   TANGENT_WORKSHEET | TANGENT_VERTEX the tangent frame of the normal map: rotate_to_normal,
+//                                      or the per-vertex TANGENT (glTF or UV-generated)
+//   HAS_BASE_COLOR_MAP                 base colour texture on unit 2 (needs HAS_TEXCOORD)
+//   HAS_TEXCOORD, HAS_TANGENT          the varyings of preview.vert
+in vec3 v_texdir;
+in vec3 v_position;
+#ifdef HAS_TEXCOORD
+in vec2 v_texcoord0;
+#endif
+#ifdef HAS_TANGENT
+in vec4 v_tangent;
+#endif
+
+uniform bool u_reflective;      // mirror (Parts 3, 4) or texture coordinate as is
+uniform vec3 u_eye;             // eye position in the camera-relative world (the origin)
+uniform vec4 u_base_color_factor;
+uniform float u_alpha;          // output alpha
+#ifdef ENV_CUBE
+uniform samplerCube u_env;      // unit 0
+uniform mat3 u_env_rotation_t;  // transpose(R(q)) of the light's rotation
+uniform float u_env_intensity;
+#endif
+#ifdef ENV_BUILTIN
+uniform mat3 u_env_rotation_t;
+#endif
+#ifdef ENV_NONE
+uniform vec3 u_background_linear;
+#endif
+#ifdef HAS_NORMAL_MAP
+uniform sampler2D u_normal_map;  // unit 1
+uniform float u_normal_scale;
+#endif
+#ifdef HAS_BASE_COLOR_MAP
+uniform sampler2D u_base_color_map;  // unit 2
+#endif
+
+out vec4 o_color;
+
+#ifdef ENV_BUILTIN
+// The built-in default environment, computed here with no texture: a blue sky fading to a
+// pale horizon, a brown ground with a checker of 22.5-degree cells, and a small sun toward
+// (+X, +Y, +Z) so that orientation and reflections read clearly.
+vec3 builtinEnvironment(vec3 d) {
+  const float kPi = 3.14159265358979;
+  const vec3 zenith = vec3(0.10, 0.25, 0.65);
+  const vec3 horizon = vec3(0.80, 0.82, 0.85);
+  const vec3 ground = vec3(0.22, 0.16, 0.10);
+  float y = clamp(d.y, -1.0, 1.0);
+  vec3 c;
+  if (y >= 0.0) {
+    c = mix(horizon, zenith, pow(y, 0.5));
+  } else {
+    float cells = floor(atan(d.z, d.x) * 8.0 / kPi) + floor(asin(y) * 8.0 / kPi);
+    c = mix(horizon * 0.5, ground, pow(-y, 0.35)) * (mod(cells, 2.0) < 0.5 ? 1.0 : 0.6);
+  }
+  float sun = dot(d, normalize(vec3(0.5, 0.6, 0.62)));
+  return sun > 0.9990 ? vec3(4.0) : c;
+}
+#endif
+
+// The one environment lookup of conventions.md: every direction (normal, reflection,
+// background ray) goes through here. OpenGL's cube lookup is left-handed: negate x.
+vec3 environment(vec3 d) {
+#if defined(ENV_CUBE)
+  return u_env_intensity * texture(u_env, u_env_rotation_t * vec3(-d.x, d.y, d.z)).rgb;
+#elif defined(ENV_BUILTIN)
+  return builtinEnvironment(normalize(u_env_rotation_t * d));
+#else
+  return u_background_linear;
+#endif
+}
+
+#if defined(HAS_NORMAL_MAP) && defined(TANGENT_WORKSHEET)
+// The worksheet's change of basis (Frisvad 2012, revisited by Duff et al. 2017).
+vec3 rotate_to_normal(vec3 n, vec3 v) {
+  float sgn_nz = sign(n.z + 1.0e-12);
+  float a = -1.0/(1.0 + abs(n.z));
+  float b = n.x*n.y*a;
+  return vec3(1.0 + n.x*n.x*a, b, -sgn_nz*n.x)*v.x
+       + vec3(sgn_nz*b, sgn_nz*(1.0 + n.y*n.y*a), -n.y)*v.y
+       + n*v.z;
+}
+#endif
+
+vec3 srgbEncode(vec3 c) {
+  c = clamp(c, 0.0, 1.0);
+  return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(vec3(0.0031308), c));
+}
+
+void main() {
+  vec3 color;
+  if (u_reflective) {
+    vec3 n = normalize(v_texdir);
+#ifdef HAS_NORMAL_MAP
+    // Linear data: [0,1] -> [-1,1], xy scaled by normalTexture.scale, normalised.
+    vec3 t = texture(u_normal_map, v_texcoord0).rgb * 2.0 - 1.0;
+    t = normalize(vec3(t.xy * u_normal_scale, t.z));
+#if defined(TANGENT_WORKSHEET)
+    n = normalize(rotate_to_normal(n, t));
+#else
+    vec3 tg = normalize(v_tangent.xyz - n * dot(n, v_tangent.xyz));
+    vec3 bt = cross(n, tg) * (v_tangent.w < 0.0 ? -1.0 : 1.0);
+    n = normalize(tg * t.x + bt * t.y + n * t.z);
+#endif
+#endif
+    vec3 v = normalize(v_position - u_eye);
+    vec4 base = u_base_color_factor;
+#ifdef HAS_BASE_COLOR_MAP
+    base *= texture(u_base_color_map, v_texcoord0);
+#endif
+    color = environment(reflect(v, n)) * base.rgb;
+  } else {
+    color = environment(normalize(v_texdir));
+  }
+  // The output's one sRGB encode.
+  o_color = vec4(srgbEncode(color), u_alpha);
+}

@@ -1,0 +1,370 @@
+// gltf-preview: the headless tool (render, thumbnail, compare, info, view).
+// It never links GLFW; `view` execs gltf-preview-view from beside this executable.
+#include <unistd.h>
+
+#include <chrono>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <sstream>
+
+#include "image.h"
+#include "loader.h"
+#include "options.h"
+#include "platform/osmesa_context.h"
+#include "render/offscreen.h"
+#include "render/renderer.h"
+
+#ifndef GP_VERSION
+#define GP_VERSION "0.0.0"
+#endif
+
+namespace fs = std::filesystem;
+using namespace gp;
+
+namespace {
+
+enum Exit { kOk = 0, kUsage = 1, kInput = 2, kGl = 3, kMismatch = 4, kUnsupported = 5, kTimeout = 6, kWrite = 7 };
+
+// A batch exits with its most severe code, in the order 3, 6, 7, 2, 5, 4, 0.
+int severity(int code) {
+  switch (code) {
+    case kGl: return 6;
+    case kTimeout: return 5;
+    case kWrite: return 4;
+    case kInput: return 3;
+    case kUnsupported: return 2;
+    case kMismatch: return 1;
+    default: return 0;
+  }
+}
+int worse(int a, int b) { return severity(b) > severity(a) ? b : a; }
+
+const char* kHelp = R"(gltf-preview: glTF material preview with the environment- and bump-mapping worksheet path
+
+Usage:
+  gltf-preview render SCENE... [-o FILE | --out-dir DIR] [options]
+  gltf-preview view SCENE [options] [--screenshot FILE --frames N]
+  gltf-preview thumbnail -s SIZE INPUT OUTPUT
+  gltf-preview compare A.png B.png [--tolerance L,P]
+  gltf-preview --help | --version
+
+Options:
+  -o FILE                 output image (format from the extension, PNG by default)
+  --out-dir DIR           write DIR/{stem}.png for each scene
+  --size WxH | N          output size in pixels (default 512x512)
+  --scene N               glTF scene (default: the file's default scene, else 0)
+  --camera N|auto|all     glTF camera index, the auto camera, or every camera (adds .cam{N})
+                          (default: the scene's first camera node, else auto)
+  --part 1..4             worksheet part: 1 cube lookup by normal, 2 plus background,
+                          3 mirror reflection, 4 bump-mapped mirror (default 4)
+  --tangent-frame auto|worksheet|uv|gltf
+                          bump-mapping frame (default auto: the material's extras.tangentFrame,
+                          else TANGENT when present, else UV-generated)
+  --env DIR|none          six faces px nx py ny pz nz (or posx ... negz; PNG or JPEG) in GL face
+                          order, or no environment (default: the scene's EXT_lights_image_based
+                          light, else the built-in analytic sky)
+  --background env|none|#rrggbb
+                          behind the scene: the environment, transparent, or a colour
+                          (default: Part 1 #000000, Parts 2-4 env)
+  --msaa N                multisample count (default 0)
+  --ssaa N                supersampling factor per axis, averaged in linear light (default 1)
+  --reference FILE        compare with an expected image; on a mismatch write {out}.actual.png
+                          and {out}.diff.png beside the output and exit 4
+  --tolerance L,P         fail when more than P % of pixels differ by more than L/255 in some
+                          RGB channel (default 5,0.1)
+  --timings               stage timings as one JSON object on stderr
+  -q | -v                 fewer / more messages on stderr
+  -h, --help              this text
+  --version               the version
+
+Exit codes: 0 success, 1 usage, 2 input (unreadable, invalid, over a limit), 3 GL or context
+failure, 4 reference or compare mismatch, 5 unsupported feature, 6 timeout, 7 output not written.
+)";
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
+
+struct Timings {
+  std::map<std::string, double> ms;
+  void add(const std::string& k, double v) { ms[k] += v; }
+  std::string json() const {
+    std::ostringstream s;
+    s << "{";
+    bool first = true;
+    for (const char* k : {"parse", "image_decode", "gl_context", "shader_compile", "upload", "render",
+                          "readback", "encode", "total"}) {
+      auto it = ms.find(k);
+      s << (first ? "" : ", ") << "\"" << k << "\": " << (it == ms.end() ? 0.0 : it->second);
+      first = false;
+    }
+    s << "}";
+    return s.str();
+  }
+};
+
+bool isJpeg(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  for (auto& c : ext) c = char(std::tolower(c));
+  return ext == ".jpg" || ext == ".jpeg";
+}
+
+std::string withSuffix(const std::string& path, const std::string& suffix) {
+  fs::path p(path);
+  return (p.parent_path() / (p.stem().string() + suffix + p.extension().string())).string();
+}
+
+// {out} of cli.md: the output path without its extension.
+std::string stemPath(const std::string& path) {
+  fs::path p(path);
+  return (p.parent_path() / p.stem()).string();
+}
+
+class Headless {
+ public:
+  explicit Headless(const Options& o) : o_(o) {}
+
+  int run() {
+    const auto t0 = Clock::now();
+    if (o_.inputs.empty()) return usage("render needs at least one SCENE");
+    if (!o_.output.empty() && (o_.inputs.size() > 1 || !o_.out_dir.empty()))
+      return usage("-o takes one SCENE; use --out-dir DIR for several");
+    if (o_.output.empty() && o_.out_dir.empty()) return usage("render needs -o FILE or --out-dir DIR");
+    if (!o_.reference.empty() && o_.inputs.size() > 1) return usage("--reference takes one SCENE");
+    int code = kOk;
+    for (const auto& input : o_.inputs) code = worse(code, renderOne(input));
+    timings_.add("total", msSince(t0));
+    if (o_.timings) std::cerr << timings_.json() << "\n";
+    return code;
+  }
+
+ private:
+  int usage(const std::string& m) {
+    std::cerr << "gltf-preview: " << m << " (see --help)\n";
+    return kUsage;
+  }
+
+  bool ensureContext(std::string* err) {
+    if (context_) return true;
+    const auto t = Clock::now();
+    context_.emplace();
+    if (!context_->create(err) || !renderer_.init(err)) {
+      context_.reset();
+      return false;
+    }
+    timings_.add("gl_context", msSince(t));
+    if (o_.verbosity >= 2) std::cerr << "gltf-preview: " << context_->description() << "\n";
+    return true;
+  }
+
+  int renderOne(const std::string& input) {
+    LoadOptions lo;
+    lo.scene = o_.scene;
+    lo.env = o_.env;
+    lo.decode_normal_maps = o_.part >= 4;
+    lo.decode_base_color = o_.part >= 3;
+    Scene scene;
+    LoadError le;
+    auto t = Clock::now();
+    const bool loaded = loadScene(input, lo, &scene, &le);
+    timings_.add("parse", msSince(t));
+    if (!loaded) {
+      std::cerr << le.message << "\n";
+      return le.status == LoadStatus::Unsupported ? kUnsupported : kInput;
+    }
+    if (o_.verbosity >= 1)
+      for (const auto& w : scene.warnings) std::cerr << "warning: " << input << ": " << w << "\n";
+    std::string err;
+    if (!ensureContext(&err)) {
+      std::cerr << input << ": " << err << "\n";
+      return kGl;
+    }
+    RenderSettings rs;
+    rs.part = o_.part;
+    rs.background = resolvedBackground(o_);
+    rs.tangent_frame = o_.tangent_frame;
+    t = Clock::now();
+    if (!renderer_.setScene(scene, rs, &err)) {
+      std::cerr << input << ": " << err << "\n";
+      return kGl;
+    }
+    timings_.add("upload", msSince(t));
+    const double aspect = double(o_.width) / double(o_.height);
+    std::vector<NamedPose> poses;
+    if (!selectCameras(scene, o_.camera, aspect, &poses, &err)) {
+      std::cerr << input << ": " << err << "\n";
+      return kInput;
+    }
+    int code = kOk;
+    for (const auto& np : poses) {
+      std::string out = outputPath(input);
+      if (o_.camera == "all") out = withSuffix(out, ".cam" + std::to_string(std::max(np.index, 0)));
+      code = worse(code, renderCamera(input, np, out));
+    }
+    return code;
+  }
+
+  std::string outputPath(const std::string& input) const {
+    if (!o_.output.empty() && o_.out_dir.empty()) return o_.output;
+    return (fs::path(o_.out_dir) / (fs::path(input).stem().string() + ".png")).string();
+  }
+
+  int renderCamera(const std::string& input, const NamedPose& np, const std::string& out) {
+    const int ssaa = o_.ssaa > 0 ? o_.ssaa : 1;
+    const int msaa = o_.msaa > 0 ? o_.msaa : 0;
+    const int w = o_.width * ssaa, h = o_.height * ssaa;
+    std::string err;
+    OffscreenTarget target;
+    if (!target.create(w, h, msaa, &err)) {
+      std::cerr << input << ": " << err << "\n";
+      return kGl;
+    }
+    auto t = Clock::now();
+    // M_tex and the projection follow the camera and the viewport of this image.
+    const CameraMatrices cam = cameraMatrices(np.pose, w, h, renderer_.reversedZ());
+    renderer_.draw(cam, target.drawFramebuffer(), w, h);
+    glFinish();
+    timings_.add("render", msSince(t));
+    t = Clock::now();
+    std::vector<uint8_t> px = downsampleRgba(target.readRgba(), w, h, ssaa);
+    timings_.add("readback", msSince(t));
+    if (GLenum e = glGetError(); e != GL_NO_ERROR) {
+      std::cerr << input << ": GL error " << e << " while rendering " << np.label << "\n";
+      return kGl;
+    }
+    t = Clock::now();
+    std::error_code ec;
+    const fs::path parent = fs::path(out).parent_path();
+    if (!parent.empty()) fs::create_directories(parent, ec);
+    int channels = 4;
+    if (isJpeg(out)) {
+      for (size_t i = 0, j = 0; i < px.size(); i += 4, j += 3)
+        for (int c = 0; c < 3; ++c) px[j + size_t(c)] = px[i + size_t(c)];
+      channels = 3;
+    }
+    if (!writeImage(out, o_.width, o_.height, channels, px.data(), &err)) {
+      std::cerr << input << ": " << err << "\n";
+      return kWrite;
+    }
+    timings_.add("encode", msSince(t));
+    if (o_.reference.empty()) return kOk;
+    return compareWithReference(input, out);
+  }
+
+  int compareWithReference(const std::string& input, const std::string& out) {
+    CompareStats st;
+    std::string err;
+    const std::string diff = stemPath(out) + ".diff.png";
+    if (!compareImageFiles(out, o_.reference, failThreshold(o_.tolerance_level), "", &st, &err)) {
+      std::cerr << input << ": " << err << "\n";
+      return kInput;
+    }
+    if (st.failing_percent <= o_.tolerance_percent) return kOk;
+    const std::string actual = stemPath(out) + ".actual.png";
+    std::error_code ec;
+    fs::copy_file(out, actual, fs::copy_options::overwrite_existing, ec);
+    compareImageFiles(out, o_.reference, failThreshold(o_.tolerance_level), diff, &st, &err);
+    std::fprintf(stderr,
+                 "%s: image differs from %s: %.3f %% of pixels over %g/255 (allowed %g %%), max "
+                 "error %.1f/255; actual %s, difference %s\n",
+                 input.c_str(), o_.reference.c_str(), st.failing_percent, o_.tolerance_level,
+                 o_.tolerance_percent, st.max_error * 255.0, actual.c_str(), diff.c_str());
+    return kMismatch;
+  }
+
+  const Options& o_;
+  std::optional<OsmesaContext> context_;
+  Renderer renderer_;
+  Timings timings_;
+};
+
+int compareCommand(const Options& o) {
+  if (o.inputs.size() != 2) {
+    std::cerr << "gltf-preview: compare needs A.png B.png (see --help)\n";
+    return kUsage;
+  }
+  CompareStats st;
+  std::string err;
+  if (!compareImageFiles(o.inputs[0], o.inputs[1], failThreshold(o.tolerance_level), "", &st, &err)) {
+    std::cerr << err << "\n";
+    return kInput;
+  }
+  const bool pass = st.failing_percent <= o.tolerance_percent;
+  std::printf(
+      "{\"a\": \"%s\", \"b\": \"%s\", \"width\": %d, \"height\": %d, \"rmse\": %.6g, \"psnr\": %.6g, "
+      "\"max_error\": %.6g, \"over_threshold_percent\": %.6g, \"threshold\": %g, \"pass\": %s}\n",
+      o.inputs[0].c_str(), o.inputs[1].c_str(), st.width, st.height, st.rms_error, st.psnr,
+      st.max_error, st.failing_percent, o.tolerance_level, pass ? "true" : "false");
+  return pass ? kOk : kMismatch;
+}
+
+int viewCommand(const char* argv0, int argc, char** argv) {
+  std::error_code ec;
+  fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) self = fs::absolute(argv0, ec);
+  const std::string viewer = (self.parent_path() / "gltf-preview-view").string();
+  std::vector<char*> args;
+  args.push_back(const_cast<char*>(viewer.c_str()));
+  for (int i = 2; i < argc; ++i) args.push_back(argv[i]);
+  args.push_back(nullptr);
+  execv(viewer.c_str(), args.data());
+  std::cerr << "gltf-preview: cannot run " << viewer << " (" << std::strerror(errno) << ")\n";
+  return kGl;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::cerr << "gltf-preview: a command is needed (see --help)\n";
+    return kUsage;
+  }
+  const std::string cmd = argv[1];
+  if (cmd == "-h" || cmd == "--help") {
+    std::cout << kHelp;
+    return kOk;
+  }
+  if (cmd == "--version") {
+    std::cout << "gltf-preview " << GP_VERSION << "\n";
+    return kOk;
+  }
+  if (cmd == "view") return viewCommand(argv[0], argc, argv);
+  std::vector<std::string> args(argv + 2, argv + argc);
+  for (const auto& a : args)
+    if (a == "-h" || a == "--help") {
+      std::cout << kHelp;
+      return kOk;
+    }
+  Options o;
+  if (cmd == "thumbnail") {
+    // The freedesktop thumbnailer form: thumbnail -s SIZE INPUT OUTPUT.
+    o.camera = "auto";
+    o.background = Background{BackgroundMode::Transparent, glm::vec3(0.0f)};
+    o.ssaa = 4;
+  }
+  if (cmd != "render" && cmd != "thumbnail" && cmd != "compare") {
+    std::cerr << "gltf-preview: unknown command '" << cmd << "' (see --help)\n";
+    return kUsage;
+  }
+  const std::string e = parseOptions(args, &o, false);
+  if (!e.empty()) {
+    std::cerr << "gltf-preview: " << e << " (see --help)\n";
+    return kUsage;
+  }
+  if (cmd == "compare") return compareCommand(o);
+  if (cmd == "thumbnail") {
+    if (o.inputs.size() != 2) {
+      std::cerr << "gltf-preview: thumbnail needs -s SIZE INPUT OUTPUT\n";
+      return kUsage;
+    }
+    o.output = o.inputs[1];
+    o.inputs.pop_back();
+  }
+  return Headless(o).run();
+}

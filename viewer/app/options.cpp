@@ -1,0 +1,129 @@
+#include "options.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+
+namespace gp {
+namespace {
+
+bool toInt(const std::string& s, int* v) {
+  const char* b = s.data();
+  const char* e = b + s.size();
+  auto r = std::from_chars(b, e, *v);
+  return r.ec == std::errc() && r.ptr == e;
+}
+
+bool toDouble(const std::string& s, double* v) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  *v = std::strtod(s.c_str(), &end);
+  return end == s.c_str() + s.size() && std::isfinite(*v);
+}
+
+bool parseColor(const std::string& s, glm::vec3* c) {
+  if (s.size() != 7 || s[0] != '#') return false;
+  for (int i = 0; i < 3; ++i) {
+    int v = 0;
+    auto r = std::from_chars(s.data() + 1 + 2 * i, s.data() + 3 + 2 * i, v, 16);
+    if (r.ec != std::errc() || r.ptr != s.data() + 3 + 2 * i) return false;
+    (*c)[i] = float(v) / 255.0f;
+  }
+  return true;
+}
+
+}  // namespace
+
+double failThreshold(double level) { return (level + 0.5) / 255.0; }
+
+Background resolvedBackground(const Options& o) {
+  if (o.background) return *o.background;
+  Background b;
+  b.mode = o.part == 1 ? BackgroundMode::Color : BackgroundMode::Env;
+  return b;
+}
+
+std::string parseOptions(const std::vector<std::string>& args, Options* o, bool view) {
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&](std::string* v) {
+      if (i + 1 >= args.size()) return false;
+      *v = args[++i];
+      return true;
+    };
+    std::string v;
+    if (a == "-o" || a == "--output") {
+      if (!value(&o->output)) return a + " needs a file name";
+    } else if (a == "--out-dir") {
+      if (!value(&o->out_dir)) return a + " needs a folder";
+    } else if (a == "--size" || a == "-s") {
+      if (!value(&v)) return a + " needs WxH or N";
+      const auto x = v.find('x');
+      int w = 0, h = 0;
+      const bool ok = x == std::string::npos ? (toInt(v, &w) && (h = w, true))
+                                             : toInt(v.substr(0, x), &w) && toInt(v.substr(x + 1), &h);
+      if (!ok || w < 1 || h < 1 || w > 16384 || h > 16384)
+        return "--size " + v + ": expected WxH or N, from 1 to 16384";
+      o->width = w;
+      o->height = h;
+    } else if (a == "--scene") {
+      if (!value(&v) || !toInt(v, &o->scene) || o->scene < 0) return "--scene needs an index >= 0";
+    } else if (a == "--camera") {
+      if (!value(&v)) return "--camera needs N, auto or all";
+      int n = 0;
+      if (v != "auto" && v != "all" && !(toInt(v, &n) && n >= 0))
+        return "--camera " + v + ": expected N, auto or all";
+      o->camera = v;
+    } else if (a == "--part") {
+      if (!value(&v) || !toInt(v, &o->part) || o->part < 1 || o->part > 4)
+        return "--part needs 1, 2, 3 or 4";
+    } else if (a == "--env") {
+      if (!value(&o->env) || o->env.empty()) return "--env needs DIR or none";
+    } else if (a == "--background") {
+      if (!value(&v)) return "--background needs env, none or #rrggbb";
+      Background b;
+      if (v == "env") b.mode = BackgroundMode::Env;
+      else if (v == "none") b.mode = BackgroundMode::Transparent;
+      else if (parseColor(v, &b.color)) b.mode = BackgroundMode::Color;
+      else return "--background " + v + ": expected env, none or #rrggbb";
+      o->background = b;
+    } else if (a == "--tangent-frame") {
+      if (!value(&v)) return "--tangent-frame needs auto, worksheet, uv or gltf";
+      if (v == "auto") o->tangent_frame = TangentFrameRequest::Auto;
+      else if (v == "worksheet") o->tangent_frame = TangentFrameRequest::Worksheet;
+      else if (v == "uv") o->tangent_frame = TangentFrameRequest::Uv;
+      else if (v == "gltf") o->tangent_frame = TangentFrameRequest::Gltf;
+      else return "--tangent-frame " + v + ": expected auto, worksheet, uv or gltf";
+    } else if (a == "--msaa") {
+      if (!value(&v) || !toInt(v, &o->msaa) || o->msaa < 0 || o->msaa > 64) return "--msaa needs 0..64";
+    } else if (a == "--ssaa") {
+      if (!value(&v) || !toInt(v, &o->ssaa) || o->ssaa < 1 || o->ssaa > 16) return "--ssaa needs 1..16";
+    } else if (a == "--reference") {
+      if (!value(&o->reference)) return "--reference needs a file";
+    } else if (a == "--tolerance") {
+      if (!value(&v)) return "--tolerance needs L,P";
+      const auto c = v.find(',');
+      if (c == std::string::npos || !toDouble(v.substr(0, c), &o->tolerance_level) ||
+          !toDouble(v.substr(c + 1), &o->tolerance_percent) || o->tolerance_level < 0 ||
+          o->tolerance_percent < 0 || o->tolerance_percent > 100)
+        return "--tolerance " + v + ": expected L,P (levels out of 255, percent of pixels)";
+    } else if (a == "--timings") {
+      o->timings = true;
+    } else if (a == "-q") {
+      o->verbosity = 0;
+    } else if (a == "-v") {
+      o->verbosity = 2;
+    } else if (view && a == "--screenshot") {
+      if (!value(&o->screenshot)) return "--screenshot needs a file";
+    } else if (view && a == "--frames") {
+      if (!value(&v) || !toInt(v, &o->frames) || o->frames < 1) return "--frames needs N >= 1";
+    } else if (!a.empty() && a[0] == '-' && a != "-") {
+      return "unknown option " + a;
+    } else {
+      o->inputs.push_back(a);
+    }
+  }
+  return "";
+}
+
+}  // namespace gp

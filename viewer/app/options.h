@@ -1,0 +1,46 @@
+// Command-line options shared by gltf-preview and gltf-preview-view (../shared/spec/cli.md).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "render/renderer.h"
+
+namespace gp {
+
+struct Options {
+  std::vector<std::string> inputs;
+  std::string output;   // -o FILE
+  std::string out_dir;  // --out-dir DIR
+  int width = 512, height = 512;
+  int scene = -1;
+  std::string camera;  // "" = default, "auto", "all", or an index
+  int part = 4;
+  std::string env;     // "" = the scene's, "none", or a folder
+  std::optional<Background> background;  // unset: Part 1 #000000, Parts 2-4 env
+  TangentFrameRequest tangent_frame = TangentFrameRequest::Auto;
+  int msaa = -1;  // -1 = default
+  int ssaa = -1;
+  std::string reference;
+  double tolerance_level = 5.0;     // in 8-bit levels
+  double tolerance_percent = 0.1;   // share of pixels allowed over it
+  bool timings = false;
+  int verbosity = 1;  // 0 = -q, 1 = warnings, 2 = -v
+  // view only
+  std::string screenshot;
+  int frames = 0;
+};
+
+// Parses the options after the command word. `allow_inputs` bounds how many positional
+// arguments are taken. Returns "" on success, else the usage error (exit 1).
+std::string parseOptions(const std::vector<std::string>& args, Options* options, bool view);
+
+// The background actually used for a part: --background, else the part's default.
+Background resolvedBackground(const Options& options);
+
+// The failing threshold of --tolerance in float: more than L + 0.5 levels out of 255, so
+// that an exact step of L passes.
+double failThreshold(double level);
+
+}  // namespace gp

@@ -1,0 +1,116 @@
+#include "offscreen.h"
+
+#include <algorithm>
+#include <cstring>
+
+namespace gp {
+
+namespace {
+bool attach(gl::Framebuffer* fbo, gl::Renderbuffer* color, gl::Renderbuffer* depth, int w, int h,
+            int samples, std::string* err) {
+  *fbo = gl::makeFramebuffer();
+  *color = gl::makeRenderbuffer();
+  glBindRenderbuffer(GL_RENDERBUFFER, color->id());
+  glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, w, h);
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo->id());
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color->id());
+  if (depth) {
+    *depth = gl::makeRenderbuffer();
+    glBindRenderbuffer(GL_RENDERBUFFER, depth->id());
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT32F, w, h);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth->id());
+  }
+  const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  if (status != GL_FRAMEBUFFER_COMPLETE) {
+    *err = "offscreen framebuffer incomplete (status " + std::to_string(status) + ")";
+    return false;
+  }
+  return true;
+}
+}  // namespace
+
+bool OffscreenTarget::create(int width, int height, int samples, std::string* err) {
+  width_ = width;
+  height_ = height;
+  GLint max_size = 0;
+  glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
+  if (width <= 0 || height <= 0 || width > max_size || height > max_size) {
+    *err = "output size " + std::to_string(width) + "x" + std::to_string(height) +
+           " is beyond this context's limit of " + std::to_string(max_size);
+    return false;
+  }
+  if (!attach(&fbo_, &color_, samples > 1 ? nullptr : &depth_, width, height, 0, err)) return false;
+  samples_ = 1;
+  if (samples > 1) {
+    if (!attach(&ms_fbo_, &ms_color_, &ms_depth_, width, height, samples, err)) return false;
+    GLint got = 0;
+    glBindRenderbuffer(GL_RENDERBUFFER, ms_color_.id());
+    glGetRenderbufferParameteriv(GL_RENDERBUFFER, GL_RENDERBUFFER_SAMPLES, &got);
+    samples_ = got;
+  }
+  return true;
+}
+
+std::vector<uint8_t> OffscreenTarget::readRgba() {
+  if (samples_ > 1) {
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, ms_fbo_.id());
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo_.id());
+    glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  }
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_.id());
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  std::vector<uint8_t> bottom_up(size_t(width_) * size_t(height_) * 4);
+  glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, bottom_up.data());
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+  // OpenGL reads bottom row first; images are written top row first.
+  std::vector<uint8_t> out(bottom_up.size());
+  const size_t row = size_t(width_) * 4;
+  for (int y = 0; y < height_; ++y)
+    std::memcpy(out.data() + size_t(y) * row, bottom_up.data() + size_t(height_ - 1 - y) * row, row);
+  return out;
+}
+
+}  // namespace gp
+
+#include <cmath>
+
+namespace gp {
+
+std::vector<uint8_t> downsampleRgba(const std::vector<uint8_t>& px, int width, int height, int f) {
+  if (f <= 1) return px;
+  static float lut[256];
+  static bool init = false;
+  if (!init) {
+    for (int i = 0; i < 256; ++i) {
+      const float c = float(i) / 255.0f;
+      lut[i] = c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
+    }
+    init = true;
+  }
+  const int w = width / f, h = height / f;
+  std::vector<uint8_t> out(size_t(w) * size_t(h) * 4);
+  const float inv = 1.0f / float(f * f);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      float sum[4] = {0, 0, 0, 0};
+      for (int sy = 0; sy < f; ++sy)
+        for (int sx = 0; sx < f; ++sx) {
+          const uint8_t* p = &px[(size_t(y * f + sy) * size_t(width) + size_t(x * f + sx)) * 4];
+          // Straight alpha: average colour weighted by alpha, so transparent pixels add none.
+          const float a = float(p[3]) / 255.0f;
+          for (int c = 0; c < 3; ++c) sum[c] += lut[p[c]] * a;
+          sum[3] += a;
+        }
+      uint8_t* o = &out[(size_t(y) * size_t(w) + size_t(x)) * 4];
+      for (int c = 0; c < 3; ++c) {
+        const float l = sum[3] > 0.0f ? std::clamp(sum[c] / sum[3], 0.0f, 1.0f) : 0.0f;
+        const float e = l <= 0.0031308f ? l * 12.92f : 1.055f * std::pow(l, 1.0f / 2.4f) - 0.055f;
+        o[c] = uint8_t(std::lround(e * 255.0f));
+      }
+      o[3] = uint8_t(std::lround(std::clamp(sum[3] * inv, 0.0f, 1.0f) * 255.0f));
+    }
+  return out;
+}
+
+}  // namespace gp

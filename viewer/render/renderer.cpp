@@ -1,0 +1,375 @@
+#include "renderer.h"
+
+#include <cmath>
+
+#include <glm/gtc/type_ptr.hpp>
+
+#include "embedded_shaders.h"
+
+namespace gp {
+
+TangentFrame tangentFrameFor(const Primitive& prim, const Material* mat, TangentFrameRequest req) {
+  if (!mat || !mat->normal_texture.present() || !prim.hasTexcoords()) return TangentFrame::None;
+  if (req == TangentFrameRequest::Auto) req = mat->tangent_frame;
+  switch (req) {
+    case TangentFrameRequest::Worksheet: return TangentFrame::Worksheet;
+    case TangentFrameRequest::Gltf: return prim.hasTangents() ? TangentFrame::Gltf : TangentFrame::Uv;
+    case TangentFrameRequest::Uv: return TangentFrame::Uv;
+    case TangentFrameRequest::Auto: break;
+  }
+  return prim.hasTangents() ? TangentFrame::Gltf : TangentFrame::Uv;
+}
+
+ShaderKey shaderKeyFor(const Primitive& prim, const Material* mat, EnvKind env, int part,
+                       TangentFrameRequest req) {
+  ShaderKey k;
+  k.env = env;
+  const TangentFrame frame = part >= 4 ? tangentFrameFor(prim, mat, req) : TangentFrame::None;
+  k.normal_map = frame != TangentFrame::None;
+  k.tangent_worksheet = frame == TangentFrame::Worksheet;
+  // Only the per-vertex frames read a tangent attribute; Uv tangents come from the loader.
+  k.tangent_attribute = k.normal_map && !k.tangent_worksheet && prim.hasTangents();
+  k.base_color_map = part >= 3 && mat && mat->base_color_texture.present() && prim.hasTexcoords();
+  k.texcoord = k.normal_map || k.base_color_map;
+  return k;
+}
+
+ShaderKey backgroundKey(EnvKind env) {
+  ShaderKey k;
+  k.env = env;
+  return k;
+}
+
+std::string ShaderKey::defines() const {
+  std::string d;
+  d += env == EnvKind::Cube ? "#define ENV_CUBE\n" : env == EnvKind::BuiltIn ? "#define ENV_BUILTIN\n" : "#define ENV_NONE\n";
+  if (normal_map) d += tangent_worksheet ? "#define HAS_NORMAL_MAP\n#define TANGENT_WORKSHEET\n"
+                                         : "#define HAS_NORMAL_MAP\n#define TANGENT_VERTEX\n";
+  if (texcoord) d += "#define HAS_TEXCOORD\n";
+  if (tangent_attribute) d += "#define HAS_TANGENT\n";
+  if (base_color_map) d += "#define HAS_BASE_COLOR_MAP\n";
+  return d;
+}
+
+namespace {
+
+GLuint compile(GLenum type, const std::string& src, std::string* err) {
+  GLuint s = glCreateShader(type);
+  const char* p = src.c_str();
+  glShaderSource(s, 1, &p, nullptr);
+  glCompileShader(s);
+  GLint ok = 0;
+  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[4096] = {};
+    glGetShaderInfoLog(s, sizeof log, nullptr, log);
+    *err = std::string(type == GL_VERTEX_SHADER ? "vertex" : "fragment") + " shader: " + log;
+    glDeleteShader(s);
+    return 0;
+  }
+  return s;
+}
+
+glm::mat4 toFloat(const glm::dmat4& m) { return glm::mat4(m); }
+
+}  // namespace
+
+Renderer::Renderer() = default;
+Renderer::~Renderer() = default;
+
+bool Renderer::init(std::string* err) {
+  GLint major = 0, minor = 0;
+  glGetIntegerv(GL_MAJOR_VERSION, &major);
+  glGetIntegerv(GL_MINOR_VERSION, &minor);
+  if (major * 10 + minor < 33) {
+    *err = "OpenGL " + std::to_string(major) + "." + std::to_string(minor) +
+           " context; 3.3 core or newer is needed";
+    return false;
+  }
+  reversed_z_ = GLAD_GL_ARB_clip_control && glClipControl != nullptr;
+  // Cube faces are filtered across their edges.
+  glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
+  const float quad[] = {-1, -1, 0.999f, 1, -1, 0.999f, -1, 1, 0.999f, 1, 1, 0.999f};
+  quad_vao_ = gl::makeVertexArray();
+  quad_vbo_ = gl::makeBuffer();
+  glBindVertexArray(quad_vao_.id());
+  glBindBuffer(GL_ARRAY_BUFFER, quad_vbo_.id());
+  glBufferData(GL_ARRAY_BUFFER, sizeof quad, quad, GL_STATIC_DRAW);
+  // The quad's clip position is both its position and its "normal" (see preview.vert).
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+  glBindVertexArray(0);
+  return glGetError() == GL_NO_ERROR || (*err = "GL error while initialising", false);
+}
+
+Renderer::Program* Renderer::program(const ShaderKey& key, std::string* err) {
+  auto it = programs_.find(key);
+  if (it != programs_.end()) return &it->second;
+  const std::string header = "#version 330 core\n" + key.defines();
+  GLuint vs = compile(GL_VERTEX_SHADER, header + shaders::k_preview_vert, err);
+  if (!vs) return nullptr;
+  GLuint fs = compile(GL_FRAGMENT_SHADER, header + shaders::k_preview_frag, err);
+  if (!fs) {
+    glDeleteShader(vs);
+    return nullptr;
+  }
+  GLuint p = glCreateProgram();
+  glAttachShader(p, vs);
+  glAttachShader(p, fs);
+  glLinkProgram(p);
+  glDeleteShader(vs);
+  glDeleteShader(fs);
+  GLint ok = 0;
+  glGetProgramiv(p, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    char log[4096] = {};
+    glGetProgramInfoLog(p, sizeof log, nullptr, log);
+    *err = std::string("shader link: ") + log;
+    glDeleteProgram(p);
+    return nullptr;
+  }
+  Program prog;
+  prog.program = gl::Program(p);
+  auto loc = [&](const char* n) { return glGetUniformLocation(p, n); };
+  prog.u_model = loc("u_model");
+  prog.u_normal_matrix = loc("u_normal_matrix");
+  prog.u_view_proj = loc("u_view_proj");
+  prog.u_mtex = loc("u_mtex");
+  prog.u_reflective = loc("u_reflective");
+  prog.u_eye = loc("u_eye");
+  prog.u_base_color_factor = loc("u_base_color_factor");
+  prog.u_alpha = loc("u_alpha");
+  prog.u_env = loc("u_env");
+  prog.u_env_rotation_t = loc("u_env_rotation_t");
+  prog.u_env_intensity = loc("u_env_intensity");
+  prog.u_background_linear = loc("u_background_linear");
+  prog.u_normal_map = loc("u_normal_map");
+  prog.u_normal_scale = loc("u_normal_scale");
+  prog.u_base_color_map = loc("u_base_color_map");
+  glUseProgram(p);
+  if (prog.u_env >= 0) glUniform1i(prog.u_env, 0);
+  if (prog.u_normal_map >= 0) glUniform1i(prog.u_normal_map, 1);
+  if (prog.u_base_color_map >= 0) glUniform1i(prog.u_base_color_map, 2);
+  glUseProgram(0);
+  return &programs_.emplace(key, std::move(prog)).first->second;
+}
+
+GLuint Renderer::textureFor(int image, bool srgb, const Sampler& sampler) {
+  auto it = textures_.find(image);
+  if (it != textures_.end()) return it->second.id();
+  const Image& img = scene_->images[size_t(image)];
+  gl::Texture tex = gl::makeTexture();
+  glBindTexture(GL_TEXTURE_2D, tex.id());
+  static const GLenum kFormats[5] = {0, GL_RED, GL_RG, GL_RGB, GL_RGBA};
+  const GLenum format = kFormats[img.channels];
+  GLenum internal;
+  if (img.isFloat()) internal = img.channels == 4 ? GL_RGBA16F : GL_RGB16F;
+  else if (srgb) internal = img.channels == 4 ? GL_SRGB8_ALPHA8 : GL_SRGB8;
+  else internal = img.channels == 4 ? GL_RGBA8 : img.channels == 3 ? GL_RGB8 : img.channels == 2 ? GL_RG8 : GL_R8;
+  if (srgb && img.channels < 3 && !img.isFloat()) internal = GL_SRGB8;  // grey sRGB
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  // Uploaded unflipped: texture coordinate (0, 0) is the image's first row.
+  if (img.isFloat())
+    glTexImage2D(GL_TEXTURE_2D, 0, GLint(internal), img.width, img.height, 0, format, GL_FLOAT, img.pixelsf.data());
+  else
+    glTexImage2D(GL_TEXTURE_2D, 0, GLint(internal), img.width, img.height, 0, format, GL_UNSIGNED_BYTE, img.pixels8.data());
+  if (srgb && img.channels < 3 && !img.isFloat()) {
+    const GLint swz[4] = {GL_RED, GL_RED, GL_RED, img.channels == 2 ? GL_GREEN : GL_ONE};
+    glTexParameteriv(GL_TEXTURE_2D, GL_TEXTURE_SWIZZLE_RGBA, swz);
+  }
+  const bool mip = sampler.min_filter != GL_NEAREST && sampler.min_filter != GL_LINEAR;
+  if (mip) glGenerateMipmap(GL_TEXTURE_2D);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, sampler.min_filter);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, sampler.mag_filter);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, sampler.wrap_s);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, sampler.wrap_t);
+  GLuint id = tex.id();
+  textures_.emplace(image, std::move(tex));
+  return id;
+}
+
+bool Renderer::uploadEnvironment(const Environment& env, std::string* err) {
+  env_cube_ = gl::makeTexture();
+  glBindTexture(GL_TEXTURE_CUBE_MAP, env_cube_.id());
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  for (int f = 0; f < 6; ++f) {
+    const Image& img = env.faces[size_t(f)];
+    // Faces go to +X + i in the file's order, top row first, unflipped (conventions.md).
+    if (img.isFloat())
+      glTexImage2D(GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f), 0, GL_RGB16F, img.width, img.height, 0,
+                   GL_RGB, GL_FLOAT, img.pixelsf.data());
+    else
+      glTexImage2D(GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f), 0, GL_SRGB8, img.width, img.height, 0,
+                   GL_RGB, GL_UNSIGNED_BYTE, img.pixels8.data());
+  }
+  glGenerateMipmap(GL_TEXTURE_CUBE_MAP);
+  glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  for (GLenum w : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R})
+    glTexParameteri(GL_TEXTURE_CUBE_MAP, w, GL_CLAMP_TO_EDGE);
+  env_intensity_ = env.intensity;
+  const GLenum e = glGetError();
+  if (e != GL_NO_ERROR) {
+    *err = "GL error " + std::to_string(e) + " while uploading the environment";
+    return false;
+  }
+  return true;
+}
+
+bool Renderer::setScene(const Scene& scene, const RenderSettings& settings, std::string* err) {
+  scene_ = &scene;
+  settings_ = settings;
+  meshes_.clear();
+  textures_.clear();
+  env_cube_.reset();
+  env_rotation_t_ = glm::mat3(1.0f);
+  if (scene.env_kind == EnvKind::Cube && scene.environment) {
+    if (!uploadEnvironment(*scene.environment, err)) return false;
+    env_rotation_t_ = glm::mat3(glm::transpose(glm::mat3_cast(scene.environment->rotation)));
+  }
+  for (const Mesh& mesh : scene.meshes) {
+    GpuMesh gm;
+    for (const Primitive& prim : mesh.primitives) {
+      const Material* mat = prim.material >= 0 ? &scene.materials[size_t(prim.material)] : nullptr;
+      GpuPrimitive gp;
+      gp.key = shaderKeyFor(prim, mat, scene.env_kind, settings.part, settings.tangent_frame);
+      gp.material = prim.material;
+      gp.vao = gl::makeVertexArray();
+      glBindVertexArray(gp.vao.id());
+      auto attribute = [&](GLuint loc, int comps, const void* data, size_t bytes) {
+        gl::Buffer b = gl::makeBuffer();
+        glBindBuffer(GL_ARRAY_BUFFER, b.id());
+        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(bytes), data, GL_STATIC_DRAW);
+        glEnableVertexAttribArray(loc);
+        glVertexAttribPointer(loc, comps, GL_FLOAT, GL_FALSE, 0, nullptr);
+        gp.buffers.push_back(std::move(b));
+      };
+      attribute(0, 3, prim.positions.data(), prim.positions.size() * sizeof(glm::vec3));
+      attribute(1, 3, prim.normals.data(), prim.normals.size() * sizeof(glm::vec3));
+      if (gp.key.texcoord) attribute(2, 2, prim.texcoords0.data(), prim.texcoords0.size() * sizeof(glm::vec2));
+      if (gp.key.tangent_attribute) attribute(3, 4, prim.tangents.data(), prim.tangents.size() * sizeof(glm::vec4));
+      gl::Buffer ib = gl::makeBuffer();
+      glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ib.id());
+      glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(prim.indices.size() * sizeof(uint32_t)),
+                   prim.indices.data(), GL_STATIC_DRAW);
+      gp.buffers.push_back(std::move(ib));
+      gp.index_count = GLsizei(prim.indices.size());
+      glBindVertexArray(0);
+      if (gp.key.normal_map) textureFor(mat->normal_texture.image, false, mat->normal_texture.sampler);
+      if (gp.key.base_color_map) textureFor(mat->base_color_texture.image, true, mat->base_color_texture.sampler);
+      if (!program(gp.key, err)) return false;
+      gm.primitives.push_back(std::move(gp));
+    }
+    meshes_.push_back(std::move(gm));
+  }
+  const bool background_pass = settings.part >= 2 && settings.background.mode == BackgroundMode::Env &&
+                               scene.env_kind != EnvKind::None;
+  if (background_pass && !program(backgroundKey(scene.env_kind), err)) return false;
+  const GLenum e = glGetError();
+  if (e != GL_NO_ERROR) {
+    *err = "GL error " + std::to_string(e) + " while uploading the scene";
+    return false;
+  }
+  return true;
+}
+
+namespace {
+float srgbToLinear(float c) {
+  return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
+}
+}  // namespace
+
+void Renderer::drawBackground(const CameraMatrices& camera) {
+  Program* p = program(backgroundKey(scene_->env_kind), nullptr);
+  glUseProgram(p->program.id());
+  const glm::mat4 identity(1.0f);
+  glUniformMatrix4fv(p->u_model, 1, GL_FALSE, glm::value_ptr(identity));
+  const glm::mat3 identity3(1.0f);
+  glUniformMatrix3fv(p->u_normal_matrix, 1, GL_FALSE, glm::value_ptr(identity3));
+  glUniformMatrix4fv(p->u_view_proj, 1, GL_FALSE, glm::value_ptr(identity));
+  // M_tex = R_view^-1 * P^-1, computed in double for this camera and frame.
+  const glm::mat4 mtex = toFloat(camera.mtex);
+  glUniformMatrix4fv(p->u_mtex, 1, GL_FALSE, glm::value_ptr(mtex));
+  glUniform1i(p->u_reflective, 0);
+  glUniform1f(p->u_alpha, 1.0f);
+  if (p->u_env_rotation_t >= 0) glUniformMatrix3fv(p->u_env_rotation_t, 1, GL_FALSE, glm::value_ptr(env_rotation_t_));
+  if (p->u_env_intensity >= 0) glUniform1f(p->u_env_intensity, env_intensity_);
+  // Drawn first with no depth test and no depth writes: it can never hide geometry.
+  glDisable(GL_DEPTH_TEST);
+  glDepthMask(GL_FALSE);
+  glBindVertexArray(quad_vao_.id());
+  glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+  glDepthMask(GL_TRUE);
+}
+
+void Renderer::draw(const CameraMatrices& camera, unsigned fbo, int width, int height) {
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+  glViewport(0, 0, width, height);
+  if (reversed_z_) glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
+  const Background& bg = settings_.background;
+  const bool transparent = bg.mode == BackgroundMode::Transparent;
+  const glm::vec3 clear = bg.mode == BackgroundMode::Color ? bg.color : glm::vec3(0.0f);
+  // The clear colour is written as is: it is already sRGB-encoded.
+  glClearColor(clear.x, clear.y, clear.z, transparent ? 0.0f : 1.0f);
+  glClearDepth(reversed_z_ ? 0.0 : 1.0);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_CULL_FACE);
+  glCullFace(GL_BACK);
+  glFrontFace(GL_CCW);
+
+  const bool background_pass = settings_.part >= 2 && bg.mode == BackgroundMode::Env &&
+                               scene_->env_kind != EnvKind::None;
+  if (env_cube_) {
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_CUBE_MAP, env_cube_.id());
+  }
+  if (background_pass) drawBackground(camera);
+
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(reversed_z_ ? GL_GREATER : GL_LESS);
+  const glm::mat4 view_proj = toFloat(camera.proj * camera.view_rel);
+  const glm::vec3 bg_linear(srgbToLinear(clear.x), srgbToLinear(clear.y), srgbToLinear(clear.z));
+  for (const MeshInstance& inst : scene_->instances) {
+    // Camera-relative: the eye is subtracted in double before the cast to float.
+    glm::dmat4 model = inst.world;
+    model[3] -= glm::dvec4(camera.eye, 0.0);
+    const glm::mat4 model_f = toFloat(model);
+    const glm::mat3 normal_matrix(glm::transpose(glm::inverse(glm::dmat3(inst.world))));
+    for (const GpuPrimitive& gp : meshes_[size_t(inst.mesh)].primitives) {
+      Program* p = program(gp.key, nullptr);
+      glUseProgram(p->program.id());
+      glUniformMatrix4fv(p->u_model, 1, GL_FALSE, glm::value_ptr(model_f));
+      glUniformMatrix3fv(p->u_normal_matrix, 1, GL_FALSE, glm::value_ptr(normal_matrix));
+      glUniformMatrix4fv(p->u_view_proj, 1, GL_FALSE, glm::value_ptr(view_proj));
+      const glm::mat4 identity(1.0f);
+      glUniformMatrix4fv(p->u_mtex, 1, GL_FALSE, glm::value_ptr(identity));
+      glUniform1i(p->u_reflective, settings_.part >= 3 ? 1 : 0);
+      glUniform3f(p->u_eye, 0.0f, 0.0f, 0.0f);
+      const Material* mat = gp.material >= 0 ? &scene_->materials[size_t(gp.material)] : nullptr;
+      const glm::vec4 base = mat ? mat->base_color_factor : glm::vec4(1.0f);
+      if (p->u_base_color_factor >= 0) glUniform4fv(p->u_base_color_factor, 1, glm::value_ptr(base));
+      glUniform1f(p->u_alpha, 1.0f);
+      if (p->u_env_rotation_t >= 0) glUniformMatrix3fv(p->u_env_rotation_t, 1, GL_FALSE, glm::value_ptr(env_rotation_t_));
+      if (p->u_env_intensity >= 0) glUniform1f(p->u_env_intensity, env_intensity_);
+      if (p->u_background_linear >= 0) glUniform3fv(p->u_background_linear, 1, glm::value_ptr(bg_linear));
+      if (gp.key.normal_map) {
+        glActiveTexture(GL_TEXTURE1);
+        glBindTexture(GL_TEXTURE_2D, textures_.at(mat->normal_texture.image).id());
+        glUniform1f(p->u_normal_scale, mat->normal_scale);
+      }
+      if (gp.key.base_color_map) {
+        glActiveTexture(GL_TEXTURE2);
+        glBindTexture(GL_TEXTURE_2D, textures_.at(mat->base_color_texture.image).id());
+      }
+      glBindVertexArray(gp.vao.id());
+      glDrawElements(GL_TRIANGLES, gp.index_count, GL_UNSIGNED_INT, nullptr);
+    }
+  }
+  glBindVertexArray(0);
+  glActiveTexture(GL_TEXTURE0);
+  glUseProgram(0);
+}
+
+}  // namespace gp

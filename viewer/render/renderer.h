@@ -1,0 +1,111 @@
+// The renderer: draws a gp::Scene with the worksheet's four parts into a framebuffer it
+// is given. It never learns how its context was made (OSMesa, EGL or a window).
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "camera.h"
+#include "gl/objects.h"
+#include "scene.h"
+
+namespace gp {
+
+enum class BackgroundMode { Env, Transparent, Color };
+
+struct Background {
+  BackgroundMode mode = BackgroundMode::Env;
+  glm::vec3 color{0.0f};  // sRGB-encoded, [0, 1] (for Color)
+};
+
+struct RenderSettings {
+  int part = 4;  // worksheet part 1..4
+  Background background;
+  TangentFrameRequest tangent_frame = TangentFrameRequest::Auto;
+};
+
+// The shader variant of one draw: derived from the scene by shaderKeyFor (a pure function).
+struct ShaderKey {
+  EnvKind env = EnvKind::BuiltIn;
+  bool normal_map = false;        // Part 4 with a usable normal map (needs TEXCOORD_0)
+  bool tangent_worksheet = false; // rotate_to_normal, else the per-vertex tangent
+  bool texcoord = false;
+  bool tangent_attribute = false;
+  bool base_color_map = false;
+  auto operator<=>(const ShaderKey&) const = default;
+  std::string defines() const;  // the #define lines of this variant
+};
+
+// Which frame a primitive's normal map uses: worksheet (rotate_to_normal), gltf (its
+// TANGENT attribute) or uv (tangents generated from TEXCOORD_0).
+enum class TangentFrame { None, Worksheet, Gltf, Uv };
+TangentFrame tangentFrameFor(const Primitive& prim, const Material* mat, TangentFrameRequest req);
+
+// The variant of a mesh primitive for `part` and the scene's environment kind.
+ShaderKey shaderKeyFor(const Primitive& prim, const Material* mat, EnvKind env, int part,
+                       TangentFrameRequest req);
+// The variant of the background quad.
+ShaderKey backgroundKey(EnvKind env);
+
+class Renderer {
+ public:
+  Renderer();
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  // Checks the current context (GL 3.3 core, glad loaded) and enables reversed-Z where
+  // glClipControl exists. False + `err` when the context is unusable.
+  bool init(std::string* err);
+
+  // Uploads `scene` (meshes, used textures, environment) and compiles the variants it needs
+  // for `settings`. False + `err` on a GL or shader failure.
+  bool setScene(const Scene& scene, const RenderSettings& settings, std::string* err);
+
+  // Draws one frame into framebuffer `fbo` (0 = default) of width x height pixels.
+  void draw(const CameraMatrices& camera, unsigned fbo, int width, int height);
+
+  bool reversedZ() const { return reversed_z_; }
+  int compiledVariants() const { return int(programs_.size()); }
+  const RenderSettings& settings() const { return settings_; }
+
+ private:
+  struct Program {
+    gl::Program program;
+    int u_model = -1, u_normal_matrix = -1, u_view_proj = -1, u_mtex = -1, u_reflective = -1,
+        u_eye = -1, u_base_color_factor = -1, u_alpha = -1, u_env = -1, u_env_rotation_t = -1,
+        u_env_intensity = -1, u_background_linear = -1, u_normal_map = -1, u_normal_scale = -1,
+        u_base_color_map = -1;
+  };
+  struct GpuPrimitive {
+    gl::VertexArray vao;
+    std::vector<gl::Buffer> buffers;
+    GLsizei index_count = 0;
+    int material = -1;
+    ShaderKey key;
+  };
+  struct GpuMesh {
+    std::vector<GpuPrimitive> primitives;
+  };
+
+  Program* program(const ShaderKey& key, std::string* err);
+  bool uploadEnvironment(const Environment& env, std::string* err);
+  GLuint textureFor(int image, bool srgb, const Sampler& sampler);
+  void drawBackground(const CameraMatrices& camera);
+
+  bool reversed_z_ = false;
+  RenderSettings settings_;
+  const Scene* scene_ = nullptr;
+  std::map<ShaderKey, Program> programs_;
+  std::vector<GpuMesh> meshes_;
+  std::map<int, gl::Texture> textures_;  // by image index
+  gl::Texture env_cube_;
+  gl::VertexArray quad_vao_;
+  gl::Buffer quad_vbo_;
+  glm::mat3 env_rotation_t_{1.0f};
+  float env_intensity_ = 1.0f;
+};
+
+}  // namespace gp
