@@ -1,1 +1,47 @@
-# tests
+# Tests: unit/ (no GL), gl/ (an OSMesa context), render tests that drive the CLI against
+# baselines/, and the glTF validator over samples/. Each folder's *.cpp files are picked up.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(GP_TEST_DEFS GP_SOURCE_DIR="${CMAKE_SOURCE_DIR}" GP_BINARY_DIR="${CMAKE_BINARY_DIR}"
+    GP_CLI="$<TARGET_FILE:gltf-preview>")
+
+file(GLOB GP_UNIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+add_executable(gp_unit_tests ${GP_UNIT_SOURCES})
+target_compile_options(gp_unit_tests PRIVATE ${GP_WARNINGS})
+target_compile_definitions(gp_unit_tests PRIVATE ${GP_TEST_DEFS})
+target_include_directories(gp_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(gp_unit_tests PRIVATE gp_app gp_render gp_loader GTest::gtest_main)
+add_dependencies(gp_unit_tests gltf-preview)
+gtest_discover_tests(gp_unit_tests TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
+
+file(GLOB GP_GL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gl/*.cpp)
+add_executable(gp_gl_tests ${GP_GL_SOURCES} support/gl_support.cpp)
+target_compile_options(gp_gl_tests PRIVATE ${GP_WARNINGS})
+target_compile_definitions(gp_gl_tests PRIVATE ${GP_TEST_DEFS})
+target_include_directories(gp_gl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(gp_gl_tests PRIVATE gp_render gp_osmesa gp_loader GTest::gtest_main)
+gtest_discover_tests(gp_gl_tests TEST_PREFIX "gl." DISCOVERY_TIMEOUT 60)
+
+# Render tests: the CLI renders a sample and compares it with its baseline at the
+# tolerance of conventions.md. Outputs (and, on a mismatch, .actual/.diff images) go to
+# the build tree, never into the source tree.
+set(GP_RENDER_OUT ${CMAKE_BINARY_DIR}/render-out)
+function(gp_render_test name scene)
+  add_test(NAME render.${name}
+    COMMAND gltf-preview render ${CMAKE_SOURCE_DIR}/${scene} ${ARGN}
+            -o ${GP_RENDER_OUT}/${name}.png
+            --reference ${CMAKE_CURRENT_SOURCE_DIR}/baselines/${name}.png)
+endfunction()
+include(${CMAKE_CURRENT_SOURCE_DIR}/render/render_tests.cmake)
+
+find_program(GP_NPM npm)
+if(GP_NPM)
+  add_test(NAME samples.gltf_validator COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validate_samples.sh)
+endif()
+
+# Further test groups each keep their CMake lines in tests/<group>/tests.cmake.
+file(GLOB GP_TEST_FRAGMENTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/tests.cmake)
+foreach(fragment IN LISTS GP_TEST_FRAGMENTS)
+  include(${fragment})
+endforeach()

@@ -1,0 +1,9 @@
+# One line per render test; the baseline is tests/baselines/<name>.png
+# (regenerate with tests/update_baselines.sh, then look at every changed image).
+foreach(part 1 2 3 4)
+  gp_render_test(worksheet_part${part} samples/worksheet/worksheet.gltf --part ${part})
+  gp_render_test(nissibeach_part${part} samples/nissibeach/nissibeach.gltf --part ${part})
+endforeach()
+gp_render_test(worksheet_auto_camera samples/worksheet/worksheet.gltf --camera auto --size 320x200)
+gp_render_test(worksheet_builtin_env samples/worksheet/worksheet.gltf --env none --part 3 --background "#336699")
+gp_render_test(orientation_part3_front tests/data/orientation/orientation.gltf --part 3 --size 256)
