@@ -27,13 +27,19 @@ gtest_discover_tests(gp_gl_tests TEST_PREFIX "gl." DISCOVERY_TIMEOUT 60)
 # tolerance of conventions.md. Outputs (and, on a mismatch, .actual/.diff images) go to
 # the build tree, never into the source tree.
 set(GP_RENDER_OUT ${CMAKE_BINARY_DIR}/render-out)
+set(GP_BASELINES ${CMAKE_CURRENT_SOURCE_DIR}/baselines)
+add_custom_target(update-baselines COMMENT "Rewriting tests/baselines/ (look at every changed image)")
 function(gp_render_test name scene)
   add_test(NAME render.${name}
     COMMAND gltf-preview render ${CMAKE_SOURCE_DIR}/${scene} ${ARGN}
-            -o ${GP_RENDER_OUT}/${name}.png
-            --reference ${CMAKE_CURRENT_SOURCE_DIR}/baselines/${name}.png)
+            -o ${GP_RENDER_OUT}/${name}.png --reference ${GP_BASELINES}/${name}.png
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  add_custom_command(TARGET update-baselines POST_BUILD
+    COMMAND gltf-preview render ${CMAKE_SOURCE_DIR}/${scene} ${ARGN} -o ${GP_BASELINES}/${name}.png
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} VERBATIM)
 endfunction()
 include(${CMAKE_CURRENT_SOURCE_DIR}/render/render_tests.cmake)
+add_dependencies(update-baselines gltf-preview)
 
 find_program(GP_NPM npm)
 if(GP_NPM)
