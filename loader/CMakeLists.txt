@@ -1,4 +1,4 @@
-add_library(gp_loader STATIC gltf_loader.cpp image.cpp)
+add_library(gp_loader STATIC gltf_loader.cpp image.cpp metrics.cpp)
 target_include_directories(gp_loader PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(gp_loader PRIVATE ${GP_WARNINGS})
 target_link_libraries(gp_loader PUBLIC glm::glm PRIVATE TinyGLTF::TinyGLTF PkgConfig::OIIO)
