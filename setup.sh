@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# gltf-preview setup: installs what a fresh Debian 12 machine lacks, builds, and then
+#   ./setup.sh render   renders the worksheet sample to out/worksheet.png (the default)
+#   ./setup.sh test     runs the whole test suite (also under ASan/UBSan where available)
+# As root, missing Debian packages are installed with apt-get; otherwise the exact
+# apt-get line is printed and the script stops.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")"
+mode="${1:-render}"
+build="${GP_BUILD_DIR:-build}"
+jobs="${GP_JOBS:-$(nproc)}"
+
+packages=(build-essential cmake pkg-config libtinygltf-dev libopenimageio-dev libglm-dev
+          libosmesa6-dev libglfw3-dev libstb-dev nlohmann-json3-dev python3-glad libgtest-dev)
+if [[ "$mode" == test ]]; then
+  # The window tests (Xvfb), the glTF validator (node), the assimp corpus, the sanitizer build.
+  packages+=(xvfb xauth nodejs npm assimp-testmodels clang libclang-rt-14-dev)
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if (( ${#missing[@]} )); then
+  if [[ $(id -u) -eq 0 ]]; then
+    echo "setup: installing ${missing[*]}" >&2
+    export DEBIAN_FRONTEND=noninteractive
+    apt-get update -qq
+    apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
+  else
+    echo "setup: missing packages; run:" >&2
+    echo "  sudo apt-get install -y ${missing[*]}" >&2
+    exit 1
+  fi
+fi
+
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+cmake --build "$build" -j "$jobs"
+
+case "$mode" in
+  render)
+    mkdir -p out
+    "$build/viewer/gltf-preview" render samples/worksheet/worksheet.gltf -o out/worksheet.png
+    echo "setup: wrote out/worksheet.png"
+    ;;
+  test)
+    ctest --test-dir "$build" --output-on-failure -j "$jobs"
+    if [[ -x tests/run_sanitized.sh && "${GP_SKIP_SANITIZED:-0}" != 1 ]]; then
+      tests/run_sanitized.sh
+    fi
+    ;;
+  *)
+    echo "usage: ./setup.sh [render|test]" >&2
+    exit 1
+    ;;
+esac
