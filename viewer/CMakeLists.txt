@@ -31,3 +31,19 @@ target_compile_options(gltf-preview PRIVATE ${GP_WARNINGS})
 target_compile_definitions(gltf-preview PRIVATE GP_VERSION="${PROJECT_VERSION}")
 target_link_libraries(gltf-preview PRIVATE gp_app gp_osmesa)
 install(TARGETS gltf-preview RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The window app's CPU-only parts (orbit camera, drop handling, file watching): no GLFW, so
+# the unit tests link them too.
+add_library(gp_view STATIC app/view_orbit.cpp app/view_document.cpp app/view_watch.cpp)
+target_include_directories(gp_view PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/app)
+target_compile_options(gp_view PRIVATE ${GP_WARNINGS})
+target_link_libraries(gp_view PUBLIC gp_render gp_loader)
+
+# gltf-preview-view: the GLFW window. The headless gltf-preview never links GLFW.
+if(GP_BUILD_VIEWER)
+  find_package(glfw3 3.3 REQUIRED)
+  add_executable(gltf-preview-view app/view_main.cpp platform/glfw_context.cpp)
+  target_compile_options(gltf-preview-view PRIVATE ${GP_WARNINGS})
+  target_link_libraries(gltf-preview-view PRIVATE gp_view gp_app gp_render glfw)
+  install(TARGETS gltf-preview-view RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()

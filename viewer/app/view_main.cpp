@@ -1,0 +1,569 @@
+// gltf-preview-view: the window. Renders the scene every frame with the headless path's
+// renderer into an OffscreenTarget, blits it to the window, and reads screenshots back from
+// the window's front buffer after the swap, so a screenshot is what the person sees.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "gl/gl.h"
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+#include "image.h"
+#include "options.h"
+#include "platform/glfw_context.h"
+#include "render/offscreen.h"
+#include "render/renderer.h"
+#include "view_document.h"
+#include "view_orbit.h"
+#include "view_watch.h"
+
+namespace fs = std::filesystem;
+using namespace gp;
+
+namespace {
+
+enum Exit { kOk = 0, kUsage = 1, kInput = 2, kGl = 3, kWrite = 7 };
+
+const char* kUsageText = R"(gltf-preview-view: the interactive window of gltf-preview
+
+Usage:
+  gltf-preview view SCENE [options] [--screenshot FILE --frames N] [--resize WxH]
+
+Takes the shared options of `gltf-preview render` (--size, --scene, --camera, --part,
+--tangent-frame, --env, --background, --msaa, --timings, -q, -v); --ssaa is not applied.
+  --screenshot FILE   with --frames: write the window's picture after the last frame, then exit;
+                      alone: the file the S key writes
+  --frames N          render N frames (vsync off), then exit (after the screenshot, if any)
+  --resize WxH        scripted: resize the window to WxH after the first frame; the last frame
+                      and the screenshot come after the new framebuffer size is in effect
+  --timings           on exit, frame times (median, min, max in ms) as JSON on stderr
+)";
+
+const char* kKeysText = R"(Keys and mouse:
+  left drag           orbit around the target
+  right / middle drag pan
+  scroll              dolly (closer / farther)
+  F                   frame the scene (keep the direction)
+  R                   reset to the current camera's own pose
+  C                   next camera: the scene's glTF cameras, then the auto camera
+  1 2 3 4             worksheet part
+  B                   background on / off (environment or the background colour)
+  N                   bump mapping on / off (Part 4 <-> Part 3)
+  T                   tangent frame: auto -> worksheet -> uv -> gltf
+  S                   screenshot (PNG of the window; --screenshot FILE, else SCENE-view-K.png)
+  H                   print this list
+  Esc, Q              quit
+Drop a .gltf / .glb onto the window to open it, or a folder of six faces (px nx py ny pz nz)
+to use it as the environment. The scene reloads when its file or an image it uses changes.
+)";
+
+using Clock = std::chrono::steady_clock;
+
+const char* tangentName(TangentFrameRequest t) {
+  switch (t) {
+    case TangentFrameRequest::Worksheet: return "worksheet";
+    case TangentFrameRequest::Uv: return "uv";
+    case TangentFrameRequest::Gltf: return "gltf";
+    default: return "auto";
+  }
+}
+
+struct FrameStats {
+  double median = 0, min = 0, max = 0;
+  size_t count = 0;
+};
+FrameStats stats(std::vector<double> v) {
+  FrameStats s;
+  if (v.empty()) return s;
+  std::sort(v.begin(), v.end());
+  s.count = v.size();
+  s.min = v.front();
+  s.max = v.back();
+  s.median = v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+  return s;
+}
+
+class Viewer {
+ public:
+  Viewer(const Options& o, int resize_w, int resize_h)
+      : o_(o), resize_w_(resize_w), resize_h_(resize_h), doc_(loadOptions(o)), bg_(o.background) {
+    settings_.part = o.part;
+    settings_.tangent_frame = o.tangent_frame;
+  }
+
+  int run();
+
+ private:
+  static LoadOptions loadOptions(const Options& o) {
+    LoadOptions lo;
+    lo.scene = o.scene;
+    // Every part can be chosen with a key, so decode what any part reads.
+    lo.decode_normal_maps = true;
+    lo.decode_base_color = true;
+    return lo;
+  }
+  bool scripted() const { return o_.frames > 0; }
+
+  void message(const std::string& m) {
+    if (o_.verbosity >= 1 || scripted()) std::cerr << "gltf-preview-view: " << m << "\n";
+  }
+  void showError(const std::string& m) {
+    std::cerr << "gltf-preview-view: " << m << "\n";
+    updateTitle();
+  }
+
+  void updateSettings();
+  bool commitScene(bool first);
+  void reloadFromDisk();
+  void drawFrame(int w, int h);
+  std::vector<uint8_t> readWindow(GLenum buffer, int w, int h);
+  bool writeShot(const std::string& path, const std::vector<uint8_t>& px, int w, int h);
+  bool probeFrontBuffer();
+  std::string nextScreenshotPath();
+  void updateTitle();
+  void installCallbacks();
+  void onKey(int key);
+  void onDrop(const std::vector<std::string>& paths);
+
+  const Options& o_;
+  int resize_w_, resize_h_;
+  GlfwWindow window_;
+  Renderer renderer_;
+  OffscreenTarget target_;
+  ViewDocument doc_;
+  ViewCamera camera_;
+  FileWatcher watcher_;
+  RenderSettings settings_;
+  std::optional<Background> bg_;  // --background or the B key; unset: the part's default
+  bool renderer_has_scene_ = false;
+  bool camera_selected_ = false;
+
+  // Input state, in window coordinates.
+  int drag_button_ = -1;
+  double last_x_ = 0, last_y_ = 0;
+  int fb_w_ = 0, fb_h_ = 0;
+
+  std::optional<Clock::time_point> reload_at_;
+  std::vector<double> frame_ms_;
+  double title_ms_sum_ = 0;
+  int title_frames_ = 0;
+  double title_ms_ = 0;
+  Clock::time_point title_updated_ = Clock::now();
+  int screenshot_counter_ = 0;
+  bool screenshot_requested_ = false;
+  bool front_readable_ = false;
+  int exit_code_ = kOk;
+};
+
+void Viewer::updateSettings() {
+  Options tmp;
+  tmp.part = settings_.part;
+  tmp.background = bg_;
+  settings_.background = resolvedBackground(tmp);
+  if (!doc_.hasScene()) return;
+  std::string err;
+  renderer_has_scene_ = renderer_.setScene(doc_.scene(), settings_, &err);
+  if (!renderer_has_scene_) showError(doc_.path() + ": " + err);
+  updateTitle();
+}
+
+// Hands the document's new scene to the renderer and the camera; on a renderer failure puts
+// the last good scene back, so the window keeps showing something.
+bool Viewer::commitScene(bool first) {
+  for (const auto& w : doc_.scene().warnings)
+    if (o_.verbosity >= 1) std::cerr << "warning: " << doc_.path() << ": " << w << "\n";
+  std::string err;
+  if (!renderer_.setScene(doc_.scene(), settings_, &err)) {
+    const std::string why = doc_.path() + ": " + err;
+    doc_.revert(why);
+    renderer_has_scene_ = doc_.hasScene() && renderer_.setScene(doc_.scene(), settings_, &err);
+    showError(why);
+    return false;
+  }
+  renderer_has_scene_ = true;
+  doc_.dropPrevious();
+  if (!camera_selected_) {
+    if (!camera_.select(doc_.scene(), first ? o_.camera : "", &err)) {
+      showError(doc_.path() + ": " + err);
+      if (first) return false;
+      camera_.select(doc_.scene(), "", &err);
+    }
+    camera_selected_ = true;
+  } else {
+    camera_.rebind(doc_.scene());  // a reload keeps the camera
+  }
+  if (!watcher_.watch(doc_.watchedFiles(), &err)) message("not watching for changes: " + err);
+  updateTitle();
+  return true;
+}
+
+void Viewer::reloadFromDisk() {
+  if (doc_.path().empty()) return;
+  if (doc_.reload()) {
+    if (commitScene(false)) message("reloaded " + doc_.path());
+  } else {
+    showError(doc_.error());
+    // Keep watching: the next save may fix it (and the image list may have changed).
+    std::string err;
+    std::vector<std::string> files = doc_.watchedFiles();
+    if (files.empty()) files.push_back(doc_.path());
+    watcher_.watch(files, &err);
+  }
+}
+
+void Viewer::onDrop(const std::vector<std::string>& paths) {
+  const bool had_scene = doc_.hasScene();
+  if (doc_.applyDrop(paths)) {
+    if (commitScene(!had_scene)) message("opened " + doc_.path() + (doc_.env().empty() ? "" : " with environment " + doc_.env()));
+  } else {
+    showError(doc_.error());
+  }
+}
+
+void Viewer::updateTitle() {
+  std::ostringstream t;
+  t << "gltf-preview - " << (doc_.path().empty() ? "(no scene)" : fs::path(doc_.path()).filename().string())
+    << " - part " << settings_.part << " - " << camera_.label() << " - tangents "
+    << tangentName(settings_.tangent_frame);
+  char ms[32];
+  std::snprintf(ms, sizeof ms, " - %.1f ms", title_ms_);
+  t << ms;
+  if (!doc_.error().empty()) t << " - error: " << doc_.error().substr(0, 200);
+  window_.setTitle(t.str());
+}
+
+std::string Viewer::nextScreenshotPath() {
+  if (!o_.screenshot.empty()) return o_.screenshot;
+  const std::string stem = doc_.path().empty() ? "gltf-preview" : fs::path(doc_.path()).stem().string();
+  for (;;) {
+    const std::string p = stem + "-view-" + std::to_string(++screenshot_counter_) + ".png";
+    std::error_code ec;
+    if (!fs::exists(p, ec)) return p;
+  }
+}
+
+// Reads the window's default framebuffer, top row first: GL_FRONT after the swap (the frame
+// just presented), or GL_BACK before it (the same pixels) where front reads do not work.
+std::vector<uint8_t> Viewer::readWindow(GLenum buffer, int w, int h) {
+  std::vector<uint8_t> bottom_up(size_t(w) * size_t(h) * 4);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+  glReadBuffer(buffer);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, bottom_up.data());
+  glReadBuffer(GL_BACK);
+  if (GLenum e = glGetError(); e != GL_NO_ERROR) {
+    showError("GL error " + std::to_string(e) + " while reading the window for a screenshot");
+    return {};
+  }
+  std::vector<uint8_t> px(bottom_up.size());
+  const size_t row = size_t(w) * 4;
+  for (int y = 0; y < h; ++y)
+    std::memcpy(px.data() + size_t(y) * row, bottom_up.data() + size_t(h - 1 - y) * row, row);
+  return px;
+}
+
+bool Viewer::writeShot(const std::string& path, const std::vector<uint8_t>& px, int w, int h) {
+  if (px.empty()) return false;
+  std::string err;
+  std::error_code ec;
+  const fs::path parent = fs::path(path).parent_path();
+  if (!parent.empty()) fs::create_directories(parent, ec);
+  if (!writeImage(path, w, h, 4, px.data(), &err)) {
+    showError(err);
+    return false;
+  }
+  message("wrote " + path + " (" + std::to_string(w) + "x" + std::to_string(h) + ", read from the " +
+          (front_readable_ ? "front buffer after the swap)" : "back buffer before the swap)"));
+  return true;
+}
+
+// Mesa's software GLX (llvmpipe under Xvfb) presents with XPutImage and keeps no front
+// buffer to read: GL_FRONT reads back zeros there. One presented frame of a known colour
+// tells which read shows the presented picture.
+bool Viewer::probeFrontBuffer() {
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glClearColor(0.2f, 0.2f, 0.2f, 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT);
+  window_.swapBuffers();
+  uint8_t px[4] = {0, 0, 0, 0};
+  glReadBuffer(GL_FRONT);
+  glReadPixels(0, 0, 1, 1, GL_RGBA, GL_UNSIGNED_BYTE, px);
+  glReadBuffer(GL_BACK);
+  glGetError();
+  return std::abs(int(px[0]) - 51) <= 1 && std::abs(int(px[1]) - 51) <= 1 && std::abs(int(px[2]) - 51) <= 1;
+}
+
+// One pixel path: the renderer draws into its framebuffer object, which is blitted to the
+// window's back buffer, then presented.
+void Viewer::drawFrame(int w, int h) {
+  if (target_.width() != w || target_.height() != h || !target_.drawFramebuffer()) {
+    std::string err;
+    if (!target_.create(w, h, o_.msaa > 0 ? o_.msaa : 0, &err)) {
+      showError(err);
+      return;
+    }
+  }
+  if (doc_.hasScene() && renderer_has_scene_) {
+    // Projection and M_tex follow this frame's camera and framebuffer size.
+    const CameraMatrices m = cameraMatrices(camera_.pose(w, h), w, h, renderer_.reversedZ());
+    renderer_.draw(m, target_.drawFramebuffer(), w, h);
+  } else {
+    glBindFramebuffer(GL_FRAMEBUFFER, target_.drawFramebuffer());
+    glClearColor(0.2f, 0.2f, 0.2f, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT);
+  }
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, target_.drawFramebuffer());
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+  glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
+void Viewer::onKey(int key) {
+  const int w = fb_w_, h = fb_h_;
+  switch (key) {
+    case GLFW_KEY_1: case GLFW_KEY_2: case GLFW_KEY_3: case GLFW_KEY_4:
+      settings_.part = key - GLFW_KEY_0;
+      updateSettings();
+      break;
+    case GLFW_KEY_B: {
+      const bool env_now = settings_.background.mode == BackgroundMode::Env;
+      if (env_now) {
+        Background b;
+        b.mode = BackgroundMode::Color;
+        if (o_.background && o_.background->mode != BackgroundMode::Env) b = *o_.background;
+        bg_ = b;
+      } else {
+        bg_ = Background{BackgroundMode::Env, glm::vec3(0.0f)};
+      }
+      updateSettings();
+      break;
+    }
+    case GLFW_KEY_N:
+      settings_.part = settings_.part == 4 ? 3 : 4;
+      updateSettings();
+      break;
+    case GLFW_KEY_T:
+      settings_.tangent_frame = settings_.tangent_frame == TangentFrameRequest::Auto ? TangentFrameRequest::Worksheet
+                                : settings_.tangent_frame == TangentFrameRequest::Worksheet ? TangentFrameRequest::Uv
+                                : settings_.tangent_frame == TangentFrameRequest::Uv ? TangentFrameRequest::Gltf
+                                                                                    : TangentFrameRequest::Auto;
+      updateSettings();
+      break;
+    case GLFW_KEY_F: camera_.frame(w, h); updateTitle(); break;
+    case GLFW_KEY_R: camera_.reset(); updateTitle(); break;
+    case GLFW_KEY_C: camera_.cycle(); updateTitle(); break;
+    case GLFW_KEY_S: screenshot_requested_ = true; break;
+    case GLFW_KEY_H: std::cout << kKeysText << std::flush; break;
+    case GLFW_KEY_ESCAPE: case GLFW_KEY_Q: glfwSetWindowShouldClose(window_.handle(), GLFW_TRUE); break;
+    default: break;
+  }
+}
+
+void Viewer::installCallbacks() {
+  GLFWwindow* win = window_.handle();
+  glfwSetWindowUserPointer(win, this);
+  glfwSetKeyCallback(win, [](GLFWwindow* w, int key, int, int action, int) {
+    auto* v = static_cast<Viewer*>(glfwGetWindowUserPointer(w));
+    if (action == GLFW_PRESS) v->onKey(key);
+  });
+  glfwSetMouseButtonCallback(win, [](GLFWwindow* w, int button, int action, int) {
+    auto* v = static_cast<Viewer*>(glfwGetWindowUserPointer(w));
+    if (action == GLFW_PRESS && v->drag_button_ < 0) {
+      v->drag_button_ = button;
+      glfwGetCursorPos(w, &v->last_x_, &v->last_y_);
+    } else if (action == GLFW_RELEASE && button == v->drag_button_) {
+      v->drag_button_ = -1;
+    }
+  });
+  glfwSetCursorPosCallback(win, [](GLFWwindow* w, double x, double y) {
+    auto* v = static_cast<Viewer*>(glfwGetWindowUserPointer(w));
+    const double dx = x - v->last_x_, dy = y - v->last_y_;
+    v->last_x_ = x;
+    v->last_y_ = y;
+    if (v->drag_button_ < 0 || !v->doc_.hasScene()) return;
+    int ww = 1, wh = 1;
+    glfwGetWindowSize(w, &ww, &wh);
+    if (v->drag_button_ == GLFW_MOUSE_BUTTON_LEFT) {
+      // Half a turn across the window's height, whatever its size.
+      const double k = 3.14159265358979 / double(std::max(wh, 1));
+      v->camera_.rotate(dx * k, -dy * k, v->fb_w_, v->fb_h_);
+    } else {
+      // Pan in framebuffer pixels, so the scene stays under the cursor on HiDPI screens too.
+      const double sx = double(v->fb_w_) / double(std::max(ww, 1));
+      const double sy = double(v->fb_h_) / double(std::max(wh, 1));
+      v->camera_.pan(dx * sx, dy * sy, v->fb_w_, v->fb_h_);
+    }
+  });
+  glfwSetScrollCallback(win, [](GLFWwindow* w, double, double yoffset) {
+    auto* v = static_cast<Viewer*>(glfwGetWindowUserPointer(w));
+    if (v->doc_.hasScene()) v->camera_.dolly(yoffset, v->fb_w_, v->fb_h_);
+  });
+  glfwSetDropCallback(win, [](GLFWwindow* w, int count, const char** paths) {
+    auto* v = static_cast<Viewer*>(glfwGetWindowUserPointer(w));
+    v->onDrop(std::vector<std::string>(paths, paths + count));
+  });
+}
+
+int Viewer::run() {
+  const std::string& input = o_.inputs.front();
+  const bool loaded = doc_.load(input, o_.env);
+  if (!loaded && scripted()) {
+    std::cerr << doc_.error() << "\n";
+    return kInput;
+  }
+  std::string err;
+  if (!window_.create(o_.width, o_.height, "gltf-preview", &err)) {
+    std::cerr << "gltf-preview-view: " << err << "\n";
+    return kGl;
+  }
+  if (!renderer_.init(&err)) {
+    std::cerr << "gltf-preview-view: " << err << "\n";
+    return kGl;
+  }
+  if (o_.verbosity >= 2) std::cerr << "gltf-preview-view: " << window_.description() << "\n";
+  // Scripted runs (tests, benchmarks) measure frames, so they must not wait for vsync.
+  window_.setSwapInterval(scripted() ? 0 : 1);
+  installCallbacks();
+  updateSettings();
+  if (loaded) {
+    if (!commitScene(true) && scripted()) return doc_.hasScene() ? kInput : kGl;
+  } else {
+    showError(doc_.error());
+    std::vector<std::string> files{input};
+    watcher_.watch(files, &err);
+  }
+
+  front_readable_ = probeFrontBuffer();
+  if (o_.verbosity >= 2)
+    message(front_readable_ ? "screenshots read the front buffer after the swap"
+                            : "the front buffer cannot be read here: screenshots read the back buffer before the swap");
+
+  // Scripted resize: after frame 1 the window is resized; the run ends once a frame has been
+  // drawn at the new framebuffer size.
+  enum class Resize { None, Pending, Waiting, Done } resize = resize_w_ > 0 ? Resize::Pending : Resize::None;
+  int frames_at_final_size = 0;
+  int frame = 0;
+  Clock::time_point last_swap = Clock::now();
+  while (!window_.shouldClose()) {
+    glfwPollEvents();
+    if (watcher_.changed()) reload_at_ = Clock::now() + std::chrono::milliseconds(150);
+    // Debounced: a save often arrives as several events (write, rename, attributes).
+    if (reload_at_ && Clock::now() >= *reload_at_) {
+      reload_at_.reset();
+      reloadFromDisk();
+    }
+    if (resize == Resize::Waiting) {
+      int ww = 0, wh = 0;
+      glfwGetWindowSize(window_.handle(), &ww, &wh);
+      if (ww == resize_w_ && wh == resize_h_) resize = Resize::Done;
+      else if (frame > o_.frames + 200) {
+        std::cerr << "gltf-preview-view: the window did not take the size " << resize_w_ << "x" << resize_h_
+                  << " (it is " << ww << "x" << wh << ")\n";
+        return kGl;
+      }
+    }
+    window_.framebufferSize(&fb_w_, &fb_h_);
+    if (fb_w_ <= 0 || fb_h_ <= 0) {  // minimised
+      glfwWaitEventsTimeout(0.1);
+      continue;
+    }
+    const bool last = scripted() && frame + 1 >= o_.frames &&
+                      (resize == Resize::None || (resize == Resize::Done && frames_at_final_size >= 1));
+    const bool capture = screenshot_requested_ || (last && !o_.screenshot.empty());
+    const std::string shot_path = capture ? (last ? o_.screenshot : nextScreenshotPath()) : "";
+    screenshot_requested_ = false;
+    drawFrame(fb_w_, fb_h_);
+    std::vector<uint8_t> shot;
+    if (capture && !front_readable_) shot = readWindow(GL_BACK, fb_w_, fb_h_);
+    window_.swapBuffers();
+    if (capture && front_readable_) shot = readWindow(GL_FRONT, fb_w_, fb_h_);
+    ++frame;
+    const Clock::time_point now = Clock::now();
+    const double ms = std::chrono::duration<double, std::milli>(now - last_swap).count();
+    last_swap = now;
+    if (frame > 1) {
+      frame_ms_.push_back(ms);
+      title_ms_sum_ += ms;
+      ++title_frames_;
+    }
+    if (now - title_updated_ > std::chrono::milliseconds(500) && title_frames_ > 0) {
+      title_ms_ = title_ms_sum_ / title_frames_;
+      title_ms_sum_ = 0;
+      title_frames_ = 0;
+      title_updated_ = now;
+      updateTitle();
+    }
+    if (capture && !writeShot(shot_path, shot, fb_w_, fb_h_)) {
+      if (last) return kWrite;
+      exit_code_ = kWrite;
+    }
+    if (last) break;
+    if (resize == Resize::Pending) {
+      glfwSetWindowSize(window_.handle(), resize_w_, resize_h_);
+      resize = Resize::Waiting;
+    } else if (resize == Resize::Done) {
+      ++frames_at_final_size;
+    }
+  }
+  if (o_.timings) {
+    // The first intervals include first-use costs (shader linking on first draw, page-ins).
+    const size_t warmup = std::min<size_t>(10, frame_ms_.size() / 10);
+    const FrameStats s = stats(std::vector<double>(frame_ms_.begin() + long(warmup), frame_ms_.end()));
+    std::fprintf(stderr,
+                 "{\"frames\": %d, \"measured_frames\": %zu, \"width\": %d, \"height\": %d, "
+                 "\"frame_ms_median\": %.3f, \"frame_ms_min\": %.3f, \"frame_ms_max\": %.3f}\n",
+                 frame, s.count, fb_w_, fb_h_, s.median, s.min, s.max);
+  }
+  return exit_code_;
+}
+
+// Takes the view-only scripting options that the shared parser does not know.
+std::string takeViewOptions(std::vector<std::string>* args, int* resize_w, int* resize_h) {
+  for (size_t i = 0; i < args->size(); ++i) {
+    if ((*args)[i] != "--resize") continue;
+    if (i + 1 >= args->size()) return "--resize needs WxH";
+    const std::string v = (*args)[i + 1];
+    const auto x = v.find('x');
+    int w = 0, h = 0;
+    if (x == std::string::npos || std::sscanf(v.c_str(), "%dx%d", &w, &h) != 2 || w < 1 || h < 1 ||
+        w > 16384 || h > 16384)
+      return "--resize " + v + ": expected WxH, from 1 to 16384";
+    *resize_w = w;
+    *resize_h = h;
+    args->erase(args->begin() + long(i), args->begin() + long(i) + 2);
+    --i;
+  }
+  return "";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  for (const auto& a : args)
+    if (a == "-h" || a == "--help") {
+      std::cout << kUsageText << "\n" << kKeysText;
+      return kOk;
+    }
+  int resize_w = 0, resize_h = 0;
+  std::string e = takeViewOptions(&args, &resize_w, &resize_h);
+  Options o;
+  if (e.empty()) e = parseOptions(args, &o, true);
+  if (e.empty() && o.inputs.size() != 1) e = "view takes one SCENE";
+  if (e.empty() && resize_w > 0 && o.frames < 1) e = "--resize needs --frames N";
+  if (!e.empty()) {
+    std::cerr << "gltf-preview-view: " << e << " (see --help)\n";
+    return kUsage;
+  }
+  if (o.ssaa > 1) std::cerr << "gltf-preview-view: --ssaa is not applied in the window (it renders at --ssaa 1)\n";
+  if (o.camera == "all") std::cerr << "gltf-preview-view: --camera all: starting with the first camera (C cycles)\n";
+  return Viewer(o, resize_w, resize_h).run();
+}
