@@ -1,0 +1,14 @@
+# Benchmarks: programs that print numbers (medians with min and max); never tests.
+
+# Viewer frame time: the GLFW window under Xvfb vs the OSMesa offscreen loop, per sample.
+add_executable(viewer_headless_bench viewer_headless_bench.cpp)
+target_compile_options(viewer_headless_bench PRIVATE ${GP_WARNINGS})
+target_link_libraries(viewer_headless_bench PRIVATE gp_render gp_osmesa gp_loader)
+if(GP_BUILD_VIEWER)
+  add_custom_target(viewer_bench
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer_bench.sh $<TARGET_FILE:gltf-preview-view>
+            $<TARGET_FILE:viewer_headless_bench> ${CMAKE_SOURCE_DIR}
+    DEPENDS gltf-preview-view viewer_headless_bench
+    USES_TERMINAL
+    COMMENT "Viewer frame time at 1280x720, window vs headless")
+endif()

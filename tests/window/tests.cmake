@@ -1,0 +1,42 @@
+# The window app: its CPU-only parts are unit-tested in gp_unit_tests (tests/unit/view_*),
+# and its screenshots are compared with headless renders under Xvfb.
+target_link_libraries(gp_unit_tests PRIVATE gp_view)
+
+find_program(GP_XVFB_RUN xvfb-run)
+if(NOT GP_BUILD_VIEWER)
+  message(STATUS "window tests: skipped (GP_BUILD_VIEWER is OFF)")
+elseif(NOT GP_XVFB_RUN)
+  message(STATUS "window tests: skipped, xvfb-run not found (install the xvfb package)")
+else()
+  # Each test renders the sample headless and in the window (same camera, size and options),
+  # then compares them at the tolerance of conventions.md (compare exits 4 on a mismatch).
+  set(GP_WINDOW_OUT ${CMAKE_BINARY_DIR}/window-out)
+  function(gp_window_test name scene)
+    cmake_parse_arguments(W "" "SIZE;RESIZE_FROM" "ARGS" ${ARGN})
+    set(view_size ${W_SIZE})
+    set(resize "")
+    if(W_RESIZE_FROM)
+      set(view_size ${W_RESIZE_FROM})
+      set(resize --resize ${W_SIZE})
+    endif()
+    add_test(NAME window.${name}
+      COMMAND ${CMAKE_COMMAND}
+        -DCLI=$<TARGET_FILE:gltf-preview> -DVIEW=$<TARGET_FILE:gltf-preview-view>
+        -DXVFB_RUN=${GP_XVFB_RUN} -DSCENE=${CMAKE_SOURCE_DIR}/${scene}
+        -DOUT=${GP_WINDOW_OUT}/${name} -DSIZE=${W_SIZE} -DVIEW_SIZE=${view_size}
+        "-DRESIZE=${resize}" "-DARGS=${W_ARGS}"
+        -P ${CMAKE_CURRENT_LIST_DIR}/window_parity.cmake)
+    set_tests_properties(window.${name} PROPERTIES LABELS window TIMEOUT 180)
+  endfunction()
+
+  gp_window_test(worksheet_parity samples/worksheet/worksheet.gltf SIZE 512x512)
+  gp_window_test(nissibeach_parity samples/nissibeach/nissibeach.gltf SIZE 512x512)
+  gp_window_test(worksheet_auto_part2 samples/worksheet/worksheet.gltf SIZE 400x300
+                 ARGS --camera auto --part 2)
+  # The window opens at another size and is resized before the screenshot: the projection
+  # and M_tex must follow the new framebuffer size.
+  gp_window_test(nissibeach_resized samples/nissibeach/nissibeach.gltf SIZE 512x512
+                 RESIZE_FROM 320x240)
+  gp_window_test(worksheet_auto_resized samples/worksheet/worksheet.gltf SIZE 480x320
+                 RESIZE_FROM 256x400 ARGS --camera auto --part 3)
+endif()
