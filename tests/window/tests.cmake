@@ -2,6 +2,23 @@
 # and its screenshots are compared with headless renders under Xvfb.
 target_link_libraries(gp_unit_tests PRIVATE gp_view)
 
+# Exit codes of cli.md that need no display: usage (1) and a context failure with no display (3).
+function(gp_window_exit_test name expect text)
+  add_test(NAME window.${name}
+    COMMAND ${CMAKE_COMMAND} "-DCMD=${ARGN}" -DEXPECT=${expect} "-DMESSAGE=${text}"
+            -P ${CMAKE_CURRENT_LIST_DIR}/window_exit.cmake)
+  set_tests_properties(window.${name} PROPERTIES LABELS window)
+endfunction()
+if(GP_BUILD_VIEWER)
+  gp_window_exit_test(usage_unknown_option 1 "unknown option --bogus"
+                      $<TARGET_FILE:gltf-preview-view> x.gltf --bogus)
+  gp_window_exit_test(usage_resize_needs_frames 1 "--resize needs --frames"
+                      $<TARGET_FILE:gltf-preview-view> x.gltf --resize 10x10)
+  gp_window_exit_test(no_display 3 "DISPLAY"
+                      ${CMAKE_COMMAND} -E env --unset=DISPLAY --unset=WAYLAND_DISPLAY
+                      $<TARGET_FILE:gltf-preview-view> ${CMAKE_SOURCE_DIR}/samples/worksheet/worksheet.gltf)
+endif()
+
 find_program(GP_XVFB_RUN xvfb-run)
 if(NOT GP_BUILD_VIEWER)
   message(STATUS "window tests: skipped (GP_BUILD_VIEWER is OFF)")
@@ -29,6 +46,8 @@ else()
     set_tests_properties(window.${name} PROPERTIES LABELS window TIMEOUT 180)
   endfunction()
 
+  gp_window_exit_test(missing_scene 2 "no such file"
+                      ${GP_XVFB_RUN} -a $<TARGET_FILE:gltf-preview-view> ${CMAKE_BINARY_DIR}/missing.gltf --frames 2)
   gp_window_test(worksheet_parity samples/worksheet/worksheet.gltf SIZE 512x512)
   gp_window_test(nissibeach_parity samples/nissibeach/nissibeach.gltf SIZE 512x512)
   gp_window_test(worksheet_auto_part2 samples/worksheet/worksheet.gltf SIZE 400x300

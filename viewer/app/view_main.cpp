@@ -221,7 +221,10 @@ void Viewer::reloadFromDisk() {
 
 void Viewer::onDrop(const std::vector<std::string>& paths) {
   const bool had_scene = doc_.hasScene();
+  const std::string old_path = doc_.path();
   if (doc_.applyDrop(paths)) {
+    // Another file starts from its own camera; a new environment keeps the person's view.
+    if (doc_.path() != old_path) camera_selected_ = false;
     if (commitScene(!had_scene)) message("opened " + doc_.path() + (doc_.env().empty() ? "" : " with environment " + doc_.env()));
   } else {
     showError(doc_.error());
