@@ -1,0 +1,196 @@
+#include "image_oiio.h"
+
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/imageio.h>
+
+#include <cstring>
+#include <fstream>
+#include <memory>
+
+namespace gp {
+namespace {
+
+// OpenImageIO picks a reader by file extension; the bytes of an embedded
+// image carry no name, so the format is sniffed from its signature.
+const char* formatExtension(const std::vector<uint8_t>& b) {
+  auto starts = [&](const char* sig, size_t n) {
+    return b.size() >= n && std::memcmp(b.data(), sig, n) == 0;
+  };
+  if (starts("\x89PNG\r\n\x1a\n", 8)) return "png";
+  if (starts("\xff\xd8\xff", 3)) return "jpg";
+  if (starts("#?RADIANCE", 10) || starts("#?RGBE", 6)) return "hdr";
+  if (starts("\x76\x2f\x31\x01", 4)) return "exr";
+  return nullptr;
+}
+
+bool readWholeFile(const std::string& path, std::vector<uint8_t>* out, std::string* err) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    *err = path + ": cannot open the file";
+    return false;
+  }
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  if (size < 0) {
+    *err = path + ": cannot read the file";
+    return false;
+  }
+  in.seekg(0);
+  out->resize(static_cast<size_t>(size));
+  if (size > 0 && !in.read(reinterpret_cast<char*>(out->data()), size)) {
+    *err = path + ": cannot read the file";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+bool oiioDecode(const std::vector<uint8_t>& bytes, const char* ext, const std::string& what, Image* out,
+                std::string* err) {
+  OIIO::Filesystem::IOMemReader proxy(bytes.data(), bytes.size());
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);
+  const std::string name = std::string("image.") + ext;
+  auto input = OIIO::ImageInput::create(ext, false, &config);
+  OIIO::ImageSpec opened;
+  if (!input || !input->set_ioproxy(&proxy) || !input->open(name, opened, config)) {
+    *err = what + ": cannot decode the " + ext + " image (" + OIIO::geterror() + ")";
+    return false;
+  }
+  const OIIO::ImageSpec& spec = input->spec();
+  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels < 1 || spec.depth != 1) {
+    *err = what + ": the image has no pixels";
+    return false;
+  }
+  const int channels = std::min(spec.nchannels, 4);
+  out->width = spec.width;
+  out->height = spec.height;
+  out->channels = channels;
+  const size_t count = size_t(spec.width) * size_t(spec.height) * size_t(channels);
+  const bool hdr = std::strcmp(ext, "hdr") == 0 || std::strcmp(ext, "exr") == 0;
+  bool ok;
+  if (hdr) {
+    out->pixels8.clear();
+    out->pixelsf.assign(count, 0.0f);
+    ok = input->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, out->pixelsf.data());
+  } else {
+    out->pixelsf.clear();
+    out->pixels8.assign(count, 0);
+    ok = input->read_image(0, 0, 0, channels, OIIO::TypeDesc::UINT8, out->pixels8.data());
+  }
+  if (!ok) {
+    *err = what + ": cannot decode the " + ext + " image (" + input->geterror() + ")";
+    return false;
+  }
+  return true;
+}
+
+bool oiioProbe(const std::vector<uint8_t>& bytes, const char* ext, const std::string& what, ImageProbe* out,
+               std::string* err) {
+  // open() reads the header only; no pixel is decoded here.
+  OIIO::Filesystem::IOMemReader proxy(bytes.data(), bytes.size());
+  OIIO::ImageSpec config;
+  auto input = OIIO::ImageInput::create(ext, false, &config);
+  OIIO::ImageSpec opened;
+  if (!input || !input->set_ioproxy(&proxy) || !input->open(std::string("image.") + ext, opened, config)) {
+    *err = what + ": cannot read the header of the " + ext + " image (" + OIIO::geterror() + ")";
+    return false;
+  }
+  const OIIO::ImageSpec& spec = input->spec();
+  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels < 1 || spec.depth != 1) {
+    *err = what + ": the image has no pixels";
+    return false;
+  }
+  out->width = spec.width;
+  out->height = spec.height;
+  out->channels = std::min(spec.nchannels, 4);
+  out->is_float = std::strcmp(ext, "hdr") == 0 || std::strcmp(ext, "exr") == 0;
+  return true;
+}
+
+bool oiioRead(const std::string& path, Image* out, std::string* err) {
+  std::vector<uint8_t> bytes;
+  if (!readWholeFile(path, &bytes, err)) return false;
+  const char* ext = formatExtension(bytes);
+  if (!ext) {
+    *err = path + ": not a PNG, JPEG, HDR or EXR image";
+    return false;
+  }
+  return oiioDecode(bytes, ext, path, out, err);
+}
+
+bool oiioWrite(const std::string& path, int width, int height, int channels,
+                const uint8_t* pixels, std::string* err) {
+  std::string name = path;
+  if (OIIO::Filesystem::extension(path).empty()) name += ".png";
+  auto output = OIIO::ImageOutput::create(name);
+  if (!output) {
+    *err = path + ": no image format for this file name (" + OIIO::geterror() + ")";
+    return false;
+  }
+  OIIO::ImageSpec spec(width, height, channels, OIIO::TypeDesc::UINT8);
+  spec.attribute("oiio:UnassociatedAlpha", 1);
+  if (!output->open(path, spec) ||
+      !output->write_image(OIIO::TypeDesc::UINT8, pixels) || !output->close()) {
+    *err = path + ": cannot write the image (" + output->geterror() + ")";
+    return false;
+  }
+  return true;
+}
+
+bool oiioCompare(const std::string& a, const std::string& b, double fail_threshold,
+                       const std::string& diff_path, CompareStats* stats, std::string* err) {
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);
+  OIIO::ImageBuf ia(a, 0, 0, nullptr, &config), ib(b, 0, 0, nullptr, &config);
+  if (!ia.read(0, 0, true, OIIO::TypeDesc::FLOAT)) {
+    *err = a + ": cannot read the image (" + ia.geterror() + ")";
+    return false;
+  }
+  if (!ib.read(0, 0, true, OIIO::TypeDesc::FLOAT)) {
+    *err = b + ": cannot read the image (" + ib.geterror() + ")";
+    return false;
+  }
+  if (ia.spec().width != ib.spec().width || ia.spec().height != ib.spec().height) {
+    *err = a + ": size " + std::to_string(ia.spec().width) + "x" +
+           std::to_string(ia.spec().height) + " differs from " + b + " (" +
+           std::to_string(ib.spec().width) + "x" + std::to_string(ib.spec().height) + ")";
+    return false;
+  }
+  // Alpha is not counted: compare the RGB channels only.
+  OIIO::ROI roi = ia.roi();
+  roi.chbegin = 0;
+  roi.chend = std::min({3, ia.nchannels(), ib.nchannels()});
+  auto r = OIIO::ImageBufAlgo::compare(ia, ib, fail_threshold, fail_threshold, roi);
+  stats->width = ia.spec().width;
+  stats->height = ia.spec().height;
+  stats->max_error = r.maxerror;
+  stats->failing_pixels = int64_t(r.nfail);
+  stats->failing_percent = 100.0 * double(r.nfail) / double(int64_t(stats->width) * stats->height);
+  stats->rms_error = r.rms_error;
+  stats->psnr = r.PSNR;
+  if (!diff_path.empty()) {
+    // |a - b| scaled by 10 so that small differences are visible; alpha 1.
+    OIIO::ImageBuf ra = OIIO::ImageBufAlgo::channels(ia, 3, {0, 1, 2});
+    OIIO::ImageBuf rb = OIIO::ImageBufAlgo::channels(ib, 3, {0, 1, 2});
+    OIIO::ImageBuf diff = OIIO::ImageBufAlgo::absdiff(ra, rb);
+    diff = OIIO::ImageBufAlgo::mul(diff, 10.0f);
+    diff = OIIO::ImageBufAlgo::clamp(diff, 0.0f, 1.0f);
+    if (!diff.write(diff_path, OIIO::TypeDesc::UINT8)) {
+      *err = diff_path + ": cannot write the difference image (" + diff.geterror() + ")";
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace gp
+
+extern "C" __attribute__((visibility("default"))) const gp::OiioApi* gp_oiio_api() {
+  static const gp::OiioApi api = {gp::kOiioApiVersion, gp::oiioDecode, gp::oiioProbe, gp::oiioWrite,
+                                  gp::oiioCompare, gp::oiioRead};
+  return &api;
+}

@@ -1,0 +1,34 @@
+// Internal to loader/: the OpenImageIO half of the image module, built as a separate shared
+// module (gltf-preview-oiio.so) and opened on first use, so that a PNG/JPEG render never
+// loads OpenImageIO's ~260 libraries (0.28 s and 128 MB before main()).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "image.h"
+
+namespace gp {
+
+// The module's functions; the same contracts as their namesakes in image.h.
+struct OiioApi {
+  int version;
+  bool (*decode)(const std::vector<uint8_t>& bytes, const char* ext, const std::string& what,
+                 Image* out, std::string* err);
+  bool (*probe)(const std::vector<uint8_t>& bytes, const char* ext, const std::string& what,
+                ImageProbe* out, std::string* err);
+  bool (*write)(const std::string& path, int width, int height, int channels,
+                const uint8_t* pixels, std::string* err);
+  bool (*compare)(const std::string& a, const std::string& b, double fail_threshold,
+                  const std::string& diff_path, CompareStats* stats, std::string* err);
+  bool (*read)(const std::string& path, Image* out, std::string* err);
+};
+
+constexpr int kOiioApiVersion = 1;
+
+// Opens the module (GP_OIIO_MODULE, else beside the executable, else the install folder,
+// else the build tree) once. nullptr + `err` when it cannot be loaded.
+const OiioApi* oiioApi(std::string* err);
+
+}  // namespace gp

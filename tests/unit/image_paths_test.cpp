@@ -1,0 +1,80 @@
+// The two image paths (stb for PNG/JPEG, OpenImageIO for the rest) decode the same files to
+// the same pixels (JPEG within 3 levels: decoders differ that much), and a headless PNG/JPEG
+// render loads neither OpenImageIO, nor GLFW, nor X11.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "image.h"
+
+namespace fs = std::filesystem;
+
+namespace gp {
+namespace {
+
+std::vector<uint8_t> readBytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::vector<uint8_t>((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+int maxDifference(const Image& a, const Image& b) {
+  int worst = 0;
+  for (size_t i = 0; i < a.pixels8.size(); ++i) worst = std::max(worst, std::abs(int(a.pixels8[i]) - int(b.pixels8[i])));
+  return worst;
+}
+
+TEST(ImagePaths, PngAndJpegDecodeAlikeOnBothPaths) {
+  int files = 0;
+  for (const char* dir : {"samples/worksheet", "samples/nissibeach", "tests/data/orientation"})
+    for (const auto& e : fs::directory_iterator(fs::path(GP_SOURCE_DIR) / dir)) {
+      const std::string ext = e.path().extension().string();
+      if (ext != ".png" && ext != ".jpg") continue;
+      const auto bytes = readBytes(e.path());
+      Image light, oiio;
+      std::string err;
+      ASSERT_TRUE(decodeImage(bytes, e.path().string(), &light, &err)) << err;
+      ASSERT_TRUE(decodeImageWithOiio(bytes, e.path().string(), &oiio, &err)) << err;
+      ASSERT_EQ(light.width, oiio.width);
+      ASSERT_EQ(light.height, oiio.height);
+      ASSERT_EQ(light.channels, oiio.channels);
+      ASSERT_EQ(light.pixels8.size(), oiio.pixels8.size());
+      EXPECT_LE(maxDifference(light, oiio), ext == ".png" ? 0 : 3) << e.path();
+      ++files;
+    }
+  EXPECT_GE(files, 20);
+}
+
+// Each shared library the process loads, from the dynamic loader's own trace.
+std::string loadedLibraries(const std::string& args) {
+  const std::string cmd = "LD_DEBUG=files " + std::string(GP_CLI) + " " + args + " 2>&1 >/dev/null";
+  std::string out;
+  FILE* p = popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf;
+  size_t n;
+  while (p && (n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
+  if (p) pclose(p);
+  return out;
+}
+
+TEST(ImagePaths, HeadlessRenderLoadsNoOpenImageIoNoGlfwNoX11) {
+  const fs::path out = fs::path(GP_BINARY_DIR) / "image-paths-test.png";
+  const std::string libs = loadedLibraries("render " + std::string(GP_SOURCE_DIR) +
+                                           "/samples/nissibeach/nissibeach.gltf --size 64 -o " + out.string());
+  ASSERT_NE(libs.find("libOSMesa"), std::string::npos) << "the trace shows no library at all";
+  EXPECT_EQ(libs.find("libOpenImageIO"), std::string::npos);
+  EXPECT_EQ(libs.find("libglfw"), std::string::npos);
+  EXPECT_EQ(libs.find("libX11"), std::string::npos);
+  EXPECT_TRUE(fs::exists(out));
+  // --reference compares with OpenImageIO: the module is loaded then, which shows the check
+  // can see it.
+  const std::string cmp = loadedLibraries("render " + std::string(GP_SOURCE_DIR) +
+                                          "/samples/nissibeach/nissibeach.gltf --size 64 -o " + out.string() +
+                                          " --reference " + out.string());
+  EXPECT_NE(cmp.find("libOpenImageIO"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace gp
