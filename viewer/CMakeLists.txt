@@ -47,3 +47,6 @@ if(GP_BUILD_VIEWER)
   target_link_libraries(gltf-preview-view PRIVATE gp_view gp_app gp_render glfw)
   install(TARGETS gltf-preview-view RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
+
+# The CPU reference renderer, linked into gltf-preview for --renderer cpu.
+add_subdirectory(reference)

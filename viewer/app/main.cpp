@@ -2,7 +2,9 @@
 // It never links GLFW; `view` execs gltf-preview-view from beside this executable.
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -14,8 +16,10 @@
 
 #include "image.h"
 #include "loader.h"
+#include "metrics.h"
 #include "options.h"
 #include "platform/osmesa_context.h"
+#include "reference/cpu_renderer.h"
 #include "render/offscreen.h"
 #include "render/renderer.h"
 
@@ -50,7 +54,7 @@ Usage:
   gltf-preview render SCENE... [-o FILE | --out-dir DIR] [options]
   gltf-preview view SCENE [options] [--screenshot FILE --frames N]
   gltf-preview thumbnail -s SIZE INPUT OUTPUT
-  gltf-preview compare A.png B.png [--tolerance L,P]
+  gltf-preview compare A.png B.png [--tolerance L,P] [--mask sphere|background|band:N]
   gltf-preview --help | --version
 
 Options:
@@ -78,6 +82,12 @@ Options:
   --tolerance L,P         fail when more than P % of pixels differ by more than L/255 in some
                           RGB channel (default 5,0.1)
   --timings               stage timings as one JSON object on stderr
+  --renderer gl|cpu       gl (default), or cpu: the analytic CPU reference renderer (spheres only,
+                          exit 5 otherwise; --ssaa N gives N x N rays per pixel, default 4)
+  --mask sphere|background|band:N
+                          compare only: count the sphere, the background, or every pixel farther
+                          than N pixels from the silhouette (coverage from the alpha of A, else B:
+                          a --background none render)
   -q | -v                 fewer / more messages on stderr
   -h, --help              this text
   --version               the version
@@ -180,6 +190,8 @@ class Headless {
     }
     if (o_.verbosity >= 1)
       for (const auto& w : scene.warnings) std::cerr << "warning: " << input << ": " << w << "\n";
+    // The CPU reference never creates a GL context.
+    if (o_.renderer == "cpu") return renderCpu(input, scene);
     std::string err;
     if (!ensureContext(&err)) {
       std::cerr << input << ": " << err << "\n";
@@ -238,7 +250,49 @@ class Headless {
       std::cerr << input << ": GL error " << e << " while rendering " << np.label << "\n";
       return kGl;
     }
-    t = Clock::now();
+    return writeOutput(input, out, std::move(px));
+  }
+
+  // The CPU reference path of --renderer cpu: the same cameras, size, part and background.
+  int renderCpu(const std::string& input, const Scene& scene) {
+    std::string err;
+    SphereFit sphere;
+    // 1e-3 of the radius: float positions of a unit sphere are good to ~1e-7.
+    if (!fitSphere(scene, 1e-3, &sphere, &err)) {
+      std::cerr << err << "\n";
+      return kUnsupported;
+    }
+    RenderSettings rs;
+    rs.part = o_.part;
+    rs.background = resolvedBackground(o_);
+    rs.tangent_frame = o_.tangent_frame;
+    std::vector<NamedPose> poses;
+    if (!selectCameras(scene, o_.camera, double(o_.width) / double(o_.height), &poses, &err)) {
+      std::cerr << input << ": " << err << "\n";
+      return kInput;
+    }
+    int code = kOk;
+    for (const auto& np : poses) {
+      std::string out = outputPath(input);
+      if (o_.camera == "all") out = withSuffix(out, ".cam" + std::to_string(std::max(np.index, 0)));
+      const auto t = Clock::now();
+      ReferenceImage ref;
+      if (!renderReference(scene, sphere, rs, np.pose, o_.width, o_.height, o_.ssaa > 0 ? o_.ssaa : 4,
+                           &ref, &err)) {
+        std::cerr << err << "\n";
+        code = worse(code, kUnsupported);
+        continue;
+      }
+      timings_.add("render", msSince(t));
+      code = worse(code, writeOutput(input, out, std::move(ref.rgba)));
+    }
+    return code;
+  }
+
+  // Writes RGBA8 pixels (top row first) to `out` and checks them against --reference.
+  int writeOutput(const std::string& input, const std::string& out, std::vector<uint8_t> px) {
+    std::string err;
+    auto t = Clock::now();
     std::error_code ec;
     const fs::path parent = fs::path(out).parent_path();
     if (!parent.empty()) fs::create_directories(parent, ec);
@@ -289,18 +343,50 @@ int compareCommand(const Options& o) {
     std::cerr << "gltf-preview: compare needs A.png B.png (see --help)\n";
     return kUsage;
   }
-  CompareStats st;
+  MaskSpec spec;
+  if (!o.mask.empty() && !parseMaskSpec(o.mask, &spec)) {
+    std::cerr << "gltf-preview: --mask " << o.mask << ": expected sphere, background or band:N\n";
+    return kUsage;
+  }
+  Image a, b;
   std::string err;
-  if (!compareImageFiles(o.inputs[0], o.inputs[1], failThreshold(o.tolerance_level), "", &st, &err)) {
-    std::cerr << err << "\n";
+  for (int i = 0; i < 2; ++i)
+    if (!readImageFile(o.inputs[size_t(i)], i == 0 ? &a : &b, &err)) {
+      std::cerr << err << "\n";
+      return kInput;
+    }
+  std::vector<uint8_t> mask;
+  if (spec.kind != MaskKind::None) {
+    // The coverage comes from a --background none render: A's alpha, else B's.
+    std::vector<uint8_t> coverage = coverageFromAlpha(a);
+    auto opaque = [](const std::vector<uint8_t>& c) {
+      return std::all_of(c.begin(), c.end(), [](uint8_t v) { return v == 255; });
+    };
+    if (opaque(coverage)) coverage = coverageFromAlpha(b);
+    if (opaque(coverage)) {
+      std::cerr << o.inputs[0] << ": --mask needs coverage: A or B must have transparent pixels "
+                   "(a --background none render)\n";
+      return kInput;
+    }
+    mask = makeMask(coverage, a.width, a.height, spec);
+  }
+  Metrics m;
+  if (!computeMetrics(a, b, mask, failThreshold(o.tolerance_level), &m, &err)) {
+    std::cerr << o.inputs[0] << ": " << err << " (" << o.inputs[1] << ")\n";
     return kInput;
   }
-  const bool pass = st.failing_percent <= o.tolerance_percent;
+  const bool pass = m.over_percent <= o.tolerance_percent;
+  // JSON has no infinity: identical images give "psnr": null.
+  char psnr[32] = "null";
+  if (std::isfinite(m.psnr)) std::snprintf(psnr, sizeof psnr, "%.6g", m.psnr);
   std::printf(
-      "{\"a\": \"%s\", \"b\": \"%s\", \"width\": %d, \"height\": %d, \"rmse\": %.6g, \"psnr\": %.6g, "
-      "\"max_error\": %.6g, \"over_threshold_percent\": %.6g, \"threshold\": %g, \"pass\": %s}\n",
-      o.inputs[0].c_str(), o.inputs[1].c_str(), st.width, st.height, st.rms_error, st.psnr,
-      st.max_error, st.failing_percent, o.tolerance_level, pass ? "true" : "false");
+      "{\"a\": \"%s\", \"b\": \"%s\", \"width\": %d, \"height\": %d, \"mask\": \"%s\", "
+      "\"counted_pixels\": %lld, \"rmse\": %.6g, \"psnr\": %s, \"max_error\": %.6g, "
+      "\"over_threshold_pixels\": %lld, \"over_threshold_percent\": %.6g, \"ssim\": %.6g, "
+      "\"threshold\": %g, \"pass\": %s}\n",
+      o.inputs[0].c_str(), o.inputs[1].c_str(), m.width, m.height, o.mask.empty() ? "all" : o.mask.c_str(),
+      (long long)m.counted_pixels, m.rmse, psnr, m.max_error, (long long)m.over_pixels, m.over_percent,
+      m.ssim, o.tolerance_level, pass ? "true" : "false");
   return pass ? kOk : kMismatch;
 }
 

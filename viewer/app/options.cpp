@@ -109,6 +109,13 @@ std::string parseOptions(const std::vector<std::string>& args, Options* o, bool 
         return "--tolerance " + v + ": expected L,P (levels out of 255, percent of pixels)";
     } else if (a == "--timings") {
       o->timings = true;
+    } else if (a == "--renderer") {
+      if (!value(&v) || (v != "gl" && v != "cpu")) return "--renderer needs gl or cpu";
+      o->renderer = v;
+    } else if (a == "--mask") {
+      if (!value(&v) || (v != "sphere" && v != "background" && v.rfind("band:", 0) != 0))
+        return "--mask needs sphere, background or band:N";
+      o->mask = v;
     } else if (a == "-q") {
       o->verbosity = 0;
     } else if (a == "-v") {

@@ -26,6 +26,8 @@ struct Options {
   double tolerance_level = 5.0;     // in 8-bit levels
   double tolerance_percent = 0.1;   // share of pixels allowed over it
   bool timings = false;
+  std::string renderer = "gl";  // --renderer gl|cpu: the GL path or the CPU reference
+  std::string mask;             // compare --mask sphere|background|band:N ("" = all pixels)
   int verbosity = 1;  // 0 = -q, 1 = warnings, 2 = -v
   // view only
   std::string screenshot;

@@ -1,0 +1,254 @@
+// The CPU reference renderer (viewer/reference) against answers known without it: the
+// orientation cube map's solid faces (tests/data/orientation/README.md) and the texels of
+// the worksheet's faces.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "loader.h"
+#include "reference/cpu_renderer.h"
+
+namespace gp {
+namespace {
+
+Scene load(const std::string& rel) {
+  Scene scene;
+  LoadError e;
+  EXPECT_TRUE(loadScene(std::string(GP_SOURCE_DIR) + "/" + rel, LoadOptions{}, &scene, &e)) << e.message;
+  return scene;
+}
+
+// The test's own sRGB formulas, so that expectations do not come from the renderer.
+double decode(int v) {
+  const double c = v / 255.0;
+  return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+}
+int encode(double l) {
+  const double e = l <= 0.0031308 ? l * 12.92 : 1.055 * std::pow(l, 1.0 / 2.4) - 0.055;
+  return int(std::lround(e * 255.0));
+}
+
+CameraPose lookAlong(glm::dvec3 eye, glm::dvec3 dir, glm::dvec3 up, double fov_deg = 1.0) {
+  CameraPose pose;
+  pose.camera.yfov = glm::radians(fov_deg);
+  pose.camera.znear = 0.01;
+  pose.camera.zfar = 100.0;
+  pose.world = glm::inverse(glm::lookAt(eye, eye + dir, up));
+  return pose;
+}
+
+struct Rendered {
+  ReferenceImage img;
+  glm::ivec4 centre() const {
+    const uint8_t* p = &img.rgba[(size_t(img.height / 2) * size_t(img.width) + size_t(img.width / 2)) * 4];
+    return {p[0], p[1], p[2], p[3]};
+  }
+};
+
+Rendered render(const Scene& scene, int part, const CameraPose& pose, int size = 9, int ssaa = 1) {
+  SphereFit fit;
+  std::string err;
+  Rendered r;
+  EXPECT_TRUE(fitSphere(scene, 1e-3, &fit, &err)) << err;
+  RenderSettings s;
+  s.part = part;
+  EXPECT_TRUE(renderReference(scene, fit, s, pose, size, size, ssaa, &r.img, &err)) << err;
+  return r;
+}
+
+const glm::ivec3 kFace[6] = {{255, 0, 0}, {0, 255, 255}, {0, 255, 0}, {255, 0, 255}, {0, 0, 255}, {255, 255, 0}};
+
+TEST(ReferenceRenderer, FitsTheSampleSphere) {
+  const Scene scene = load("samples/worksheet/worksheet.gltf");
+  SphereFit fit;
+  std::string err;
+  ASSERT_TRUE(fitSphere(scene, 1e-3, &fit, &err)) << err;
+  EXPECT_NEAR(fit.radius, 1.0, 1e-6);
+  EXPECT_NEAR(glm::length(fit.center), 0.0, 1e-6);
+  EXPECT_LT(fit.max_deviation, 1e-6);
+}
+
+Scene oneMesh(std::vector<glm::vec3> positions, std::vector<glm::vec3> normals, std::vector<uint32_t> indices) {
+  Scene scene;
+  scene.file = "shape.gltf";
+  Mesh mesh;
+  Primitive prim;
+  prim.path = "meshes[0].primitives[0]";
+  prim.positions = std::move(positions);
+  prim.normals = std::move(normals);
+  prim.indices = std::move(indices);
+  mesh.primitives.push_back(prim);
+  scene.meshes.push_back(mesh);
+  MeshInstance inst;
+  inst.mesh = 0;
+  scene.instances.push_back(inst);
+  return scene;
+}
+
+TEST(ReferenceRenderer, RefusesAGeometryThatIsNotASphere) {
+  // An octahedron stretched along x: its vertices are at 2 and 1 from the centroid.
+  const std::vector<glm::vec3> p = {{2, 0, 0}, {-2, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  const std::vector<uint32_t> idx = {0, 2, 4, 2, 1, 4, 1, 3, 4, 3, 0, 4, 2, 0, 5, 1, 2, 5, 3, 1, 5, 0, 3, 5};
+  SphereFit fit;
+  std::string err;
+  EXPECT_FALSE(fitSphere(oneMesh(p, p, idx), 1e-3, &fit, &err));
+  EXPECT_NE(err.find("shape.gltf: meshes[0].primitives[0]: the geometry is not a sphere"), std::string::npos) << err;
+  // A box's corners are equidistant from its centre, but its flat normals are not radial.
+  std::vector<glm::vec3> corners, flat;
+  for (int i = 0; i < 8; ++i) {
+    corners.push_back(glm::vec3(i & 1 ? 2.0f : -2.0f, i & 2 ? 1.0f : -1.0f, i & 4 ? 1.0f : -1.0f));
+    flat.push_back(glm::vec3(i & 1 ? 1.0f : -1.0f, 0.0f, 0.0f));
+  }
+  const std::vector<uint32_t> box = {0, 2, 6, 0, 6, 4, 1, 5, 7, 1, 7, 3};
+  err.clear();
+  EXPECT_FALSE(fitSphere(oneMesh(corners, flat, box), 1e-3, &fit, &err));
+  EXPECT_NE(err.find("normals"), std::string::npos) << err;
+  // The same corners with radial normals are a (coarse) sphere: accepted.
+  std::vector<glm::vec3> radial;
+  for (const auto& c : corners) radial.push_back(glm::normalize(c));
+  EXPECT_TRUE(fitSphere(oneMesh(corners, radial, box), 1e-3, &fit, &err)) << err;
+  EXPECT_NEAR(fit.radius, std::sqrt(6.0), 1e-6);
+}
+
+// The background at the image centre is the texel in the camera's forward direction: aim
+// at the centre of texel (col, row) of the px face of the worksheet map and expect it exactly.
+TEST(ReferenceRenderer, BackgroundCentreIsTheForwardTexel) {
+  const Scene scene = load("samples/worksheet/worksheet.gltf");
+  const Image& px = scene.environment->faces[0];
+  ASSERT_EQ(px.width, 256);
+  for (glm::ivec2 texel : {glm::ivec2(80, 48), glm::ivec2(200, 170), glm::ivec2(10, 10)}) {
+    // +X face of the lookup frame: s = (-c.z / c.x + 1) / 2, t = (-c.y / c.x + 1) / 2.
+    const double s = (texel.x + 0.5) / 256.0, t = (texel.y + 0.5) / 256.0;
+    const glm::dvec3 c(1.0, -(2.0 * t - 1.0), -(2.0 * s - 1.0));
+    const glm::dvec3 d = glm::normalize(glm::dvec3(-c.x, c.y, c.z));  // world direction
+    // From well outside the sphere, looking away from it.
+    const Rendered r = render(scene, 2, lookAlong({0.0, 0.0, 10.0}, d, {0, 1, 0}, 0.01));
+    const uint8_t* e = &px.pixels8[(size_t(texel.y) * 256 + size_t(texel.x)) * 3];
+    EXPECT_EQ(r.centre(), glm::ivec4(e[0], e[1], e[2], 255)) << "texel " << texel.x << "," << texel.y;
+  }
+}
+
+// The six axis directions land on the six face centres: the border between the face's full
+// (upper) and half-value (lower) halves, so the centre pixel is their mean in linear light.
+// Seen from the origin, inside the sphere, whose back faces are culled as on the GL path.
+TEST(ReferenceRenderer, AxisDirectionsLandOnFaceCentres) {
+  const Scene scene = load("tests/data/orientation/orientation.gltf");
+  const struct {
+    glm::dvec3 dir, up;
+    int face;
+  } cases[] = {
+      {{-1, 0, 0}, {0, 1, 0}, 0}, {{1, 0, 0}, {0, 1, 0}, 1}, {{0, 1, 0}, {0, 0, -1}, 2},
+      {{0, -1, 0}, {0, 0, 1}, 3}, {{0, 0, 1}, {0, 1, 0}, 4}, {{0, 0, -1}, {0, 1, 0}, 5},
+  };
+  for (const auto& c : cases) {
+    const Rendered r = render(scene, 2, lookAlong({0, 0, 0}, c.dir, c.up, 0.01));
+    glm::ivec4 expected(0, 0, 0, 255);
+    for (int k = 0; k < 3; ++k)
+      expected[k] = kFace[c.face][k] ? encode(0.5 * (decode(255) + decode(128))) : 0;
+    EXPECT_EQ(r.centre(), expected) << "face " << c.face;
+    // Tilted toward the face's image up (rows 0..31) it is the full value; toward its
+    // image down, the half value.
+    const Rendered up = render(scene, 2, lookAlong({0, 0, 0}, c.dir + 0.2 * c.up, c.up, 0.01));
+    const Rendered down = render(scene, 2, lookAlong({0, 0, 0}, c.dir - 0.2 * c.up, c.up, 0.01));
+    EXPECT_EQ(glm::ivec3(up.centre()), kFace[c.face]) << "face " << c.face;
+    EXPECT_EQ(glm::ivec3(down.centre()), kFace[c.face] * 128 / 255) << "face " << c.face;
+  }
+}
+
+// The white notch (top-left 16x16 texels) lies toward the cube corners of the README.
+TEST(ReferenceRenderer, FaceMarkersLieTowardTheExpectedCorners) {
+  const Scene scene = load("tests/data/orientation/orientation.gltf");
+  const glm::dvec3 corners[6] = {{-1, 1, 1}, {1, 1, -1}, {1, 1, -1}, {1, -1, 1}, {1, 1, 1}, {-1, 1, -1}};
+  const glm::dvec3 axes[6] = {{-1, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  for (int f = 0; f < 6; ++f) {
+    // 90 % of the way from the face centre to the corner: inside the 16-texel notch (75 %+).
+    const glm::dvec3 d = axes[f] + 0.9 * (corners[f] - axes[f]);
+    const glm::dvec3 up = std::abs(d.y) > 0.9 * glm::length(d) ? glm::dvec3(0, 0, 1) : glm::dvec3(0, 1, 0);
+    const Rendered r = render(scene, 2, lookAlong({0, 0, 0}, d, up, 0.01));
+    EXPECT_EQ(glm::ivec3(r.centre()), glm::ivec3(255)) << "face " << f;
+  }
+}
+
+// The centre of a mirror sphere seen head-on reflects the direction back to the camera.
+TEST(ReferenceRenderer, MirrorCentreReflectsTowardTheCamera) {
+  const Scene orientation = load("tests/data/orientation/orientation.gltf");
+  // From +Z the reflection at the centre is +Z: pz (blue); from -Z it is nz (yellow). A
+  // slight tilt upward keeps the lookup in the faces' upper halves.
+  const Rendered front = render(orientation, 3, lookAlong({0, 0.5, 5}, {0, -0.5, -5}, {0, 1, 0}, 30.0), 65);
+  const Rendered back = render(orientation, 3, lookAlong({0, 0.5, -5}, {0, -0.5, 5}, {0, 1, 0}, 30.0), 65);
+  EXPECT_EQ(glm::ivec3(front.centre()), kFace[4]);
+  EXPECT_EQ(glm::ivec3(back.centre()), kFace[5]);
+
+  // On the worksheet map, the reflected texel is the one toward the eye, exactly.
+  const Scene ws = load("samples/worksheet/worksheet.gltf");
+  const glm::dvec3 e = glm::normalize(glm::dvec3(0.3, 0.2, 1.0));
+  const Rendered r = render(ws, 3, lookAlong(5.0 * e, -e, {0, 1, 0}, 30.0), 65);
+  const glm::dvec3 c(-e.x, e.y, e.z);  // lookup frame: +Z face, s = (c.x/c.z + 1)/2, t = (-c.y/c.z + 1)/2
+  const int col = int((c.x / c.z + 1.0) * 0.5 * 256.0), row = int((-c.y / c.z + 1.0) * 0.5 * 256.0);
+  const Image& pz = ws.environment->faces[4];
+  const uint8_t* texel = &pz.pixels8[(size_t(row) * 256 + size_t(col)) * 3];
+  // Inside a flat grid cell (not on its 1-texel lines), so bilinear filtering is exact.
+  ASSERT_NE(col % 32, 0);
+  ASSERT_NE(col % 32, 31);
+  ASSERT_NE(row % 32, 0);
+  ASSERT_NE(row % 32, 31);
+  EXPECT_EQ(glm::ivec3(r.centre()), glm::ivec3(texel[0], texel[1], texel[2]));
+}
+
+TEST(ReferenceRenderer, TransparentBackgroundHasCoverageAlpha) {
+  const Scene scene = load("tests/data/orientation/orientation.gltf");
+  SphereFit fit;
+  std::string err;
+  ASSERT_TRUE(fitSphere(scene, 1e-3, &fit, &err));
+  RenderSettings s;
+  s.part = 3;
+  s.background.mode = BackgroundMode::Transparent;
+  ReferenceImage img;
+  ASSERT_TRUE(renderReference(scene, fit, s, lookAlong({0, 0, 5}, {0, 0, -1}, {0, 1, 0}, 30.0), 64, 64, 4, &img, &err));
+  int partial = 0, full = 0;
+  for (size_t i = 0; i < img.coverage.size(); ++i) {
+    EXPECT_EQ(img.rgba[i * 4 + 3], img.coverage[i]);
+    partial += img.coverage[i] > 0 && img.coverage[i] < 255;
+    full += img.coverage[i] == 255;
+  }
+  EXPECT_EQ(img.rgba[3], 0);  // corner: background
+  EXPECT_GT(partial, 20);     // the silhouette is antialiased by the 4 x 4 rays
+  // Sphere of angular radius asin(1/5) in a 30-degree field: ~pi (64 * tan(asin 0.2) / (2 tan 15))^2.
+  const double r_px = 32.0 * std::tan(std::asin(0.2)) / std::tan(glm::radians(15.0));
+  EXPECT_NEAR(full + 0.5 * partial, 3.14159 * r_px * r_px, 0.03 * 3.14159 * r_px * r_px);
+}
+
+// --renderer cpu creates no GL context and refuses a triangle with exit 5.
+TEST(ReferenceRenderer, CommandLine) {
+  const std::string out = std::string(GP_BINARY_DIR) + "/reference_cli_test.png";
+  const std::string cmd = std::string(GP_CLI) + " render " + GP_SOURCE_DIR +
+                          "/samples/worksheet/worksheet.gltf --renderer cpu --size 32 --ssaa 2 --timings -o " +
+                          out + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::string text;
+  char buf[512];
+  while (fgets(buf, sizeof buf, p)) text += buf;
+  EXPECT_EQ(pclose(p), 0) << text;
+  EXPECT_NE(text.find("\"gl_context\": 0,"), std::string::npos) << text;
+  EXPECT_TRUE(std::ifstream(out).good());
+
+  // One triangle, buffer as a data URI: positions (0,0,0) (1,0,0) (0,1,0).
+  const std::string gltf = std::string(GP_BINARY_DIR) + "/reference_triangle.gltf";
+  std::ofstream(gltf) << R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
+    "nodes": [{"mesh": 0}], "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+    "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+                   "min": [0, 0, 0], "max": [1, 1, 0]}],
+    "bufferViews": [{"buffer": 0, "byteLength": 36}],
+    "buffers": [{"byteLength": 36, "uri": "data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}]})";
+  const int rc = std::system((std::string(GP_CLI) + " render " + gltf + " --renderer cpu -q -o " +
+                              GP_BINARY_DIR + "/reference_triangle.png 2>/dev/null").c_str());
+  EXPECT_EQ(WEXITSTATUS(rc), 5);
+}
+
+}  // namespace
+}  // namespace gp

@@ -1,0 +1,396 @@
+#include "cpu_renderer.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace gp {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+double srgbToLinear(double c) {
+  return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+}
+double linearToSrgb(double c) {
+  return c <= 0.0031308 ? c * 12.92 : 1.055 * std::pow(c, 1.0 / 2.4) - 0.055;
+}
+
+const std::array<double, 256>& srgbTable() {
+  static const std::array<double, 256> table = [] {
+    std::array<double, 256> t{};
+    for (int i = 0; i < 256; ++i) t[size_t(i)] = srgbToLinear(i / 255.0);
+    return t;
+  }();
+  return table;
+}
+
+// An image as linear RGB doubles, for bilinear filtering in linear light.
+struct LinearImage {
+  int width = 0, height = 0;
+  std::vector<glm::dvec3> texels;
+  const glm::dvec3& at(int x, int y) const { return texels[size_t(y) * size_t(width) + size_t(x)]; }
+};
+
+LinearImage toLinear(const Image& img, bool decode_srgb) {
+  LinearImage out;
+  out.width = img.width;
+  out.height = img.height;
+  out.texels.resize(size_t(img.width) * size_t(img.height));
+  const auto& lut = srgbTable();
+  const size_t ch = size_t(img.channels);
+  for (size_t i = 0; i < out.texels.size(); ++i) {
+    glm::dvec3 c;
+    for (int k = 0; k < 3; ++k) {
+      // Grey images repeat their one channel, as the GL path's swizzle does.
+      const size_t src = i * ch + std::min(size_t(k), ch >= 3 ? size_t(k) : size_t(0));
+      if (img.isFloat()) c[k] = img.pixelsf[src];
+      else c[k] = decode_srgb ? lut[img.pixels8[src]] : img.pixels8[src] / 255.0;
+    }
+    out.texels[i] = c;
+  }
+  return out;
+}
+
+int wrapCoord(int i, int n, int mode) {
+  switch (mode) {
+    case 0x812F:  // CLAMP_TO_EDGE
+      return std::clamp(i, 0, n - 1);
+    case 0x8370: {  // MIRRORED_REPEAT
+      const int period = 2 * n;
+      int m = ((i % period) + period) % period;
+      return m < n ? m : period - 1 - m;
+    }
+    default:  // REPEAT
+      return ((i % n) + n) % n;
+  }
+}
+
+// Bilinear filtering of texel centres at (u, v) in [0, 1] texture space, top row first.
+glm::dvec3 bilinear(const LinearImage& img, double u, double v, int wrap_s, int wrap_t) {
+  const double x = u * img.width - 0.5, y = v * img.height - 0.5;
+  const double fx = std::floor(x), fy = std::floor(y);
+  const double ax = x - fx, ay = y - fy;
+  const int x0 = int(fx), y0 = int(fy);
+  const int xa = wrapCoord(x0, img.width, wrap_s), xb = wrapCoord(x0 + 1, img.width, wrap_s);
+  const int ya = wrapCoord(y0, img.height, wrap_t), yb = wrapCoord(y0 + 1, img.height, wrap_t);
+  return (img.at(xa, ya) * (1.0 - ax) + img.at(xb, ya) * ax) * (1.0 - ay) +
+         (img.at(xa, yb) * (1.0 - ax) + img.at(xb, yb) * ax) * ay;
+}
+
+// OpenGL 4.5 core, table 8.19: the major axis picks the face, (sc, tc, ma) give (s, t).
+void cubeFace(const glm::dvec3& c, int* face, double* s, double* t) {
+  const double ax = std::abs(c.x), ay = std::abs(c.y), az = std::abs(c.z);
+  double sc, tc, ma;
+  if (ax >= ay && ax >= az) {
+    *face = c.x >= 0 ? 0 : 1;
+    sc = c.x >= 0 ? -c.z : c.z;
+    tc = -c.y;
+    ma = ax;
+  } else if (ay >= az) {
+    *face = c.y >= 0 ? 2 : 3;
+    sc = c.x;
+    tc = c.y >= 0 ? c.z : -c.z;
+    ma = ay;
+  } else {
+    *face = c.z >= 0 ? 4 : 5;
+    sc = c.z >= 0 ? c.x : -c.x;
+    tc = -c.y;
+    ma = az;
+  }
+  *s = 0.5 * (sc / ma + 1.0);
+  *t = 0.5 * (tc / ma + 1.0);
+}
+
+// The worksheet's rotate_to_normal (spec/worksheet.md Part 4) in double.
+glm::dvec3 rotateToNormal(const glm::dvec3& n, const glm::dvec3& v) {
+  const double sgn_nz = (n.z + 1.0e-12) > 0.0 ? 1.0 : (n.z + 1.0e-12) < 0.0 ? -1.0 : 0.0;
+  const double a = -1.0 / (1.0 + std::abs(n.z));
+  const double b = n.x * n.y * a;
+  return glm::dvec3(1.0 + n.x * n.x * a, b, -sgn_nz * n.x) * v.x +
+         glm::dvec3(sgn_nz * b, sgn_nz * (1.0 + n.y * n.y * a), -n.y) * v.y + n * v.z;
+}
+
+// Everything a ray needs, prepared once per image.
+struct Shading {
+  const Scene* scene = nullptr;
+  int part = 4;
+  glm::dvec3 background_linear{0.0};  // the clear colour, decoded
+  bool transparent = false;
+  bool env_background = false;        // misses show the environment
+  std::array<LinearImage, 6> faces;   // linear cube faces (EnvKind::Cube)
+  glm::dmat3 env_rotation_t{1.0};
+  double env_intensity = 1.0;
+  glm::dvec3 base_factor{1.0};
+  bool has_base_map = false;
+  LinearImage base_map;
+  Sampler base_sampler;
+  TangentFrame frame = TangentFrame::None;
+  LinearImage normal_map;
+  Sampler normal_sampler;
+  double normal_scale = 1.0;
+  glm::dmat4 world{1.0}, world_inv{1.0};
+  glm::dvec3 center_object{0.0};
+};
+
+glm::dvec3 environmentOf(const Shading& sh, const glm::dvec3& d) {
+  const Scene& scene = *sh.scene;
+  if (scene.env_kind == EnvKind::Cube && scene.environment) {
+    const glm::dvec3 c = sh.env_rotation_t * glm::dvec3(-d.x, d.y, d.z);
+    int f = 0;
+    double s = 0, t = 0;
+    cubeFace(c, &f, &s, &t);
+    const int clamp = 0x812F;
+    return sh.env_intensity * bilinear(sh.faces[size_t(f)], s, t, clamp, clamp);
+  }
+  if (scene.env_kind == EnvKind::BuiltIn) return builtinEnvironmentReference(glm::normalize(d));
+  return sh.background_linear;
+}
+
+// Linear colour of one ray and whether it hit the sphere.
+glm::dvec3 traceRay(const Shading& sh, const SphereFit& sphere, const glm::dvec3& origin,
+                    const glm::dvec3& dir, bool* hit) {
+  const glm::dvec3 oc = origin - sphere.center;
+  const double b = glm::dot(oc, dir);
+  const double c = glm::dot(oc, oc) - sphere.radius * sphere.radius;
+  const double disc = b * b - c;
+  // Back faces are culled on the GL path: an eye inside the sphere sees no sphere.
+  const double t = disc >= 0.0 ? -b - std::sqrt(disc) : -1.0;
+  *hit = t > 0.0;
+  if (!*hit) return sh.env_background ? environmentOf(sh, dir) : sh.background_linear;
+  const glm::dvec3 p = origin + t * dir;
+  glm::dvec3 n = (p - sphere.center) / sphere.radius;
+  if (sh.part <= 2) return environmentOf(sh, n);
+  glm::dvec3 base = sh.base_factor;
+  if (sh.frame != TangentFrame::None || sh.has_base_map) {
+    // The samples' spherical mapping of the object-space direction (samples/README.md).
+    const glm::dvec3 q = glm::normalize(glm::dvec3(sh.world_inv * glm::dvec4(p, 1.0)) - sh.center_object);
+    const double u = 0.5 + std::atan2(q.x, q.z) / (2.0 * kPi);
+    const double v = std::acos(std::clamp(q.y, -1.0, 1.0)) / kPi;
+    if (sh.has_base_map)
+      base *= bilinear(sh.base_map, u, v, sh.base_sampler.wrap_s, sh.base_sampler.wrap_t);
+    if (sh.frame != TangentFrame::None) {
+      glm::dvec3 tn = bilinear(sh.normal_map, u, v, sh.normal_sampler.wrap_s, sh.normal_sampler.wrap_t) * 2.0 - 1.0;
+      tn = glm::normalize(glm::dvec3(tn.x * sh.normal_scale, tn.y * sh.normal_scale, tn.z));
+      if (sh.frame == TangentFrame::Worksheet) {
+        n = glm::normalize(rotateToNormal(n, tn));
+      } else {
+        // Exact +u tangent d p / d u and +y = image up (toward v = 0).
+        glm::dvec3 tg = glm::dmat3(sh.world) * glm::dvec3(q.z, 0.0, -q.x);
+        tg = glm::normalize(tg - n * glm::dot(n, tg));
+        const glm::dvec3 bt = glm::cross(n, tg);
+        n = glm::normalize(tg * tn.x + bt * tn.y + n * tn.z);
+      }
+    }
+  }
+  const glm::dvec3 r = dir - 2.0 * glm::dot(dir, n) * n;
+  return environmentOf(sh, r) * base;
+}
+
+}  // namespace
+
+glm::dvec3 builtinEnvironmentReference(const glm::dvec3& d) {
+  const glm::dvec3 zenith(0.10, 0.25, 0.65), horizon(0.80, 0.82, 0.85), ground(0.22, 0.16, 0.10);
+  const double y = std::clamp(d.y, -1.0, 1.0);
+  glm::dvec3 c;
+  if (y >= 0.0) {
+    c = glm::mix(horizon, zenith, std::pow(y, 0.5));
+  } else {
+    const double cells = std::floor(std::atan2(d.z, d.x) * 8.0 / kPi) + std::floor(std::asin(y) * 8.0 / kPi);
+    const double m = cells - 2.0 * std::floor(cells / 2.0);  // GLSL mod(cells, 2.0)
+    c = glm::mix(horizon * 0.5, ground, std::pow(-y, 0.35)) * (m < 0.5 ? 1.0 : 0.6);
+  }
+  const double sun = glm::dot(d, glm::normalize(glm::dvec3(0.5, 0.6, 0.62)));
+  return sun > 0.9990 ? glm::dvec3(4.0) : c;
+}
+
+glm::dvec3 sampleCubeReference(const Environment& env, const glm::dvec3& c) {
+  int f = 0;
+  double s = 0, t = 0;
+  cubeFace(c, &f, &s, &t);
+  const Image& img = env.faces[size_t(f)];
+  const LinearImage lin = toLinear(img, !img.isFloat());
+  return bilinear(lin, s, t, 0x812F, 0x812F);
+}
+
+glm::dvec3 environmentReference(const Scene& scene, const glm::dvec3& d, const glm::dvec3& background_linear) {
+  if (scene.env_kind == EnvKind::Cube && scene.environment) {
+    const Environment& env = *scene.environment;
+    const glm::dmat3 rt = glm::transpose(glm::mat3_cast(env.rotation));
+    return double(env.intensity) * sampleCubeReference(env, rt * glm::dvec3(-d.x, d.y, d.z));
+  }
+  if (scene.env_kind == EnvKind::BuiltIn) return builtinEnvironmentReference(glm::normalize(d));
+  return background_linear;
+}
+
+bool fitSphere(const Scene& scene, double tolerance, SphereFit* out, std::string* err) {
+  std::vector<std::array<double, 3>> points;
+  const Primitive* first = nullptr;
+  SphereFit fit;
+  for (size_t i = 0; i < scene.instances.size(); ++i) {
+    const MeshInstance& inst = scene.instances[i];
+    const Mesh& mesh = scene.meshes[size_t(inst.mesh)];
+    for (size_t k = 0; k < mesh.primitives.size(); ++k) {
+      const Primitive& prim = mesh.primitives[k];
+      if (prim.indices.empty()) continue;
+      if (!first) {
+        first = &prim;
+        fit.mesh_instance = int(i);
+        fit.primitive = int(k);
+      } else if (prim.material != first->material ||
+                 scene.instances[size_t(fit.mesh_instance)].world != inst.world) {
+        *err = scene.file + ": " + prim.path +
+               ": the reference renderer draws one sphere with one material and one transform";
+        return false;
+      }
+      for (uint32_t idx : prim.indices) {
+        const glm::dvec3 w(inst.world * glm::dvec4(glm::dvec3(prim.positions[idx]), 1.0));
+        points.push_back({w.x, w.y, w.z});
+      }
+    }
+  }
+  if (points.empty()) {
+    *err = scene.file + ": the scene has no triangles, so no sphere for the reference renderer";
+    return false;
+  }
+  // Distinct positions only: duplicated seam and pole vertices would pull the centroid.
+  std::sort(points.begin(), points.end());
+  points.erase(std::unique(points.begin(), points.end()), points.end());
+  glm::dvec3 sum(0.0);
+  for (const auto& p : points) sum += glm::dvec3(p[0], p[1], p[2]);
+  fit.center = sum / double(points.size());
+  double mean = 0.0;
+  for (const auto& p : points) mean += glm::distance(glm::dvec3(p[0], p[1], p[2]), fit.center);
+  fit.radius = mean / double(points.size());
+  for (const auto& p : points)
+    fit.max_deviation = std::max(fit.max_deviation,
+                                 std::abs(glm::distance(glm::dvec3(p[0], p[1], p[2]), fit.center) - fit.radius));
+  if (points.size() < 4 || !(fit.radius > 0.0) || fit.max_deviation > tolerance * fit.radius) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%.3g", fit.max_deviation / std::max(fit.radius, 1e-300));
+    *err = scene.file + ": " + first->path + ": the geometry is not a sphere (a vertex is off by " + buf +
+           " of the radius from the centroid); the reference renderer draws spheres only";
+    return false;
+  }
+  // Radial normals too: a box's corners are equidistant from its centre, its normals are not.
+  for (const MeshInstance& inst : scene.instances) {
+    const glm::dmat3 normal_matrix = glm::transpose(glm::inverse(glm::dmat3(inst.world)));
+    for (const Primitive& prim : scene.meshes[size_t(inst.mesh)].primitives)
+      for (uint32_t idx : prim.indices) {
+        if (idx >= prim.normals.size()) continue;
+        const glm::dvec3 w(inst.world * glm::dvec4(glm::dvec3(prim.positions[idx]), 1.0));
+        const glm::dvec3 n = glm::normalize(normal_matrix * glm::dvec3(prim.normals[idx]));
+        if (glm::dot(n, glm::normalize(w - fit.center)) < 0.99) {
+          *err = scene.file + ": " + prim.path +
+                 ": the geometry is not a sphere (its normals are not radial); the reference "
+                 "renderer draws spheres only";
+          return false;
+        }
+      }
+  }
+  *out = fit;
+  return true;
+}
+
+bool renderReference(const Scene& scene, const SphereFit& sphere, const RenderSettings& settings,
+                     const CameraPose& pose, int width, int height, int ssaa, ReferenceImage* out,
+                     std::string* err) {
+  Shading sh;
+  sh.scene = &scene;
+  sh.part = settings.part;
+  const Background& bg = settings.background;
+  sh.transparent = bg.mode == BackgroundMode::Transparent;
+  const glm::dvec3 clear = bg.mode == BackgroundMode::Color ? glm::dvec3(bg.color) : glm::dvec3(0.0);
+  sh.background_linear = glm::dvec3(srgbToLinear(clear.x), srgbToLinear(clear.y), srgbToLinear(clear.z));
+  sh.env_background = settings.part >= 2 && bg.mode == BackgroundMode::Env && scene.env_kind != EnvKind::None;
+  if (scene.env_kind == EnvKind::Cube && scene.environment) {
+    for (size_t f = 0; f < 6; ++f) {
+      const Image& face = scene.environment->faces[f];
+      sh.faces[f] = toLinear(face, !face.isFloat());
+    }
+    sh.env_rotation_t = glm::transpose(glm::mat3_cast(scene.environment->rotation));
+    sh.env_intensity = scene.environment->intensity;
+  }
+  const MeshInstance& inst = scene.instances[size_t(sphere.mesh_instance)];
+  const Primitive& prim = scene.meshes[size_t(inst.mesh)].primitives[size_t(sphere.primitive)];
+  const Material* mat = prim.material >= 0 ? &scene.materials[size_t(prim.material)] : nullptr;
+  sh.world = inst.world;
+  sh.world_inv = glm::inverse(inst.world);
+  sh.center_object = glm::dvec3(sh.world_inv * glm::dvec4(sphere.center, 1.0));
+  if (settings.part >= 3 && mat) {
+    sh.base_factor = glm::dvec3(mat->base_color_factor);
+    // The same rule as the GL path: textures need TEXCOORD_0 on the mesh.
+    if (mat->base_color_texture.present() && prim.hasTexcoords()) {
+      const Image& img = scene.images[size_t(mat->base_color_texture.image)];
+      if (img.width == 0) {
+        *err = scene.file + ": the base colour image is not decoded";
+        return false;
+      }
+      sh.has_base_map = true;
+      sh.base_map = toLinear(img, !img.isFloat());
+      sh.base_sampler = mat->base_color_texture.sampler;
+    }
+  }
+  if (settings.part >= 4) {
+    sh.frame = tangentFrameFor(prim, mat, settings.tangent_frame);
+    if (sh.frame == TangentFrame::Gltf) {
+      *err = scene.file + ": " + prim.path +
+             ".attributes.TANGENT: the reference renderer computes the worksheet and uv tangent "
+             "frames only (try --tangent-frame worksheet or uv)";
+      return false;
+    }
+    if (sh.frame != TangentFrame::None) {
+      const Image& img = scene.images[size_t(mat->normal_texture.image)];
+      if (img.width == 0) {
+        *err = scene.file + ": the normal map is not decoded";
+        return false;
+      }
+      sh.normal_map = toLinear(img, false);
+      sh.normal_sampler = mat->normal_texture.sampler;
+      sh.normal_scale = mat->normal_scale;
+    }
+  }
+
+  const CameraMatrices cam = cameraMatrices(pose, width, height, true);
+  const bool ortho = pose.camera.type == Camera::Type::Orthographic;
+  const glm::dmat4 proj_inv = glm::inverse(cam.proj);
+  const int k = std::max(ssaa, 1);
+  out->width = width;
+  out->height = height;
+  out->rgba.assign(size_t(width) * size_t(height) * 4, 0);
+  out->coverage.assign(size_t(width) * size_t(height), 0);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      glm::dvec3 sum(0.0);
+      int hits = 0;
+      for (int j = 0; j < k; ++j)
+        for (int i = 0; i < k; ++i) {
+          const double sx = x + (i + 0.5) / k, sy = y + (j + 0.5) / k;
+          const glm::dvec4 clip(2.0 * sx / width - 1.0, 1.0 - 2.0 * sy / height, 0.5, 1.0);
+          glm::dvec4 t = cam.mtex * clip;
+          glm::dvec3 dir = glm::normalize(t.w < 0.0 ? -glm::dvec3(t) : glm::dvec3(t));
+          glm::dvec3 origin = cam.eye;
+          if (ortho) {
+            // From the near plane (clip z = 1 with reversed-Z), along the forward axis.
+            glm::dvec4 c = proj_inv * glm::dvec4(clip.x, clip.y, 1.0, 1.0);
+            origin = glm::dvec3(pose.world * glm::dvec4(glm::dvec3(c) / c.w, 1.0));
+          }
+          bool hit = false;
+          const glm::dvec3 c = traceRay(sh, sphere, origin, dir, &hit);
+          // Clamped per ray, as the GL path clamps every sample before its sRGB encode.
+          if (hit || !sh.transparent) sum += glm::clamp(c, 0.0, 1.0);
+          hits += hit;
+        }
+      const size_t p = size_t(y) * size_t(width) + size_t(x);
+      const int samples = k * k;
+      const int counted = sh.transparent ? hits : samples;
+      uint8_t* o = &out->rgba[p * 4];
+      for (int c = 0; c < 3; ++c)
+        o[c] = counted ? uint8_t(std::lround(linearToSrgb(sum[c] / counted) * 255.0)) : 0;
+      o[3] = sh.transparent ? uint8_t(std::lround(255.0 * hits / samples)) : 255;
+      out->coverage[p] = uint8_t(std::lround(255.0 * hits / samples));
+    }
+  return true;
+}
+
+}  // namespace gp
