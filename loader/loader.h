@@ -1,13 +1,24 @@
 // Reads a .gltf / .glb file into a gp::Scene. CPU only.
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include "scene.h"
 
 namespace gp {
 
+// Caps on what one input may make the loader read or allocate (docs/limits.md);
+// `--limit file=MB,buffer=MB,pixels=N,decoded=MB` raises them.
+struct LoadLimits {
+  uint64_t file_bytes = uint64_t(256) << 20;     // the .gltf / .glb itself
+  uint64_t buffer_bytes = uint64_t(256) << 20;   // each buffer and each file a URI names
+  uint64_t pixels = uint64_t(8192) * 8192;       // each image, from its header
+  uint64_t decoded_bytes = uint64_t(1) << 30;    // decoded images plus vertex data, in total
+};
+
 struct LoadOptions {
+  LoadLimits limits;
   int scene = -1;             // glTF scene index; -1 = the file's default scene, else 0
   std::string env;            // "" = the file's environment; "none"; or a folder of six faces
   bool decode_normal_maps = true;   // false when no rendered feature reads them

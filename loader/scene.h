@@ -59,6 +59,9 @@ struct Primitive {
   std::vector<glm::vec3> normals;     // same count as positions
   std::vector<glm::vec2> texcoords0;  // empty when absent
   std::vector<glm::vec4> tangents;    // empty when absent (xyz, w = handedness)
+  // Tangents generated from POSITION, NORMAL and TEXCOORD_0 (loader/tangents.h), the Uv
+  // frame; filled when the primitive has TEXCOORD_0 and its material a normal map.
+  std::vector<glm::vec4> uv_tangents;
   std::vector<uint32_t> indices;      // triangle list
   int material = -1;                  // -1 = default material
   std::string path;                   // glTF path, e.g. "meshes[0].primitives[0]"

@@ -7,6 +7,10 @@
 //                                      or the per-vertex TANGENT (glTF or UV-generated)
 //   HAS_BASE_COLOR_MAP                 base colour texture on unit 2 (needs HAS_TEXCOORD)
 //   HAS_TEXCOORD, HAS_TANGENT          the varyings of preview.vert
+//   AUDIT_LINEAR | AUDIT_REFLECTION    numerics audit (tests only, RGBA32F target): write the
+//                                      linear colour before the encode, or the lookup direction
+//   AUDIT_UNGUARDED                    audit only: drop the normal-map texel guard, so that a
+//                                      test can plant a NaN and see the audit catch it
 in vec3 v_texdir;
 in vec3 v_position;
 #ifdef HAS_TEXCOORD
@@ -78,7 +82,9 @@ vec3 environment(vec3 d) {
 #if defined(HAS_NORMAL_MAP) && defined(TANGENT_WORKSHEET)
 // The worksheet's change of basis (Frisvad 2012, revisited by Duff et al. 2017).
 vec3 rotate_to_normal(vec3 n, vec3 v) {
-  float sgn_nz = sign(n.z + 1.0e-12);
+  // Not sign(n.z + 1.0e-12): in float that sum is exactly 0 for n.z = -1e-12, sign() gives 0
+  // and the frame collapses (docs/numerics.md). A two-valued sign keeps it orthonormal.
+  float sgn_nz = n.z >= 0.0 ? 1.0 : -1.0;
   float a = -1.0/(1.0 + abs(n.z));
   float b = n.x*n.y*a;
   return vec3(1.0 + n.x*n.x*a, b, -sgn_nz*n.x)*v.x
@@ -87,6 +93,13 @@ vec3 rotate_to_normal(vec3 n, vec3 v) {
 }
 #endif
 
+// A zero, tiny, huge or NaN vector would turn every later step into NaN (normalize(0) is
+// 0 * inf); such inputs take `fallback` instead. NaN fails both comparisons.
+vec3 safeNormalize(vec3 d, vec3 fallback) {
+  float len2 = dot(d, d);
+  return (len2 > 1.0e-30 && len2 < 1.0e30) ? d * inversesqrt(len2) : fallback;
+}
+
 vec3 srgbEncode(vec3 c) {
   c = clamp(c, 0.0, 1.0);
   return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(vec3(0.0031308), c));
@@ -94,29 +107,50 @@ vec3 srgbEncode(vec3 c) {
 
 void main() {
   vec3 color;
+  vec3 dir;  // the environment lookup direction (what AUDIT_REFLECTION writes)
   if (u_reflective) {
-    vec3 n = normalize(v_texdir);
+    // The view vector first: it is the fallback of a degenerate normal (a zero or NaN
+    // normal faces the eye). The eye is the origin of the camera-relative world.
+    vec3 v = safeNormalize(v_position - u_eye, vec3(0.0, 0.0, -1.0));
+    // Normalised before any use: interpolation shortens the normal, and rotate_to_normal
+    // needs a unit vector.
+    vec3 n = safeNormalize(v_texdir, -v);
 #ifdef HAS_NORMAL_MAP
     // Linear data: [0,1] -> [-1,1], xy scaled by normalTexture.scale, normalised.
     vec3 t = texture(u_normal_map, v_texcoord0).rgb * 2.0 - 1.0;
+#ifdef AUDIT_UNGUARDED
     t = normalize(vec3(t.xy * u_normal_scale, t.z));
-#if defined(TANGENT_WORKSHEET)
-    n = normalize(rotate_to_normal(n, t));
 #else
-    vec3 tg = normalize(v_tangent.xyz - n * dot(n, v_tangent.xyz));
+    // An exact 0.5 texel (or scale 0 on a flat texel) is a zero vector: take the unbumped normal.
+    t = safeNormalize(vec3(t.xy * u_normal_scale, t.z), vec3(0.0, 0.0, 1.0));
+#endif
+#if defined(TANGENT_WORKSHEET)
+    n = safeNormalize(rotate_to_normal(n, t), n);
+#else
+    // A tangent parallel to n (or zero) has no direction left after Gram-Schmidt: any
+    // perpendicular will do.
+    vec3 any_tg = cross(abs(n.x) < 0.9 ? vec3(1.0, 0.0, 0.0) : vec3(0.0, 1.0, 0.0), n);
+    vec3 tg = safeNormalize(v_tangent.xyz - n * dot(n, v_tangent.xyz), normalize(any_tg));
     vec3 bt = cross(n, tg) * (v_tangent.w < 0.0 ? -1.0 : 1.0);
-    n = normalize(tg * t.x + bt * t.y + n * t.z);
+    n = safeNormalize(tg * t.x + bt * t.y + n * t.z, n);
 #endif
 #endif
-    vec3 v = normalize(v_position - u_eye);
     vec4 base = u_base_color_factor;
 #ifdef HAS_BASE_COLOR_MAP
     base *= texture(u_base_color_map, v_texcoord0);
 #endif
-    color = environment(reflect(v, n)) * base.rgb;
+    dir = reflect(v, n);
+    color = environment(dir) * base.rgb;
   } else {
-    color = environment(normalize(v_texdir));
+    dir = safeNormalize(v_texdir, vec3(0.0, 0.0, -1.0));
+    color = environment(dir);
   }
+#if defined(AUDIT_LINEAR)
+  o_color = vec4(color, u_alpha);
+#elif defined(AUDIT_REFLECTION)
+  o_color = vec4(dir, u_alpha);
+#else
   // The output's one sRGB encode.
   o_color = vec4(srgbEncode(color), u_alpha);
+#endif
 }

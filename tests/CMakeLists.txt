@@ -38,6 +38,13 @@ function(gp_render_test name scene)
     COMMAND gltf-preview render ${CMAKE_SOURCE_DIR}/${scene} ${ARGN} -o ${GP_BASELINES}/${name}.png
     WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} VERBATIM)
 endfunction()
+# The same render on another headless backend, against the same baseline.
+function(gp_render_test_on backend name scene)
+  add_test(NAME render.${backend}.${name}
+    COMMAND gltf-preview render ${CMAKE_SOURCE_DIR}/${scene} ${ARGN} --backend ${backend}
+            -o ${GP_RENDER_OUT}/${backend}/${name}.png --reference ${GP_BASELINES}/${name}.png
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+endfunction()
 include(${CMAKE_CURRENT_SOURCE_DIR}/render/render_tests.cmake)
 add_dependencies(update-baselines gltf-preview)
 

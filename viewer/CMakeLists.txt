@@ -16,10 +16,12 @@ target_include_directories(gp_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(gp_render PRIVATE ${GP_WARNINGS})
 target_link_libraries(gp_render PUBLIC gp_loader gp_glad gp_shaders glm::glm)
 
-add_library(gp_osmesa STATIC platform/osmesa_context.cpp)
+# Headless contexts (OSMesa and EGL), both libraries opened at run time: headers only here.
+add_library(gp_osmesa STATIC platform/osmesa_context.cpp platform/egl_context.cpp)
 target_include_directories(gp_osmesa PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(gp_osmesa PRIVATE ${OSMESA_INCLUDE_DIRS})
 target_compile_options(gp_osmesa PRIVATE ${GP_WARNINGS})
-target_link_libraries(gp_osmesa PUBLIC gp_glad PRIVATE PkgConfig::OSMESA)
+target_link_libraries(gp_osmesa PUBLIC gp_glad PRIVATE ${CMAKE_DL_LIBS})
 
 add_library(gp_app STATIC app/options.cpp)
 target_include_directories(gp_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/app)

@@ -3,6 +3,9 @@
 foreach(part 1 2 3 4)
   gp_render_test(worksheet_part${part} samples/worksheet/worksheet.gltf --part ${part})
   gp_render_test(nissibeach_part${part} samples/nissibeach/nissibeach.gltf --part ${part})
+  # EGL (surfaceless or device platform) must agree with OSMesa within the same tolerance.
+  gp_render_test_on(egl worksheet_part${part} samples/worksheet/worksheet.gltf --part ${part})
+  gp_render_test_on(egl nissibeach_part${part} samples/nissibeach/nissibeach.gltf --part ${part})
 endforeach()
 gp_render_test(worksheet_auto_camera samples/worksheet/worksheet.gltf --camera auto --size 320x200)
 gp_render_test(builtin_env_part3 tests/data/builtin/sphere.gltf --part 3)

@@ -18,7 +18,8 @@
 #include "loader.h"
 #include "metrics.h"
 #include "options.h"
-#include "platform/osmesa_context.h"
+#include "platform/headless_context.h"
+#include "prefilter.h"
 #include "reference/cpu_renderer.h"
 #include "render/offscreen.h"
 #include "render/renderer.h"
@@ -81,7 +82,10 @@ Options:
                           and {out}.diff.png beside the output and exit 4
   --tolerance L,P         fail when more than P % of pixels differ by more than L/255 in some
                           RGB channel (default 5,0.1)
-  --timings               stage timings as one JSON object on stderr
+  --backend auto|osmesa|egl
+                          headless context (default auto: OSMesa, else EGL); a backend asked for
+                          by name that cannot start exits 3
+  --timings               stage timings as one JSON object on stderr (with the backend used)
   --renderer gl|cpu       gl (default), or cpu: the analytic CPU reference renderer (spheres only,
                           exit 5 otherwise; --ssaa N gives N x N rays per pixel, default 4)
   --mask sphere|background|band:N
@@ -103,12 +107,13 @@ double msSince(Clock::time_point t) {
 
 struct Timings {
   std::map<std::string, double> ms;
+  std::string backend;  // the headless context that rendered, "" when none was made
   void add(const std::string& k, double v) { ms[k] += v; }
   std::string json() const {
     std::ostringstream s;
-    s << "{";
-    bool first = true;
-    for (const char* k : {"parse", "image_decode", "gl_context", "shader_compile", "upload", "render",
+    s << "{\"backend\": \"" << backend << "\"";
+    bool first = false;
+    for (const char* k : {"parse", "image_decode", "prefilter", "gl_context", "shader_compile", "upload", "render",
                           "readback", "encode", "total"}) {
       auto it = ms.find(k);
       s << (first ? "" : ", ") << "\"" << k << "\": " << (it == ms.end() ? 0.0 : it->second);
@@ -163,12 +168,13 @@ class Headless {
   bool ensureContext(std::string* err) {
     if (context_) return true;
     const auto t = Clock::now();
-    context_.emplace();
-    if (!context_->create(err) || !renderer_.init(err)) {
+    context_ = createHeadlessContext(o_.backend, err);
+    if (!context_ || !renderer_.init(err)) {
       context_.reset();
       return false;
     }
     timings_.add("gl_context", msSince(t));
+    timings_.backend = context_->backend();
     if (o_.verbosity >= 2) std::cerr << "gltf-preview: " << context_->description() << "\n";
     return true;
   }
@@ -333,7 +339,7 @@ class Headless {
   }
 
   const Options& o_;
-  std::optional<OsmesaContext> context_;
+  std::unique_ptr<HeadlessContext> context_;
   Renderer renderer_;
   Timings timings_;
 };

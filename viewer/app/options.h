@@ -26,8 +26,16 @@ struct Options {
   double tolerance_level = 5.0;     // in 8-bit levels
   double tolerance_percent = 0.1;   // share of pixels allowed over it
   bool timings = false;
+  std::string backend = "auto";  // headless context: auto, osmesa or egl
   std::string renderer = "gl";  // --renderer gl|cpu: the GL path or the CPU reference
   std::string mask;             // compare --mask sphere|background|band:N ("" = all pixels)
+  // Environments and HDR (docs/environments.md).
+  int env_size = 0;                  // --env-size N: cube face size of a panorama; 0 = width / 4
+  double env_rotate = 0.0;           // --env-rotate DEG: about +Y, counter-clockwise from above
+  double exposure = 0.0;             // --exposure EV
+  ToneMap tone_map = ToneMap::None;  // --tonemap none|clamp|neutral
+  bool roughness = false;            // --roughness: rough metals read a prefiltered environment
+  bool no_cache = false;             // --no-cache: no prefilter cache on disk
   int verbosity = 1;  // 0 = -q, 1 = warnings, 2 = -v
   // view only
   std::string screenshot;

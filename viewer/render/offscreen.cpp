@@ -7,11 +7,11 @@ namespace gp {
 
 namespace {
 bool attach(gl::Framebuffer* fbo, gl::Renderbuffer* color, gl::Renderbuffer* depth, int w, int h,
-            int samples, std::string* err) {
+            int samples, std::string* err, GLenum color_format = GL_RGBA8) {
   *fbo = gl::makeFramebuffer();
   *color = gl::makeRenderbuffer();
   glBindRenderbuffer(GL_RENDERBUFFER, color->id());
-  glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, w, h);
+  glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, color_format, w, h);
   glBindFramebuffer(GL_FRAMEBUFFER, fbo->id());
   glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color->id());
   if (depth) {
@@ -50,6 +50,27 @@ bool OffscreenTarget::create(int width, int height, int samples, std::string* er
     samples_ = got;
   }
   return true;
+}
+
+bool OffscreenTarget::createAudit(int width, int height, std::string* err) {
+  width_ = width;
+  height_ = height;
+  samples_ = 1;
+  return attach(&fbo_, &color_, &depth_, width, height, 0, err, GL_RGBA32F);
+}
+
+std::vector<float> OffscreenTarget::readRgbaFloat() {
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_.id());
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  std::vector<float> bottom_up(size_t(width_) * size_t(height_) * 4);
+  glReadPixels(0, 0, width_, height_, GL_RGBA, GL_FLOAT, bottom_up.data());
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+  std::vector<float> out(bottom_up.size());
+  const size_t row = size_t(width_) * 4;
+  for (int y = 0; y < height_; ++y)
+    std::memcpy(out.data() + size_t(y) * row, bottom_up.data() + size_t(height_ - 1 - y) * row,
+                row * sizeof(float));
+  return out;
 }
 
 std::vector<uint8_t> OffscreenTarget::readRgba() {

@@ -17,6 +17,11 @@ class OffscreenTarget {
   unsigned drawFramebuffer() const { return samples_ > 1 ? ms_fbo_.id() : fbo_.id(); }
   // Resolves (when multisampled) and reads RGBA8 pixels, top row first.
   std::vector<uint8_t> readRgba();
+  // The numerics audit target (docs/numerics.md): RGBA32F colour, 32F depth, one sample.
+  // Needs a current context. False + `err` on failure.
+  bool createAudit(int width, int height, std::string* err);
+  // Reads the audit target's RGBA32F pixels (NaN and Inf kept), top row first.
+  std::vector<float> readRgbaFloat();
   int width() const { return width_; }
   int height() const { return height_; }
   int samples() const { return samples_; }  // samples actually allocated

@@ -5,6 +5,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "embedded_shaders.h"
+#include "tangents.h"
 
 namespace gp {
 
@@ -27,8 +28,9 @@ ShaderKey shaderKeyFor(const Primitive& prim, const Material* mat, EnvKind env, 
   const TangentFrame frame = part >= 4 ? tangentFrameFor(prim, mat, req) : TangentFrame::None;
   k.normal_map = frame != TangentFrame::None;
   k.tangent_worksheet = frame == TangentFrame::Worksheet;
-  // Only the per-vertex frames read a tangent attribute; Uv tangents come from the loader.
-  k.tangent_attribute = k.normal_map && !k.tangent_worksheet && prim.hasTangents();
+  // The per-vertex frames read a tangent attribute: TANGENT for Gltf, the generated UV
+  // tangents for Uv (Primitive::uv_tangents, or generated at upload when the loader left none).
+  k.tangent_attribute = frame == TangentFrame::Gltf || frame == TangentFrame::Uv;
   k.base_color_map = part >= 3 && mat && mat->base_color_texture.present() && prim.hasTexcoords();
   k.texcoord = k.normal_map || k.base_color_map;
   return k;
@@ -48,6 +50,9 @@ std::string ShaderKey::defines() const {
   if (texcoord) d += "#define HAS_TEXCOORD\n";
   if (tangent_attribute) d += "#define HAS_TANGENT\n";
   if (base_color_map) d += "#define HAS_BASE_COLOR_MAP\n";
+  if (audit == AuditOutput::LinearColor) d += "#define AUDIT_LINEAR\n";
+  if (audit == AuditOutput::Reflection) d += "#define AUDIT_REFLECTION\n";
+  if (audit_unguarded) d += "#define AUDIT_UNGUARDED\n";
   return d;
 }
 
@@ -71,6 +76,13 @@ GLuint compile(GLenum type, const std::string& src, std::string* err) {
 }
 
 glm::mat4 toFloat(const glm::dmat4& m) { return glm::mat4(m); }
+
+// The background quad's key with the audit output of `settings` (tests only).
+ShaderKey auditedKey(ShaderKey k, const RenderSettings& settings) {
+  k.audit = settings.audit;
+  k.audit_unguarded = settings.audit_unguarded;
+  return k;
+}
 
 }  // namespace
 
@@ -156,6 +168,11 @@ Renderer::Program* Renderer::program(const ShaderKey& key, std::string* err) {
   return &programs_.emplace(key, std::move(prog)).first->second;
 }
 
+unsigned Renderer::textureId(int image) const {
+  auto it = textures_.find(image);
+  return it == textures_.end() ? 0u : it->second.id();
+}
+
 GLuint Renderer::textureFor(int image, bool srgb, const Sampler& sampler) {
   auto it = textures_.find(image);
   if (it != textures_.end()) return it->second.id();
@@ -235,6 +252,8 @@ bool Renderer::setScene(const Scene& scene, const RenderSettings& settings, std:
       const Material* mat = prim.material >= 0 ? &scene.materials[size_t(prim.material)] : nullptr;
       GpuPrimitive gp;
       gp.key = shaderKeyFor(prim, mat, scene.env_kind, settings.part, settings.tangent_frame);
+      gp.key.audit = settings.audit;
+      gp.key.audit_unguarded = settings.audit_unguarded;
       gp.material = prim.material;
       gp.vao = gl::makeVertexArray();
       glBindVertexArray(gp.vao.id());
@@ -249,7 +268,14 @@ bool Renderer::setScene(const Scene& scene, const RenderSettings& settings, std:
       attribute(0, 3, prim.positions.data(), prim.positions.size() * sizeof(glm::vec3));
       attribute(1, 3, prim.normals.data(), prim.normals.size() * sizeof(glm::vec3));
       if (gp.key.texcoord) attribute(2, 2, prim.texcoords0.data(), prim.texcoords0.size() * sizeof(glm::vec2));
-      if (gp.key.tangent_attribute) attribute(3, 4, prim.tangents.data(), prim.tangents.size() * sizeof(glm::vec4));
+      if (gp.key.tangent_attribute) {
+        const bool uv_frame = tangentFrameFor(prim, mat, settings.tangent_frame) == TangentFrame::Uv;
+        std::vector<glm::vec4> generated;
+        if (uv_frame && prim.uv_tangents.empty()) generated = generateUvTangents(prim);
+        const std::vector<glm::vec4>& t =
+            !uv_frame ? prim.tangents : prim.uv_tangents.empty() ? generated : prim.uv_tangents;
+        attribute(3, 4, t.data(), t.size() * sizeof(glm::vec4));
+      }
       gl::Buffer ib = gl::makeBuffer();
       glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ib.id());
       glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(prim.indices.size() * sizeof(uint32_t)),
@@ -266,7 +292,7 @@ bool Renderer::setScene(const Scene& scene, const RenderSettings& settings, std:
   }
   const bool background_pass = settings.part >= 2 && settings.background.mode == BackgroundMode::Env &&
                                scene.env_kind != EnvKind::None;
-  if (background_pass && !program(backgroundKey(scene.env_kind), err)) return false;
+  if (background_pass && !program(auditedKey(backgroundKey(scene.env_kind), settings), err)) return false;
   const GLenum e = glGetError();
   if (e != GL_NO_ERROR) {
     *err = "GL error " + std::to_string(e) + " while uploading the scene";
@@ -282,7 +308,7 @@ float srgbToLinear(float c) {
 }  // namespace
 
 void Renderer::drawBackground(const CameraMatrices& camera) {
-  Program* p = program(backgroundKey(scene_->env_kind), nullptr);
+  Program* p = program(auditedKey(backgroundKey(scene_->env_kind), settings_), nullptr);
   glUseProgram(p->program.id());
   const glm::mat4 identity(1.0f);
   glUniformMatrix4fv(p->u_model, 1, GL_FALSE, glm::value_ptr(identity));

@@ -20,10 +20,20 @@ struct Background {
   glm::vec3 color{0.0f};  // sRGB-encoded, [0, 1] (for Color)
 };
 
+// A numerics audit output (docs/numerics.md), for tests only: never set from the CLI. It
+// needs a float target (OffscreenTarget::createAudit): the values are not sRGB-encoded.
+enum class AuditOutput {
+  None,
+  LinearColor,  // the linear colour before the clamp and the sRGB encode
+  Reflection,   // the world-space environment lookup direction (reflection or background ray)
+};
+
 struct RenderSettings {
   int part = 4;  // worksheet part 1..4
   Background background;
   TangentFrameRequest tangent_frame = TangentFrameRequest::Auto;
+  AuditOutput audit = AuditOutput::None;
+  bool audit_unguarded = false;  // audit only: drop the normal-map texel guard (plants NaN)
 };
 
 // The shader variant of one draw: derived from the scene by shaderKeyFor (a pure function).
@@ -34,6 +44,8 @@ struct ShaderKey {
   bool texcoord = false;
   bool tangent_attribute = false;
   bool base_color_map = false;
+  AuditOutput audit = AuditOutput::None;
+  bool audit_unguarded = false;
   auto operator<=>(const ShaderKey&) const = default;
   std::string defines() const;  // the #define lines of this variant
 };
@@ -70,6 +82,10 @@ class Renderer {
   bool reversedZ() const { return reversed_z_; }
   int compiledVariants() const { return int(programs_.size()); }
   const RenderSettings& settings() const { return settings_; }
+  // GL names of the uploaded 2D texture of scene image `image` (0 when not uploaded) and of
+  // the environment cube map (0 when none), for tests that query texture state.
+  unsigned textureId(int image) const;
+  unsigned environmentTexture() const { return env_cube_.id(); }
 
  private:
   struct Program {

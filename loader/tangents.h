@@ -1,0 +1,17 @@
+// Per-vertex tangents generated from POSITION, NORMAL and TEXCOORD_0: the Uv tangent frame.
+// CPU only, no GL.
+#pragma once
+
+#include <vector>
+
+#include "scene.h"
+
+namespace gp {
+
+// One tangent per vertex of `prim` (xyz unit, orthogonal to the normal; w = +-1 such that
+// cross(normal, xyz) * w points image-up, along -dP/dv, since glTF's v runs down the image).
+// Empty when `prim` has no TEXCOORD_0. Triangles with degenerate UVs are left out; a vertex
+// no usable triangle reaches gets any unit perpendicular to its normal and w = +1.
+std::vector<glm::vec4> generateUvTangents(const Primitive& prim);
+
+}  // namespace gp

@@ -1,0 +1,55 @@
+// Headless backends: the one asked for is the one that renders; one asked for by name that
+// cannot start exits 3 with no silent fallback; auto falls back from OSMesa to EGL.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+
+namespace {
+
+struct Result {
+  int code = -1;
+  std::string output;
+};
+
+Result run(const std::string& env, const std::string& args) {
+  Result r;
+  const std::string out = (std::filesystem::path(GP_BINARY_DIR) / "backend-test.png").string();
+  const std::string cmd = env + " " + GP_CLI + " render " + GP_SOURCE_DIR +
+                          "/samples/worksheet/worksheet.gltf --size 32 -o " + out + " --timings " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf;
+  size_t n;
+  while (p && (n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
+  const int status = p ? pclose(p) : -1;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+TEST(Backend, EachBackendRendersAndSaysSo) {
+  for (const char* b : {"osmesa", "egl"}) {
+    const Result r = run("", std::string("--backend ") + b);
+    EXPECT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find(std::string("{\"backend\": \"") + b + "\""), std::string::npos) << r.output;
+  }
+}
+
+TEST(Backend, NamedBackendThatCannotStartExits3) {
+  Result r = run("GP_EGL_LIBRARY=/nonexistent/libEGL.so.1", "--backend egl");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.output.find("EGL: libEGL.so.1 is not installed"), std::string::npos) << r.output;
+  r = run("GP_OSMESA_LIBRARY=/nonexistent/libOSMesa.so.8", "--backend osmesa");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.output.find("OSMesa: libOSMesa is not installed"), std::string::npos) << r.output;
+}
+
+TEST(Backend, AutoFallsBackToEglWithoutOsmesa) {
+  const Result r = run("GP_OSMESA_LIBRARY=/nonexistent/libOSMesa.so.8", "--backend auto");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("{\"backend\": \"egl\""), std::string::npos) << r.output;
+}
+
+}  // namespace
