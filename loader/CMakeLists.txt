@@ -1,6 +1,21 @@
-add_library(gp_loader STATIC gltf_loader.cpp image.cpp metrics.cpp
-  validate.cpp fs_confine.cpp)
+add_library(gp_loader STATIC gltf_loader.cpp image.cpp metrics.cpp tangents.cpp
+  validate.cpp fs_confine.cpp panorama.cpp prefilter.cpp)
 target_include_directories(gp_loader PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(gp_loader PRIVATE ${GP_WARNINGS})
-target_link_libraries(gp_loader PUBLIC glm::glm PRIVATE TinyGLTF::TinyGLTF PkgConfig::OIIO)
+target_link_libraries(gp_loader PUBLIC glm::glm PRIVATE TinyGLTF::TinyGLTF ${CMAKE_DL_LIBS})
+target_include_directories(gp_loader SYSTEM PRIVATE /usr/include/stb)
+
+# OpenImageIO lives in a module opened on first use (image_oiio.h): a PNG/JPEG render
+# never loads its ~260 shared libraries.
+add_library(gltf-preview-oiio MODULE image_oiio.cpp)
+set_target_properties(gltf-preview-oiio PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/viewer
+                      CXX_VISIBILITY_PRESET hidden)
+target_compile_options(gltf-preview-oiio PRIVATE ${GP_WARNINGS})
+target_include_directories(gltf-preview-oiio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gltf-preview-oiio PRIVATE PkgConfig::OIIO glm::glm)
+set_source_files_properties(image.cpp PROPERTIES COMPILE_DEFINITIONS
+  GP_OIIO_MODULE_BUILD_PATH="${CMAKE_BINARY_DIR}/viewer/gltf-preview-oiio.so")
+add_dependencies(gp_loader gltf-preview-oiio)
+# Looked up as ../lib/gltf-preview/ from the executable (image.cpp).
+install(TARGETS gltf-preview-oiio LIBRARY DESTINATION lib/gltf-preview)
 target_compile_definitions(gp_loader PUBLIC GLM_FORCE_XYZW_ONLY)

@@ -13,6 +13,7 @@
 #include "fs_confine.h"
 #include "image.h"
 #include "loader.h"
+#include "tangents.h"
 #include "validate.h"
 
 namespace gp {
@@ -280,6 +281,8 @@ class SceneBuilder {
     prim->indices = toTriangleList(indices, mode);
     prim->material = gp.material;
     if (prim->normals.empty()) flatNormals(prim);
+    if (gp.material >= 0 && m_.materials[size_t(gp.material)].normalTexture.index >= 0)
+      prim->uv_tangents = generateUvTangents(*prim);  // empty without TEXCOORD_0
     return true;
   }
 

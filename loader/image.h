@@ -1,5 +1,6 @@
-// The project's image module: the only code that includes image-library
-// headers. Decodes and encodes images with straight (unassociated) alpha.
+// The project's image module: the only code that includes image-library headers. PNG, JPEG
+// and HDR go through stb (a light path); EXR, other formats and image comparison through
+// OpenImageIO, loaded on first use. Straight (unassociated) alpha on read and write.
 #pragma once
 
 #include <cstdint>
@@ -14,6 +15,10 @@ namespace gp {
 // top row first. `what` names the source in messages. False + `err` on failure.
 bool decodeImage(const std::vector<uint8_t>& bytes, const std::string& what, Image* out,
                  std::string* err);
+
+// The same decode through OpenImageIO, whatever the format (for tests of the two paths).
+bool decodeImageWithOiio(const std::vector<uint8_t>& bytes, const std::string& what, Image* out,
+                         std::string* err);
 
 struct ImageProbe {
   int width = 0, height = 0, channels = 0;
