@@ -29,7 +29,9 @@ else()
   # then compares them at the tolerance of conventions.md (compare exits 4 on a mismatch).
   set(GP_WINDOW_OUT ${CMAKE_BINARY_DIR}/window-out)
   function(gp_window_test name scene)
-    cmake_parse_arguments(W "" "SIZE;RESIZE_FROM" "ARGS" ${ARGN})
+    # ARGS go to both; VIEW_ARGS only to the window (scripted keys, drops); HEADLESS_ARGS only
+    # to the headless render (the options those keys and drops stand for).
+    cmake_parse_arguments(W "" "SIZE;RESIZE_FROM" "ARGS;VIEW_ARGS;HEADLESS_ARGS" ${ARGN})
     set(view_size ${W_SIZE})
     set(resize "")
     if(W_RESIZE_FROM)
@@ -41,7 +43,8 @@ else()
         -DCLI=$<TARGET_FILE:gltf-preview> -DVIEW=$<TARGET_FILE:gltf-preview-view>
         -DXVFB_RUN=${GP_XVFB_RUN} -DSCENE=${CMAKE_SOURCE_DIR}/${scene}
         -DOUT=${GP_WINDOW_OUT}/${name} -DSIZE=${W_SIZE} -DVIEW_SIZE=${view_size}
-        "-DRESIZE=${resize}" "-DARGS=${W_ARGS}"
+        "-DRESIZE=${resize}" "-DARGS=${W_ARGS}" "-DVIEW_ARGS=${W_VIEW_ARGS}"
+        "-DHEADLESS_ARGS=${W_HEADLESS_ARGS}"
         -P ${CMAKE_CURRENT_LIST_DIR}/window_parity.cmake)
     set_tests_properties(window.${name} PROPERTIES LABELS window TIMEOUT 180)
   endfunction()
@@ -58,4 +61,21 @@ else()
                  RESIZE_FROM 320x240)
   gp_window_test(worksheet_auto_resized samples/worksheet/worksheet.gltf SIZE 480x320
                  RESIZE_FROM 256x400 ARGS --camera auto --part 3)
+  # Keys and drops through the window's own handlers, against the options they stand for.
+  gp_window_test(keys_part2 samples/worksheet/worksheet.gltf SIZE 320x320
+                 VIEW_ARGS --keys 2 HEADLESS_ARGS --part 2)
+  gp_window_test(keys_bump_off samples/nissibeach/nissibeach.gltf SIZE 320x320
+                 VIEW_ARGS --keys N HEADLESS_ARGS --part 3)
+  gp_window_test(keys_background_off samples/worksheet/worksheet.gltf SIZE 320x320
+                 VIEW_ARGS --keys B HEADLESS_ARGS --background "#000000")
+  gp_window_test(keys_tangent_uv samples/worksheet/worksheet.gltf SIZE 320x320
+                 VIEW_ARGS --keys TT HEADLESS_ARGS --tangent-frame uv)
+  gp_window_test(keys_cycle_to_auto samples/worksheet/worksheet.gltf SIZE 400x300
+                 VIEW_ARGS --keys C HEADLESS_ARGS --camera auto)
+  # F moves the glTF camera (to the auto camera's distance), R must bring its own pose back.
+  gp_window_test(keys_frame_reset samples/worksheet/worksheet.gltf SIZE 320x320
+                 VIEW_ARGS --keys FR)
+  gp_window_test(drop_environment_folder samples/worksheet/worksheet.gltf SIZE 320x320
+                 VIEW_ARGS --drop ${CMAKE_SOURCE_DIR}/samples/nissibeach
+                 HEADLESS_ARGS --env ${CMAKE_SOURCE_DIR}/samples/nissibeach)
 endif()

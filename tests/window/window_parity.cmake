@@ -1,20 +1,22 @@
 # One window parity test (cmake -P): headless render, window screenshot under Xvfb, compare.
 # Inputs: CLI, VIEW, XVFB_RUN, SCENE, OUT (path without extension), SIZE, VIEW_SIZE, RESIZE,
-# ARGS (extra options for both).
+# ARGS (extra options for both), VIEW_ARGS (window only), HEADLESS_ARGS (headless only).
 get_filename_component(out_dir ${OUT} DIRECTORY)
 file(MAKE_DIRECTORY ${out_dir})
 # ARGS and RESIZE arrive as CMake lists; expanded unquoted, each item is one argument.
 set(extra ${ARGS})
 set(resize ${RESIZE})
+set(view_extra ${VIEW_ARGS})
+set(headless_extra ${HEADLESS_ARGS})
 
-execute_process(COMMAND ${CLI} render ${SCENE} --size ${SIZE} ${extra} -o ${OUT}.headless.png
+execute_process(COMMAND ${CLI} render ${SCENE} --size ${SIZE} ${extra} ${headless_extra} -o ${OUT}.headless.png
                 RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "headless render failed (exit ${rc})")
 endif()
 
 execute_process(COMMAND ${XVFB_RUN} -a -s "-screen 0 1920x1080x24"
-                        ${VIEW} ${SCENE} --size ${VIEW_SIZE} ${resize} ${extra}
+                        ${VIEW} ${SCENE} --size ${VIEW_SIZE} ${resize} ${extra} ${view_extra}
                         --screenshot ${OUT}.window.png --frames 3
                 RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)

@@ -2,6 +2,7 @@
 // renderer into an OffscreenTarget, blits it to the window, and reads screenshots back from
 // the window's front buffer after the swap, so a screenshot is what the person sees.
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -45,6 +46,8 @@ Takes the shared options of `gltf-preview render` (--size, --scene, --camera, --
   --resize WxH        scripted: resize the window to WxH after the first frame; the last frame
                       and the screenshot come after the new framebuffer size is in effect
   --timings           on exit, frame times (median, min, max in ms) as JSON on stderr
+  --drop PATH         scripted: drop PATH onto the window before the first frame (repeatable)
+  --keys KEYS         scripted: press KEYS (e.g. 3TB) in order before the first frame
 )";
 
 const char* kKeysText = R"(Keys and mouse:
@@ -91,10 +94,18 @@ FrameStats stats(std::vector<double> v) {
   return s;
 }
 
+// Scripted input for tests: what a person would do, applied before the first frame.
+struct ViewScript {
+  int resize_w = 0, resize_h = 0;  // --resize WxH (after the first frame)
+  std::vector<std::string> drops;  // --drop PATH, each as one drop
+  std::string keys;                // --keys KEYS, pressed in order
+};
+
 class Viewer {
  public:
-  Viewer(const Options& o, int resize_w, int resize_h)
-      : o_(o), resize_w_(resize_w), resize_h_(resize_h), doc_(loadOptions(o)), bg_(o.background) {
+  Viewer(const Options& o, const ViewScript& script)
+      : o_(o), script_(script), resize_w_(script.resize_w), resize_h_(script.resize_h),
+        doc_(loadOptions(o)), bg_(o.background) {
     settings_.part = o.part;
     settings_.tangent_frame = o.tangent_frame;
   }
@@ -134,6 +145,7 @@ class Viewer {
   void onDrop(const std::vector<std::string>& paths);
 
   const Options& o_;
+  const ViewScript& script_;
   int resize_w_, resize_h_;
   GlfwWindow window_;
   Renderer renderer_;
@@ -445,6 +457,10 @@ int Viewer::run() {
   }
 
   front_readable_ = probeFrontBuffer();
+  window_.framebufferSize(&fb_w_, &fb_h_);
+  for (const auto& d : script_.drops) onDrop({d});
+  // GLFW's codes for digits and letters are their ASCII (upper case) codes.
+  for (const char c : script_.keys) onKey(std::toupper(static_cast<unsigned char>(c)));
   if (o_.verbosity >= 2)
     message(front_readable_ ? "screenshots read the front buffer after the swap"
                             : "the front buffer cannot be read here: screenshots read the back buffer before the swap");
@@ -529,18 +545,27 @@ int Viewer::run() {
 }
 
 // Takes the view-only scripting options that the shared parser does not know.
-std::string takeViewOptions(std::vector<std::string>* args, int* resize_w, int* resize_h) {
+std::string takeViewOptions(std::vector<std::string>* args, ViewScript* script) {
   for (size_t i = 0; i < args->size(); ++i) {
-    if ((*args)[i] != "--resize") continue;
-    if (i + 1 >= args->size()) return "--resize needs WxH";
+    const std::string a = (*args)[i];
+    if (a != "--resize" && a != "--drop" && a != "--keys") continue;
+    if (i + 1 >= args->size()) return a + " needs a value";
     const std::string v = (*args)[i + 1];
-    const auto x = v.find('x');
-    int w = 0, h = 0;
-    if (x == std::string::npos || std::sscanf(v.c_str(), "%dx%d", &w, &h) != 2 || w < 1 || h < 1 ||
-        w > 16384 || h > 16384)
-      return "--resize " + v + ": expected WxH, from 1 to 16384";
-    *resize_w = w;
-    *resize_h = h;
+    if (a == "--resize") {
+      int w = 0, h = 0;
+      if (v.find('x') == std::string::npos || std::sscanf(v.c_str(), "%dx%d", &w, &h) != 2 || w < 1 ||
+          h < 1 || w > 16384 || h > 16384)
+        return "--resize " + v + ": expected WxH, from 1 to 16384";
+      script->resize_w = w;
+      script->resize_h = h;
+    } else if (a == "--drop") {
+      script->drops.push_back(v);
+    } else {
+      for (const char c : v)
+        if (!std::strchr("1234bntfrcshBNTFRCSH", c))
+          return "--keys " + v + ": '" + std::string(1, c) + "' is not one of 1 2 3 4 B N T F R C S H";
+      script->keys += v;
+    }
     args->erase(args->begin() + long(i), args->begin() + long(i) + 2);
     --i;
   }
@@ -556,17 +581,17 @@ int main(int argc, char** argv) {
       std::cout << kUsageText << "\n" << kKeysText;
       return kOk;
     }
-  int resize_w = 0, resize_h = 0;
-  std::string e = takeViewOptions(&args, &resize_w, &resize_h);
+  ViewScript script;
+  std::string e = takeViewOptions(&args, &script);
   Options o;
   if (e.empty()) e = parseOptions(args, &o, true);
   if (e.empty() && o.inputs.size() != 1) e = "view takes one SCENE";
-  if (e.empty() && resize_w > 0 && o.frames < 1) e = "--resize needs --frames N";
+  if (e.empty() && script.resize_w > 0 && o.frames < 1) e = "--resize needs --frames N";
   if (!e.empty()) {
     std::cerr << "gltf-preview-view: " << e << " (see --help)\n";
     return kUsage;
   }
   if (o.ssaa > 1) std::cerr << "gltf-preview-view: --ssaa is not applied in the window (it renders at --ssaa 1)\n";
   if (o.camera == "all") std::cerr << "gltf-preview-view: --camera all: starting with the first camera (C cycles)\n";
-  return Viewer(o, resize_w, resize_h).run();
+  return Viewer(o, script).run();
 }
