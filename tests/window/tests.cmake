@@ -2,7 +2,7 @@
 # and its screenshots are compared with headless renders under Xvfb.
 target_link_libraries(gp_unit_tests PRIVATE gp_view)
 
-# Exit codes of cli.md that need no display: usage (1) and a context failure with no display (3).
+# Exit codes of cli.md that need no display: usage (1), input (2), no display (3).
 function(gp_window_exit_test name expect text)
   add_test(NAME window.${name}
     COMMAND ${CMAKE_COMMAND} "-DCMD=${ARGN}" -DEXPECT=${expect} "-DMESSAGE=${text}"
@@ -14,6 +14,9 @@ if(GP_BUILD_VIEWER)
                       $<TARGET_FILE:gltf-preview-view> x.gltf --bogus)
   gp_window_exit_test(usage_resize_needs_frames 1 "--resize needs --frames"
                       $<TARGET_FILE:gltf-preview-view> x.gltf --resize 10x10)
+  # A scripted run loads the scene before it opens the window: no display needed for exit 2.
+  gp_window_exit_test(missing_scene 2 "no such file"
+                      $<TARGET_FILE:gltf-preview-view> ${CMAKE_BINARY_DIR}/missing.gltf --frames 2)
   gp_window_exit_test(no_display 3 "DISPLAY"
                       ${CMAKE_COMMAND} -E env --unset=DISPLAY --unset=WAYLAND_DISPLAY
                       $<TARGET_FILE:gltf-preview-view> ${CMAKE_SOURCE_DIR}/samples/worksheet/worksheet.gltf)
@@ -46,11 +49,10 @@ else()
         "-DRESIZE=${resize}" "-DARGS=${W_ARGS}" "-DVIEW_ARGS=${W_VIEW_ARGS}"
         "-DHEADLESS_ARGS=${W_HEADLESS_ARGS}"
         -P ${CMAKE_CURRENT_LIST_DIR}/window_parity.cmake)
-    set_tests_properties(window.${name} PROPERTIES LABELS window TIMEOUT 180)
+    # One Xvfb at a time within a test run: fewer display-number races (see window_parity.cmake).
+    set_tests_properties(window.${name} PROPERTIES LABELS window TIMEOUT 180 RESOURCE_LOCK xvfb)
   endfunction()
 
-  gp_window_exit_test(missing_scene 2 "no such file"
-                      ${GP_XVFB_RUN} -a $<TARGET_FILE:gltf-preview-view> ${CMAKE_BINARY_DIR}/missing.gltf --frames 2)
   gp_window_test(worksheet_parity samples/worksheet/worksheet.gltf SIZE 512x512)
   gp_window_test(nissibeach_parity samples/nissibeach/nissibeach.gltf SIZE 512x512)
   gp_window_test(worksheet_auto_part2 samples/worksheet/worksheet.gltf SIZE 400x300

@@ -15,12 +15,20 @@ if(NOT rc EQUAL 0)
   message(FATAL_ERROR "headless render failed (exit ${rc})")
 endif()
 
-execute_process(COMMAND ${XVFB_RUN} -a -s "-screen 0 1920x1080x24"
-                        ${VIEW} ${SCENE} --size ${VIEW_SIZE} ${resize} ${extra} ${view_extra}
-                        --screenshot ${OUT}.window.png --frames 3
-                RESULT_VARIABLE rc)
+# xvfb-run -a picks the first free display number; two runs starting at once (another build's
+# tests) can pick the same one, and the loser's Xvfb fails to start. That is retried.
+foreach(attempt 1 2 3)
+  execute_process(COMMAND ${XVFB_RUN} -a -s "-screen 0 1920x1080x24"
+                          ${VIEW} ${SCENE} --size ${VIEW_SIZE} ${resize} ${extra} ${view_extra}
+                          --screenshot ${OUT}.window.png --frames 3
+                  RESULT_VARIABLE rc ERROR_VARIABLE err)
+  string(FIND "${err}" "Xvfb failed to start" xvfb_failed)
+  if(xvfb_failed LESS 0)
+    break()
+  endif()
+endforeach()
 if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "window screenshot failed (exit ${rc})")
+  message(FATAL_ERROR "window screenshot failed (exit ${rc}): ${err}")
 endif()
 
 execute_process(COMMAND ${CLI} compare ${OUT}.window.png ${OUT}.headless.png RESULT_VARIABLE rc)
