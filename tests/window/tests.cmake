@@ -63,6 +63,8 @@ else()
                  RESIZE_FROM 320x240)
   gp_window_test(worksheet_auto_resized samples/worksheet/worksheet.gltf SIZE 480x320
                  RESIZE_FROM 256x400 ARGS --camera auto --part 3)
+  # Multisampled: the window's blit resolves the samples as the headless readback does.
+  gp_window_test(nissibeach_msaa4 samples/nissibeach/nissibeach.gltf SIZE 300x300 ARGS --msaa 4)
   # Keys and drops through the window's own handlers, against the options they stand for.
   gp_window_test(keys_part2 samples/worksheet/worksheet.gltf SIZE 320x320
                  VIEW_ARGS --keys 2 HEADLESS_ARGS --part 2)
