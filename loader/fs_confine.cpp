@@ -6,6 +6,7 @@
 
 #include <cerrno>
 #include <climits>
+#include <cstdio>
 #include <cstdlib>
 #include <cctype>
 #include <cstring>
@@ -13,9 +14,9 @@
 namespace gp::detail {
 namespace {
 
+// A limit in the unit --limit takes it in, or in bytes when it is not whole megabytes.
 std::string megabytes(uint64_t bytes) {
-  const uint64_t mb = bytes / (1024 * 1024);
-  return std::to_string(mb) + " MB";
+  return bytes % (uint64_t(1) << 20) == 0 ? std::to_string(bytes >> 20) + " MB" : std::to_string(bytes) + " bytes";
 }
 
 // A scheme is `ALPHA *( ALPHA / DIGIT / "+" / "-" / "." ) ":"` (RFC 3986); data: never
@@ -184,6 +185,20 @@ std::string tinygltfUriDecode(const std::string& uri) {
       i += 2;
     } else {
       out += uri[i];
+    }
+  }
+  return out;
+}
+
+std::string printable(const std::string& s) {
+  std::string out;
+  for (unsigned char c : s) {
+    if (c >= 0x20 && c != 0x7f) {
+      out += char(c);
+    } else {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      out += buf;
     }
   }
   return out;

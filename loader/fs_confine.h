@@ -29,6 +29,9 @@ tinygltf::FsCallbacks confinedCallbacks(FsConfine* confine);
 // (its dlib::urldecode: "%XX" and '+' as a space), to find a URI's refusal.
 std::string tinygltfUriDecode(const std::string& uri);
 
+// `s` with control bytes (a NUL from "%00", a newline) written as \xNN, for messages.
+std::string printable(const std::string& s);
+
 // Reads a whole regular file of at most `max_bytes` bytes, checking its size with
 // fstat before reading. False + `err` (a sentence naming `path`) otherwise.
 bool readRegularFile(const std::string& path, uint64_t max_bytes, const char* limit_name,

@@ -27,8 +27,17 @@ constexpr const char* kQuantization = "KHR_mesh_quantization";
 constexpr const char* kTextureTransform = "KHR_texture_transform";
 constexpr const char* kUnlit = "KHR_materials_unlit";
 
+// The extensions the tool renders; any other is refused when required and ignored, with
+// one warning, when only used.
+bool implementedExtension(const std::string& e) {
+  return e == kIbl || e == kQuantization || e == kTextureTransform || e == kUnlit;
+}
+
 std::string str(uint64_t v) { return std::to_string(v); }
-std::string mb(uint64_t bytes) { return std::to_string(bytes >> 20) + " MB"; }
+// A limit in the unit --limit takes it in, or in bytes when it is not whole megabytes.
+std::string mb(uint64_t bytes) {
+  return bytes % (uint64_t(1) << 20) == 0 ? std::to_string(bytes >> 20) + " MB" : std::to_string(bytes) + " bytes";
+}
 
 uint32_t le32(const unsigned char* p) {
   return uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24;
@@ -148,7 +157,7 @@ void checkRequiredExtensions(const unsigned char* json, size_t size) {
   auto it = doc.find("extensionsRequired");
   if (it == doc.end() || !it->is_array()) return;
   for (const auto& e : *it)
-    if (e.is_string() && e != kIbl && e != kQuantization)
+    if (e.is_string() && !implementedExtension(e.get<std::string>()))
       fail("extensionsRequired", "required extension " + e.get<std::string>() + " is not supported",
            LoadStatus::Unsupported);
 }
@@ -275,22 +284,16 @@ class Validator {
                      str(size) + ")");
   }
 
-  // The extensions the tool renders; any other is refused when required and ignored, with
-  // one warning, when only used.
-  static bool implemented(const std::string& e) {
-    return e == kIbl || e == kQuantization || e == kTextureTransform || e == kUnlit;
-  }
-
   void checkExtensions() {
     for (const auto& e : m_.extensionsRequired) {
       if (e == kQuantization) quantized_ = true;
-      if (!implemented(e))
+      if (!implementedExtension(e))
         fail("extensionsRequired", "required extension " + e + " is not supported", LoadStatus::Unsupported);
     }
     std::set<std::string> warned;
     for (const auto& e : m_.extensionsUsed) {
       if (e == kQuantization) quantized_ = true;
-      if (!implemented(e) && warned.insert(e).second)
+      if (!implementedExtension(e) && warned.insert(e).second)
         warn("extensionsUsed", "extension " + e + " is not implemented and is ignored");
     }
   }
@@ -790,7 +793,8 @@ class Validator {
       for (const auto& p : m_.meshes[size_t(node.mesh)].primitives) {
         const int mode = p.mode < 0 ? TINYGLTF_MODE_TRIANGLES : p.mode;
         if (mode < TINYGLTF_MODE_TRIANGLES || !p.attributes.count("POSITION")) continue;
-        reached_primitives_.push_back(&p);
+        reached_primitives_.push_back({&p, idx("meshes", size_t(node.mesh)) + ".primitives[" +
+                                               str(size_t(&p - m_.meshes[size_t(node.mesh)].primitives.data())) + "]"});
         if (p.material < 0) continue;
         const auto& mat = m_.materials[size_t(p.material)];
         // TEXCOORD_0 and TEXCOORD_1 are read; a normal map needs its set present.
@@ -877,14 +881,14 @@ class Validator {
   }
 
   void checkDecodedBudget() {
-    for (const auto* p : reached_primitives_) {
+    for (const auto& [p, path] : reached_primitives_) {
       const uint64_t vertices = m_.accessors[size_t(p->attributes.at("POSITION"))].count;
       const uint64_t indices = p->indices >= 0 ? m_.accessors[size_t(p->indices)].count : vertices;
       // Positions, normals, texcoords and tangents as float; a strip or fan as a list;
       // without NORMAL the vertices are unwelded per triangle corner.
       uint64_t bytes = vertices * 48 + indices * 12;
       if (!p->attributes.count("NORMAL")) bytes += indices * 3 * 48;
-      addDecoded(bytes, "meshes");
+      addDecoded(bytes, path);
     }
   }
 
@@ -907,7 +911,7 @@ class Validator {
   std::set<int> checked_values_;
   const tinygltf::Value* ibl_lights_ = nullptr;
   std::vector<ImageProbe> probes_;
-  std::vector<const tinygltf::Primitive*> reached_primitives_;
+  std::vector<std::pair<const tinygltf::Primitive*, std::string>> reached_primitives_;
   uint64_t decoded_ = 0;
 };
 

@@ -1,0 +1,27 @@
+// Runs one render in a worker process with a deadline (--timeout). A stuck llvmpipe
+// draw or image decode cannot be cancelled inside its process, and fork() after
+// llvmpipe has started its threads is unsafe, so the supervisor forks before any GL
+// context exists in this process and kills the worker on timeout.
+#pragma once
+
+#include <functional>
+#include <string>
+
+namespace gp {
+
+// Exit codes of cli.md that the supervisor itself produces.
+constexpr int kSupervisorCrash = 3;    // the worker died from a signal
+constexpr int kSupervisorTimeout = 6;  // the worker ran past the deadline (killed)
+
+// Forks a worker that runs `work` and exits with its result; waits at most
+// `timeout_s` seconds, then SIGKILLs it. Returns the worker's exit code, or
+// kSupervisorTimeout / kSupervisorCrash with `message` saying what happened ("" on a
+// normal exit). No GL context may be current or exist in the calling process.
+int runSupervised(const std::function<int()>& work, double timeout_s, std::string* message);
+
+// Test-only hooks honoured by a worker for `input`: GP_TEST_STALL_MS (milliseconds
+// to sleep before the work) and GP_TEST_CRASH (raise SIGSEGV), each limited to inputs
+// whose path contains GP_TEST_MATCH when that is set. Does nothing when unset.
+void applyTestHooks(const std::string& input);
+
+}  // namespace gp
