@@ -24,6 +24,8 @@ using detail::idx;
 namespace {
 
 constexpr const char* kIbl = "EXT_lights_image_based";
+constexpr const char* kTextureTransform = "KHR_texture_transform";
+constexpr const char* kUnlit = "KHR_materials_unlit";
 
 // Encoded bytes of each image, kept by the image hook while tinygltf parses;
 // decoding waits until the scene is validated and known to use the image.
@@ -88,6 +90,50 @@ const tinygltf::Value* member(const tinygltf::Value& v, const char* key) {
   return &v.Get(key);
 }
 
+// KHR_texture_transform: uv' = T(offset) * R(rotation) * S(scale) * (uv, 1). R is, row by
+// row, [cos sin; -sin cos]: counter-clockwise in glTF's V-down UV space, as three.js, Babylon.js
+// and the TextureTransformTest sample have it (the README's column-major GLSL listing is the
+// transpose: KhronosGroup/glTF#1563).
+glm::mat3 textureTransformMatrix(const tinygltf::Value& x) {
+  auto number = [&](const char* key, int k, double fallback) {
+    const auto* v = member(x, key);
+    return v && v->IsArray() && int(v->ArrayLen()) > k ? v->Get(k).GetNumberAsDouble() : fallback;
+  };
+  const auto* rot_v = member(x, "rotation");
+  const double r = rot_v && rot_v->IsNumber() ? rot_v->GetNumberAsDouble() : 0.0;
+  const float c = float(std::cos(r)), s = float(std::sin(r));
+  glm::mat3 t(1.0f), rot(1.0f), scale(1.0f);
+  t[2] = glm::vec3(float(number("offset", 0, 0.0)), float(number("offset", 1, 0.0)), 1.0f);
+  rot[0] = glm::vec3(c, -s, 0.0f);  // glm is column-major: columns of [cos sin; -sin cos]
+  rot[1] = glm::vec3(s, c, 0.0f);
+  scale[0][0] = float(number("scale", 0, 1.0));
+  scale[1][1] = float(number("scale", 1, 1.0));
+  return t * rot * scale;
+}
+
+// A camera world matrix without scale or shear: unit, orthogonal columns (to 1e-6).
+bool isRigid(const glm::dmat4& m) {
+  const glm::dvec3 c[3] = {glm::dvec3(m[0]), glm::dvec3(m[1]), glm::dvec3(m[2])};
+  constexpr double kTol = 1e-6;
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(glm::dot(c[i], c[i]) - 1.0) > kTol) return false;
+    for (int j = i + 1; j < 3; ++j)
+      if (std::abs(glm::dot(c[i], c[j])) > kTol) return false;
+  }
+  return true;
+}
+
+// The Uv frame's tangents from the texture coordinate set the normal map reads.
+std::vector<glm::vec4> uvTangentsFor(const Primitive& prim, int texcoord) {
+  if (texcoord == 0) return generateUvTangents(prim);  // empty without TEXCOORD_0
+  Primitive from_set1;
+  from_set1.positions = prim.positions;
+  from_set1.normals = prim.normals;
+  from_set1.texcoords0 = prim.texcoords1;
+  from_set1.indices = prim.indices;
+  return generateUvTangents(from_set1);
+}
+
 }  // namespace
 
 class SceneBuilder {
@@ -100,6 +146,10 @@ class SceneBuilder {
     for (const auto& e : m_.extensionsUsed) s_->extensions_used.push_back(e);
     for (const auto& e : m_.extensionsRequired) s_->extensions_required.push_back(e);
     s_->images.resize(m_.images.size());
+    s_->image_sizes = v_.image_sizes;
+    s_->scene_index = v_.scene_index;
+    s_->file_nodes = int(m_.nodes.size());
+    s_->file_textures = int(m_.textures.size());
     buildMaterials();
     buildCameras();
     buildNodes();
@@ -115,14 +165,24 @@ class SceneBuilder {
     s_->warnings.push_back(path + ": " + what);
   }
 
-  TextureRef textureRef(int texture, int texcoord, const std::string& path, bool srgb) {
+  TextureRef textureRef(int texture, int texcoord, const tinygltf::ExtensionMap& extensions,
+                        const std::string& path, bool srgb) {
     TextureRef ref;
     if (texture < 0) return ref;
     const auto& t = m_.textures[size_t(texture)];
     if (t.source < 0) return ref;  // validateModel warned
-    if (texcoord != 0) {
-      warn(path + ".texCoord", "only TEXCOORD_0 is read; the texture is ignored");
-      return ref;
+    const auto tt = extensions.find(kTextureTransform);
+    if (tt != extensions.end()) {
+      // validateModel checked the fields' types and finiteness.
+      const tinygltf::Value& x = tt->second;
+      ref.uv_transform = textureTransformMatrix(x);
+      ref.has_uv_transform = true;
+      if (const auto* tc = member(x, "texCoord")) texcoord = tc->GetNumberAsInt();
+    }
+    if (texcoord > 1) {
+      warn(path + ".texCoord", "TEXCOORD_" + std::to_string(texcoord) +
+                                   " is not read (only TEXCOORD_0 and TEXCOORD_1); the texture is ignored");
+      return TextureRef();
     }
     ref.image = t.source;
     ref.texcoord = texcoord;
@@ -150,10 +210,16 @@ class SceneBuilder {
       mat.metallic_factor = float(pbr.metallicFactor);
       mat.roughness_factor = float(pbr.roughnessFactor);
       mat.base_color_texture = textureRef(pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord,
+                                          pbr.baseColorTexture.extensions,
                                           path + ".pbrMetallicRoughness.baseColorTexture", true);
       mat.normal_texture = textureRef(gm.normalTexture.index, gm.normalTexture.texCoord,
-                                      path + ".normalTexture", false);
+                                      gm.normalTexture.extensions, path + ".normalTexture", false);
       mat.normal_scale = float(gm.normalTexture.scale);
+      mat.double_sided = gm.doubleSided;
+      if (gm.alphaMode == "MASK") mat.alpha_mode = AlphaMode::Mask;
+      else if (gm.alphaMode == "BLEND") mat.alpha_mode = AlphaMode::Blend;
+      mat.alpha_cutoff = float(gm.alphaCutoff);
+      mat.unlit = gm.extensions.count(kUnlit) > 0;
       if (const auto* tf = member(gm.extras, "tangentFrame")) {
         const std::string v = tf->IsString() ? tf->Get<std::string>() : "";
         if (v == "worksheet") mat.tangent_frame = TangentFrameRequest::Worksheet;
@@ -210,7 +276,11 @@ class SceneBuilder {
     if (node.camera >= 0) {
       const bool seen = std::any_of(s_->camera_instances.begin(), s_->camera_instances.end(),
                                     [&](const CameraInstance& c) { return c.camera == node.camera; });
-      if (!seen) s_->camera_instances.push_back({node.camera, node_index, world});
+      if (!seen) {
+        s_->camera_instances.push_back({node.camera, node_index, world});
+        if (!isRigid(world))
+          warn(path, "the camera node's world transform has scale or shear; the view is its inverse as is");
+      }
     }
     for (int child : node.children) visit(child, world);
   }
@@ -255,6 +325,7 @@ class SceneBuilder {
     };
     const auto nrm = attribute("NORMAL");
     const auto uv = attribute("TEXCOORD_0");
+    const auto uv1 = attribute("TEXCOORD_1");
     const auto tan = attribute("TANGENT");
     if (!nrm.empty()) {
       prim->normals.resize(count);
@@ -263,6 +334,10 @@ class SceneBuilder {
     if (!uv.empty()) {
       prim->texcoords0.resize(count);
       for (size_t i = 0; i < count; ++i) prim->texcoords0[i] = glm::vec2(uv[2 * i], uv[2 * i + 1]);
+    }
+    if (!uv1.empty()) {
+      prim->texcoords1.resize(count);
+      for (size_t i = 0; i < count; ++i) prim->texcoords1[i] = glm::vec2(uv1[2 * i], uv1[2 * i + 1]);
     }
     if (!tan.empty()) {
       prim->tangents.resize(count);
@@ -281,8 +356,8 @@ class SceneBuilder {
     prim->indices = toTriangleList(indices, mode);
     prim->material = gp.material;
     if (prim->normals.empty()) flatNormals(prim);
-    if (gp.material >= 0 && m_.materials[size_t(gp.material)].normalTexture.index >= 0)
-      prim->uv_tangents = generateUvTangents(*prim);  // empty without TEXCOORD_0
+    if (gp.material >= 0 && s_->materials[size_t(gp.material)].normal_texture.present())
+      prim->uv_tangents = uvTangentsFor(*prim, s_->materials[size_t(gp.material)].normal_texture.texcoord);
     return true;
   }
 
@@ -316,6 +391,7 @@ class SceneBuilder {
         flat.positions.push_back(p->positions[k]);
         flat.normals.push_back(n);
         if (p->hasTexcoords()) flat.texcoords0.push_back(p->texcoords0[k]);
+        if (!p->texcoords1.empty()) flat.texcoords1.push_back(p->texcoords1[k]);
         if (p->hasTangents()) flat.tangents.push_back(p->tangents[k]);
       }
     }

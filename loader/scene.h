@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -36,10 +37,15 @@ struct Sampler {
 
 struct TextureRef {
   int image = -1;  // index into Scene::images, -1 = none
-  int texcoord = 0;
+  int texcoord = 0;  // 0 or 1: TEXCOORD_0 / TEXCOORD_1 (KHR_texture_transform's texCoord applied)
   Sampler sampler;
+  // KHR_texture_transform as one matrix, uv' = (uv_transform * vec3(uv, 1)).xy: T * R * S.
+  glm::mat3 uv_transform{1.0f};
+  bool has_uv_transform = false;
   bool present() const { return image >= 0; }
 };
+
+enum class AlphaMode { Opaque, Mask, Blend };
 
 struct Material {
   std::string name;
@@ -51,6 +57,10 @@ struct Material {
   float roughness_factor = 1.0f;
   // extras.tangentFrame of the material ("worksheet" selects rotate_to_normal).
   TangentFrameRequest tangent_frame = TangentFrameRequest::Auto;
+  bool double_sided = false;  // false: back faces culled; true: drawn, normal toward the eye
+  AlphaMode alpha_mode = AlphaMode::Opaque;
+  float alpha_cutoff = 0.5f;  // MASK: fragments with alpha below it are discarded
+  bool unlit = false;         // KHR_materials_unlit: the base colour as is
 };
 
 // One drawable primitive, already expanded to triangles, attributes as float.
@@ -58,6 +68,7 @@ struct Primitive {
   std::vector<glm::vec3> positions;
   std::vector<glm::vec3> normals;     // same count as positions
   std::vector<glm::vec2> texcoords0;  // empty when absent
+  std::vector<glm::vec2> texcoords1;  // TEXCOORD_1; empty when absent
   std::vector<glm::vec4> tangents;    // empty when absent (xyz, w = handedness)
   // Tangents generated from POSITION, NORMAL and TEXCOORD_0 (loader/tangents.h), the Uv
   // frame; filled when the primitive has TEXCOORD_0 and its material a normal map.
@@ -66,6 +77,8 @@ struct Primitive {
   int material = -1;                  // -1 = default material
   std::string path;                   // glTF path, e.g. "meshes[0].primitives[0]"
   bool hasTexcoords() const { return !texcoords0.empty(); }
+  // Whether TEXCOORD_<set> (0 or 1) is present.
+  bool hasTexcoordSet(int set) const { return set == 0 ? !texcoords0.empty() : set == 1 && !texcoords1.empty(); }
   bool hasTangents() const { return !tangents.empty(); }
 };
 
@@ -112,6 +125,8 @@ enum class EnvKind { BuiltIn, Cube, None };
 struct Scene {
   std::string file;  // the path the scene was read from
   std::vector<Image> images;  // decoded only where used; others stay empty
+  // Width and height of every image from its header (probed, decoded or not); 0x0 when unreadable.
+  std::vector<std::pair<int, int>> image_sizes;
   std::vector<Material> materials;
   std::vector<Mesh> meshes;
   std::vector<Camera> cameras;
@@ -123,6 +138,11 @@ struct Scene {
   std::vector<std::string> extensions_required;
   std::vector<std::string> warnings;
   int decoded_images = 0;
+  // Of the file as a whole (for `info`): the chosen glTF scene (-1 = none, root nodes used)
+  // and the file's node and texture counts.
+  int scene_index = -1;
+  int file_nodes = 0;
+  int file_textures = 0;
 };
 
 // World-space bounding sphere of the transformed vertex positions

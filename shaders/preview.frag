@@ -7,6 +7,14 @@
 //                                      or the per-vertex TANGENT (glTF or UV-generated)
 //   HAS_BASE_COLOR_MAP                 base colour texture on unit 2 (needs HAS_TEXCOORD)
 //   HAS_TEXCOORD, HAS_TANGENT          the varyings of preview.vert
+//   HAS_TEXCOORD1                      v_texcoord1 (TEXCOORD_1) is read
+//   BASE_COLOR_UV1 | NORMAL_UV1        that map reads TEXCOORD_1, else TEXCOORD_0
+//   BASE_COLOR_UV_TRANSFORM, NORMAL_UV_TRANSFORM
+//                                      KHR_texture_transform: uv' = (M * vec3(uv, 1)).xy
+//   DOUBLE_SIDED                       back faces shade with the normal turned toward the eye
+//   ALPHA_MASK | ALPHA_BLEND           base alpha below u_alpha_cutoff is discarded, or is the
+//                                      output alpha (straight; the renderer blends)
+//   UNLIT                              KHR_materials_unlit: the colour is the base colour
 //   AUDIT_LINEAR | AUDIT_REFLECTION    numerics audit (tests only, RGBA32F target): write the
 //                                      linear colour before the encode, or the lookup direction
 //   AUDIT_UNGUARDED                    audit only: drop the normal-map texel guard, so that a
@@ -18,6 +26,18 @@ in vec2 v_texcoord0;
 #endif
 #ifdef HAS_TANGENT
 in vec4 v_tangent;
+#endif
+#ifdef HAS_TEXCOORD1
+in vec2 v_texcoord1;
+#endif
+#ifdef BASE_COLOR_UV_TRANSFORM
+uniform mat3 u_base_color_uv_transform;
+#endif
+#ifdef NORMAL_UV_TRANSFORM
+uniform mat3 u_normal_uv_transform;
+#endif
+#ifdef ALPHA_MASK
+uniform float u_alpha_cutoff;
 #endif
 
 uniform bool u_reflective;      // mirror (Parts 3, 4) or texture coordinate as is
@@ -44,6 +64,35 @@ uniform sampler2D u_base_color_map;  // unit 2
 #endif
 
 out vec4 o_color;
+
+#ifdef HAS_BASE_COLOR_MAP
+vec2 baseColorUv() {
+#ifdef BASE_COLOR_UV1
+  vec2 uv = v_texcoord1;
+#else
+  vec2 uv = v_texcoord0;
+#endif
+#ifdef BASE_COLOR_UV_TRANSFORM
+  uv = (u_base_color_uv_transform * vec3(uv, 1.0)).xy;
+#endif
+  return uv;
+}
+#endif
+
+#ifdef HAS_NORMAL_MAP
+vec2 normalUv() {
+#ifdef NORMAL_UV1
+  vec2 uv = v_texcoord1;
+#else
+  vec2 uv = v_texcoord0;
+#endif
+#ifdef NORMAL_UV_TRANSFORM
+  uv = (u_normal_uv_transform * vec3(uv, 1.0)).xy;
+#endif
+  return uv;
+}
+#endif
+
 
 #ifdef ENV_BUILTIN
 // The built-in default environment, computed here with no texture: a blue sky fading to a
@@ -106,6 +155,12 @@ vec3 srgbEncode(vec3 c) {
 }
 
 void main() {
+  vec3 texdir = v_texdir;
+#ifdef DOUBLE_SIDED
+  // A back face of a double-sided material: its normal turned toward the eye (glTF).
+  if (!gl_FrontFacing) texdir = -texdir;
+#endif
+  float alpha = u_alpha;
   vec3 color;
   vec3 dir;  // the environment lookup direction (what AUDIT_REFLECTION writes)
   if (u_reflective) {
@@ -114,10 +169,10 @@ void main() {
     vec3 v = safeNormalize(v_position - u_eye, vec3(0.0, 0.0, -1.0));
     // Normalised before any use: interpolation shortens the normal, and rotate_to_normal
     // needs a unit vector.
-    vec3 n = safeNormalize(v_texdir, -v);
+    vec3 n = safeNormalize(texdir, -v);
 #ifdef HAS_NORMAL_MAP
     // Linear data: [0,1] -> [-1,1], xy scaled by normalTexture.scale, normalised.
-    vec3 t = texture(u_normal_map, v_texcoord0).rgb * 2.0 - 1.0;
+    vec3 t = texture(u_normal_map, normalUv()).rgb * 2.0 - 1.0;
 #ifdef AUDIT_UNGUARDED
     t = normalize(vec3(t.xy * u_normal_scale, t.z));
 #else
@@ -137,20 +192,29 @@ void main() {
 #endif
     vec4 base = u_base_color_factor;
 #ifdef HAS_BASE_COLOR_MAP
-    base *= texture(u_base_color_map, v_texcoord0);
+    base *= texture(u_base_color_map, baseColorUv());
+#endif
+#if defined(ALPHA_MASK)
+    if (base.a < u_alpha_cutoff) discard;
+#elif defined(ALPHA_BLEND)
+    alpha = base.a;
 #endif
     dir = reflect(v, n);
+#ifdef UNLIT
+    color = base.rgb;  // linear; the one encode below
+#else
     color = environment(dir) * base.rgb;
+#endif
   } else {
-    dir = safeNormalize(v_texdir, vec3(0.0, 0.0, -1.0));
+    dir = safeNormalize(texdir, vec3(0.0, 0.0, -1.0));
     color = environment(dir);
   }
 #if defined(AUDIT_LINEAR)
-  o_color = vec4(color, u_alpha);
+  o_color = vec4(color, alpha);
 #elif defined(AUDIT_REFLECTION)
-  o_color = vec4(dir, u_alpha);
+  o_color = vec4(dir, alpha);
 #else
   // The output's one sRGB encode.
-  o_color = vec4(srgbEncode(color), u_alpha);
+  o_color = vec4(srgbEncode(color), alpha);
 #endif
 }

@@ -1,5 +1,6 @@
 // preview.vert: the one vertex shader of the mesh and the background quad.
-// Defines honoured: HAS_TEXCOORD (a_texcoord0 is read), HAS_TANGENT (a_tangent is read).
+// Defines honoured: HAS_TEXCOORD (a_texcoord0 is read), HAS_TEXCOORD1 (a_texcoord1 is read),
+// HAS_TANGENT (a_tangent is read).
 // World positions are camera-relative (the eye is subtracted on the CPU in double).
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
@@ -10,6 +11,10 @@ out vec2 v_texcoord0;
 #ifdef HAS_TANGENT
 layout(location = 3) in vec4 a_tangent;
 out vec4 v_tangent;
+#endif
+#ifdef HAS_TEXCOORD1
+layout(location = 4) in vec2 a_texcoord1;
+out vec2 v_texcoord1;
 #endif
 
 uniform mat4 u_model;          // object to camera-relative world (identity for the quad)
@@ -34,5 +39,8 @@ void main() {
 #endif
 #ifdef HAS_TANGENT
   v_tangent = vec4(mat3(u_model) * a_tangent.xyz, a_tangent.w);
+#endif
+#ifdef HAS_TEXCOORD1
+  v_texcoord1 = a_texcoord1;
 #endif
 }

@@ -28,10 +28,11 @@ target_include_directories(gp_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/app)
 target_compile_options(gp_app PRIVATE ${GP_WARNINGS})
 target_link_libraries(gp_app PUBLIC gp_render)
 
-add_executable(gltf-preview app/main.cpp)
+find_package(nlohmann_json 3 REQUIRED)
+add_executable(gltf-preview app/main.cpp app/info_command.cpp)
 target_compile_options(gltf-preview PRIVATE ${GP_WARNINGS})
 target_compile_definitions(gltf-preview PRIVATE GP_VERSION="${PROJECT_VERSION}")
-target_link_libraries(gltf-preview PRIVATE gp_app gp_osmesa)
+target_link_libraries(gltf-preview PRIVATE gp_app gp_osmesa nlohmann_json::nlohmann_json)
 install(TARGETS gltf-preview RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The window app's CPU-only parts (orbit camera, drop handling, file watching): no GLFW, so

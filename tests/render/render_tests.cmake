@@ -14,3 +14,10 @@ gp_render_test(worksheet_env_dir samples/worksheet/worksheet.gltf --env samples/
 gp_render_test(worksheet_env_none samples/worksheet/worksheet.gltf --env none --part 4 --background "#336699")
 gp_render_test(worksheet_transparent samples/worksheet/worksheet.gltf --part 4 --background none)
 gp_render_test(orientation_part3_front tests/data/orientation/orientation.gltf --part 3 --size 256)
+# Real assets (issue 9, tests/data/assets/make_assets.py): KHR_texture_transform, doubleSided,
+# BLEND back to front over a transparent background, an orthographic mirror, a file without scenes.
+gp_render_test(assets_texture_transform tests/data/assets/texture_transform.gltf --part 3 --size 128)
+gp_render_test(assets_double_sided tests/data/assets/double_sided.gltf --part 1 --size 128)
+gp_render_test(assets_alpha_blend tests/data/assets/alpha.gltf --scene 1 --part 3 --background none --size 128)
+gp_render_test(assets_ortho_camera tests/data/assets/ortho_camera.gltf --part 3 --size 128)
+gp_render_test(assets_no_scenes tests/data/assets/no_scenes.gltf --part 3 --size 128x64)

@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "image.h"
+#include "info_command.h"
 #include "loader.h"
 #include "metrics.h"
 #include "options.h"
@@ -56,6 +57,9 @@ Usage:
   gltf-preview view SCENE [options] [--screenshot FILE --frames N]
   gltf-preview thumbnail -s SIZE INPUT OUTPUT
   gltf-preview compare A.png B.png [--tolerance L,P] [--mask sphere|background|band:N]
+  gltf-preview info SCENE [--scene N] [--part 1..4] [--tangent-frame F] [--env DIR|none]
+                          counts, image sizes, extensions, world bounds, each primitive's
+                          tangent frame and shader variant, and the warnings, as JSON on stdout
   gltf-preview --help | --version
 
 Options:
@@ -440,7 +444,7 @@ int main(int argc, char** argv) {
     o.background = Background{BackgroundMode::Transparent, glm::vec3(0.0f)};
     o.ssaa = 4;
   }
-  if (cmd != "render" && cmd != "thumbnail" && cmd != "compare") {
+  if (cmd != "render" && cmd != "thumbnail" && cmd != "compare" && cmd != "info") {
     std::cerr << "gltf-preview: unknown command '" << cmd << "' (see --help)\n";
     return kUsage;
   }
@@ -450,6 +454,7 @@ int main(int argc, char** argv) {
     return kUsage;
   }
   if (cmd == "compare") return compareCommand(o);
+  if (cmd == "info") return infoCommand(o);
   if (cmd == "thumbnail") {
     if (o.inputs.size() != 2) {
       std::cerr << "gltf-preview: thumbnail needs -s SIZE INPUT OUTPUT\n";

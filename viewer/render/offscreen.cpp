@@ -89,6 +89,13 @@ std::vector<uint8_t> OffscreenTarget::readRgba() {
   const size_t row = size_t(width_) * 4;
   for (int y = 0; y < height_; ++y)
     std::memcpy(out.data() + size_t(y) * row, bottom_up.data() + size_t(height_ - 1 - y) * row, row);
+  // Over the transparent clear (0, 0, 0, 0) the framebuffer holds colour times alpha (BLEND
+  // surfaces, multisample resolve); images are straight alpha. Alpha 0 and 255 are unchanged.
+  for (size_t i = 0; i < out.size(); i += 4) {
+    const unsigned a = out[i + 3];
+    if (a == 0 || a == 255) continue;
+    for (size_t c = 0; c < 3; ++c) out[i + c] = uint8_t(std::min(255u, (out[i + c] * 255u + a / 2) / a));
+  }
   return out;
 }
 

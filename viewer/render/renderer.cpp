@@ -1,5 +1,6 @@
 #include "renderer.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <glm/gtc/type_ptr.hpp>
@@ -10,7 +11,8 @@
 namespace gp {
 
 TangentFrame tangentFrameFor(const Primitive& prim, const Material* mat, TangentFrameRequest req) {
-  if (!mat || !mat->normal_texture.present() || !prim.hasTexcoords()) return TangentFrame::None;
+  if (!mat || !mat->normal_texture.present() || !prim.hasTexcoordSet(mat->normal_texture.texcoord))
+    return TangentFrame::None;
   if (req == TangentFrameRequest::Auto) req = mat->tangent_frame;
   switch (req) {
     case TangentFrameRequest::Worksheet: return TangentFrame::Worksheet;
@@ -31,8 +33,18 @@ ShaderKey shaderKeyFor(const Primitive& prim, const Material* mat, EnvKind env, 
   // The per-vertex frames read a tangent attribute: TANGENT for Gltf, the generated UV
   // tangents for Uv (Primitive::uv_tangents, or generated at upload when the loader left none).
   k.tangent_attribute = frame == TangentFrame::Gltf || frame == TangentFrame::Uv;
-  k.base_color_map = part >= 3 && mat && mat->base_color_texture.present() && prim.hasTexcoords();
-  k.texcoord = k.normal_map || k.base_color_map;
+  k.base_color_map = part >= 3 && mat && mat->base_color_texture.present() &&
+                     prim.hasTexcoordSet(mat->base_color_texture.texcoord);
+  k.base_color_uv1 = k.base_color_map && mat->base_color_texture.texcoord == 1;
+  k.normal_uv1 = k.normal_map && mat->normal_texture.texcoord == 1;
+  k.base_color_uv_transform = k.base_color_map && mat->base_color_texture.has_uv_transform;
+  k.normal_uv_transform = k.normal_map && mat->normal_texture.has_uv_transform;
+  k.texcoord = (k.normal_map && !k.normal_uv1) || (k.base_color_map && !k.base_color_uv1);
+  k.texcoord1 = k.normal_uv1 || k.base_color_uv1;
+  k.double_sided = mat && mat->double_sided;
+  // The material's alpha and unlit flag act where the material's colour is read (Parts 3, 4).
+  k.alpha_mode = part >= 3 && mat ? mat->alpha_mode : AlphaMode::Opaque;
+  k.unlit = part >= 3 && mat && mat->unlit;
   return k;
 }
 
@@ -50,6 +62,15 @@ std::string ShaderKey::defines() const {
   if (texcoord) d += "#define HAS_TEXCOORD\n";
   if (tangent_attribute) d += "#define HAS_TANGENT\n";
   if (base_color_map) d += "#define HAS_BASE_COLOR_MAP\n";
+  if (texcoord1) d += "#define HAS_TEXCOORD1\n";
+  if (base_color_uv1) d += "#define BASE_COLOR_UV1\n";
+  if (normal_uv1) d += "#define NORMAL_UV1\n";
+  if (base_color_uv_transform) d += "#define BASE_COLOR_UV_TRANSFORM\n";
+  if (normal_uv_transform) d += "#define NORMAL_UV_TRANSFORM\n";
+  if (double_sided) d += "#define DOUBLE_SIDED\n";
+  if (alpha_mode == AlphaMode::Mask) d += "#define ALPHA_MASK\n";
+  if (alpha_mode == AlphaMode::Blend) d += "#define ALPHA_BLEND\n";
+  if (unlit) d += "#define UNLIT\n";
   if (audit == AuditOutput::LinearColor) d += "#define AUDIT_LINEAR\n";
   if (audit == AuditOutput::Reflection) d += "#define AUDIT_REFLECTION\n";
   if (audit_unguarded) d += "#define AUDIT_UNGUARDED\n";
@@ -160,6 +181,9 @@ Renderer::Program* Renderer::program(const ShaderKey& key, std::string* err) {
   prog.u_normal_map = loc("u_normal_map");
   prog.u_normal_scale = loc("u_normal_scale");
   prog.u_base_color_map = loc("u_base_color_map");
+  prog.u_alpha_cutoff = loc("u_alpha_cutoff");
+  prog.u_base_color_uv_transform = loc("u_base_color_uv_transform");
+  prog.u_normal_uv_transform = loc("u_normal_uv_transform");
   glUseProgram(p);
   if (prog.u_env >= 0) glUniform1i(prog.u_env, 0);
   if (prog.u_normal_map >= 0) glUniform1i(prog.u_normal_map, 1);
@@ -268,10 +292,21 @@ bool Renderer::setScene(const Scene& scene, const RenderSettings& settings, std:
       attribute(0, 3, prim.positions.data(), prim.positions.size() * sizeof(glm::vec3));
       attribute(1, 3, prim.normals.data(), prim.normals.size() * sizeof(glm::vec3));
       if (gp.key.texcoord) attribute(2, 2, prim.texcoords0.data(), prim.texcoords0.size() * sizeof(glm::vec2));
+      if (gp.key.texcoord1) attribute(4, 2, prim.texcoords1.data(), prim.texcoords1.size() * sizeof(glm::vec2));
+      if (!prim.positions.empty()) {
+        glm::vec3 lo = prim.positions[0], hi = prim.positions[0];
+        for (const auto& v : prim.positions) lo = glm::min(lo, v), hi = glm::max(hi, v);
+        gp.center = 0.5 * (glm::dvec3(lo) + glm::dvec3(hi));
+      }
       if (gp.key.tangent_attribute) {
         const bool uv_frame = tangentFrameFor(prim, mat, settings.tangent_frame) == TangentFrame::Uv;
         std::vector<glm::vec4> generated;
-        if (uv_frame && prim.uv_tangents.empty()) generated = generateUvTangents(prim);
+        if (uv_frame && prim.uv_tangents.empty()) {
+          // From the set the normal map reads.
+          Primitive from = prim;
+          if (gp.key.normal_uv1) from.texcoords0 = prim.texcoords1;
+          generated = generateUvTangents(from);
+        }
         const std::vector<glm::vec4>& t =
             !uv_frame ? prim.tangents : prim.uv_tangents.empty() ? generated : prim.uv_tangents;
         attribute(3, 4, t.data(), t.size() * sizeof(glm::vec4));
@@ -330,6 +365,62 @@ void Renderer::drawBackground(const CameraMatrices& camera) {
   glDepthMask(GL_TRUE);
 }
 
+void Renderer::drawPrimitive(const CameraMatrices& camera, const MeshInstance& inst, const GpuPrimitive& gp) {
+  // Camera-relative: the eye is subtracted in double before the cast to float.
+  glm::dmat4 model = inst.world;
+  model[3] -= glm::dvec4(camera.eye, 0.0);
+  const glm::mat4 model_f = toFloat(model);
+  const glm::mat3 normal_matrix(glm::transpose(glm::inverse(glm::dmat3(inst.world))));
+  const glm::mat4 view_proj = toFloat(camera.proj * camera.view_rel);
+  const Background& bg = settings_.background;
+  const glm::vec3 clear = bg.mode == BackgroundMode::Color ? bg.color : glm::vec3(0.0f);
+  const glm::vec3 bg_linear(srgbToLinear(clear.x), srgbToLinear(clear.y), srgbToLinear(clear.z));
+  // glTF: a node whose world matrix mirrors (negative determinant) reverses the winding.
+  glFrontFace(glm::determinant(glm::dmat3(inst.world)) < 0.0 ? GL_CW : GL_CCW);
+  if (gp.key.double_sided) glDisable(GL_CULL_FACE);
+  else glEnable(GL_CULL_FACE);
+  Program* p = program(gp.key, nullptr);
+  glUseProgram(p->program.id());
+  glUniformMatrix4fv(p->u_model, 1, GL_FALSE, glm::value_ptr(model_f));
+  glUniformMatrix3fv(p->u_normal_matrix, 1, GL_FALSE, glm::value_ptr(normal_matrix));
+  glUniformMatrix4fv(p->u_view_proj, 1, GL_FALSE, glm::value_ptr(view_proj));
+  const glm::mat4 identity(1.0f);
+  glUniformMatrix4fv(p->u_mtex, 1, GL_FALSE, glm::value_ptr(identity));
+  glUniform1i(p->u_reflective, settings_.part >= 3 ? 1 : 0);
+  glm::vec3 eye(0.0f);
+  if (camera.proj[2][3] == 0.0) {
+    // Orthographic: every view ray runs along the forward axis, from an eye at infinity;
+    // 1e7 m behind stands in for it (float error well below 1e-6 rad for scenes under 1 km).
+    const glm::dvec3 forward = -glm::normalize(glm::dvec3(glm::inverse(camera.view)[2]));
+    eye = glm::vec3(-forward * 1.0e7);
+  }
+  glUniform3fv(p->u_eye, 1, glm::value_ptr(eye));
+  const Material* mat = gp.material >= 0 ? &scene_->materials[size_t(gp.material)] : nullptr;
+  const glm::vec4 base = mat ? mat->base_color_factor : glm::vec4(1.0f);
+  if (p->u_base_color_factor >= 0) glUniform4fv(p->u_base_color_factor, 1, glm::value_ptr(base));
+  glUniform1f(p->u_alpha, 1.0f);
+  if (p->u_env_rotation_t >= 0) glUniformMatrix3fv(p->u_env_rotation_t, 1, GL_FALSE, glm::value_ptr(env_rotation_t_));
+  if (p->u_env_intensity >= 0) glUniform1f(p->u_env_intensity, env_intensity_);
+  if (p->u_background_linear >= 0) glUniform3fv(p->u_background_linear, 1, glm::value_ptr(bg_linear));
+  if (gp.key.normal_map) {
+    glActiveTexture(GL_TEXTURE1);
+    glBindTexture(GL_TEXTURE_2D, textures_.at(mat->normal_texture.image).id());
+    glUniform1f(p->u_normal_scale, mat->normal_scale);
+    if (p->u_normal_uv_transform >= 0)
+      glUniformMatrix3fv(p->u_normal_uv_transform, 1, GL_FALSE, glm::value_ptr(mat->normal_texture.uv_transform));
+  }
+  if (gp.key.base_color_map) {
+    glActiveTexture(GL_TEXTURE2);
+    glBindTexture(GL_TEXTURE_2D, textures_.at(mat->base_color_texture.image).id());
+    if (p->u_base_color_uv_transform >= 0)
+      glUniformMatrix3fv(p->u_base_color_uv_transform, 1, GL_FALSE,
+                         glm::value_ptr(mat->base_color_texture.uv_transform));
+  }
+  if (p->u_alpha_cutoff >= 0) glUniform1f(p->u_alpha_cutoff, mat ? mat->alpha_cutoff : 0.5f);
+  glBindVertexArray(gp.vao.id());
+  glDrawElements(GL_TRIANGLES, gp.index_count, GL_UNSIGNED_INT, nullptr);
+}
+
 void Renderer::draw(const CameraMatrices& camera, unsigned fbo, int width, int height) {
   glBindFramebuffer(GL_FRAMEBUFFER, fbo);
   glViewport(0, 0, width, height);
@@ -355,44 +446,32 @@ void Renderer::draw(const CameraMatrices& camera, unsigned fbo, int width, int h
 
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(reversed_z_ ? GL_GREATER : GL_LESS);
-  const glm::mat4 view_proj = toFloat(camera.proj * camera.view_rel);
-  const glm::vec3 bg_linear(srgbToLinear(clear.x), srgbToLinear(clear.y), srgbToLinear(clear.z));
-  for (const MeshInstance& inst : scene_->instances) {
-    // Camera-relative: the eye is subtracted in double before the cast to float.
-    glm::dmat4 model = inst.world;
-    model[3] -= glm::dvec4(camera.eye, 0.0);
-    const glm::mat4 model_f = toFloat(model);
-    const glm::mat3 normal_matrix(glm::transpose(glm::inverse(glm::dmat3(inst.world))));
+  // Opaque and MASK surfaces first; BLEND ones after them, back to front by the distance
+  // of each primitive's centre from the eye, reading depth without writing it.
+  std::vector<std::pair<double, std::pair<const MeshInstance*, const GpuPrimitive*>>> blended;
+  for (const MeshInstance& inst : scene_->instances)
     for (const GpuPrimitive& gp : meshes_[size_t(inst.mesh)].primitives) {
-      Program* p = program(gp.key, nullptr);
-      glUseProgram(p->program.id());
-      glUniformMatrix4fv(p->u_model, 1, GL_FALSE, glm::value_ptr(model_f));
-      glUniformMatrix3fv(p->u_normal_matrix, 1, GL_FALSE, glm::value_ptr(normal_matrix));
-      glUniformMatrix4fv(p->u_view_proj, 1, GL_FALSE, glm::value_ptr(view_proj));
-      const glm::mat4 identity(1.0f);
-      glUniformMatrix4fv(p->u_mtex, 1, GL_FALSE, glm::value_ptr(identity));
-      glUniform1i(p->u_reflective, settings_.part >= 3 ? 1 : 0);
-      glUniform3f(p->u_eye, 0.0f, 0.0f, 0.0f);
-      const Material* mat = gp.material >= 0 ? &scene_->materials[size_t(gp.material)] : nullptr;
-      const glm::vec4 base = mat ? mat->base_color_factor : glm::vec4(1.0f);
-      if (p->u_base_color_factor >= 0) glUniform4fv(p->u_base_color_factor, 1, glm::value_ptr(base));
-      glUniform1f(p->u_alpha, 1.0f);
-      if (p->u_env_rotation_t >= 0) glUniformMatrix3fv(p->u_env_rotation_t, 1, GL_FALSE, glm::value_ptr(env_rotation_t_));
-      if (p->u_env_intensity >= 0) glUniform1f(p->u_env_intensity, env_intensity_);
-      if (p->u_background_linear >= 0) glUniform3fv(p->u_background_linear, 1, glm::value_ptr(bg_linear));
-      if (gp.key.normal_map) {
-        glActiveTexture(GL_TEXTURE1);
-        glBindTexture(GL_TEXTURE_2D, textures_.at(mat->normal_texture.image).id());
-        glUniform1f(p->u_normal_scale, mat->normal_scale);
+      if (gp.key.alpha_mode == AlphaMode::Blend) {
+        const glm::dvec3 c = glm::dvec3(inst.world * glm::dvec4(gp.center, 1.0));
+        blended.push_back({glm::length(c - camera.eye), {&inst, &gp}});
+        continue;
       }
-      if (gp.key.base_color_map) {
-        glActiveTexture(GL_TEXTURE2);
-        glBindTexture(GL_TEXTURE_2D, textures_.at(mat->base_color_texture.image).id());
-      }
-      glBindVertexArray(gp.vao.id());
-      glDrawElements(GL_TRIANGLES, gp.index_count, GL_UNSIGNED_INT, nullptr);
+      drawPrimitive(camera, inst, gp);
     }
+  if (!blended.empty()) {
+    std::stable_sort(blended.begin(), blended.end(),
+                     [](const auto& a, const auto& b) { return a.first > b.first; });
+    // Straight alpha out of the shader; "over" in the framebuffer leaves colour times alpha
+    // over a transparent background, which OffscreenTarget::readRgba turns back to straight.
+    glEnable(GL_BLEND);
+    glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    glDepthMask(GL_FALSE);
+    for (const auto& [distance, item] : blended) drawPrimitive(camera, *item.first, *item.second);
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
   }
+  glEnable(GL_CULL_FACE);
+  glFrontFace(GL_CCW);
   glBindVertexArray(0);
   glActiveTexture(GL_TEXTURE0);
   glUseProgram(0);

@@ -44,6 +44,15 @@ struct ShaderKey {
   bool texcoord = false;
   bool tangent_attribute = false;
   bool base_color_map = false;
+  // Material variants (issue 9): each adds a define only when a primitive needs it.
+  bool texcoord1 = false;                // TEXCOORD_1 is read (a map uses set 1)
+  bool base_color_uv1 = false;           // the base colour map reads TEXCOORD_1
+  bool normal_uv1 = false;               // the normal map reads TEXCOORD_1
+  bool base_color_uv_transform = false;  // KHR_texture_transform on the base colour map
+  bool normal_uv_transform = false;      // KHR_texture_transform on the normal map
+  bool double_sided = false;             // back faces drawn, the normal turned toward the eye
+  AlphaMode alpha_mode = AlphaMode::Opaque;  // Parts 3-4: MASK discards, BLEND outputs alpha
+  bool unlit = false;                    // Parts 3-4: KHR_materials_unlit, the base colour as is
   AuditOutput audit = AuditOutput::None;
   bool audit_unguarded = false;
   auto operator<=>(const ShaderKey&) const = default;
@@ -90,6 +99,7 @@ class Renderer {
  private:
   struct Program {
     gl::Program program;
+    int u_alpha_cutoff = -1, u_base_color_uv_transform = -1, u_normal_uv_transform = -1;
     int u_model = -1, u_normal_matrix = -1, u_view_proj = -1, u_mtex = -1, u_reflective = -1,
         u_eye = -1, u_base_color_factor = -1, u_alpha = -1, u_env = -1, u_env_rotation_t = -1,
         u_env_intensity = -1, u_background_linear = -1, u_normal_map = -1, u_normal_scale = -1,
@@ -101,6 +111,7 @@ class Renderer {
     GLsizei index_count = 0;
     int material = -1;
     ShaderKey key;
+    glm::dvec3 center{0.0};  // of its positions' box, object space: the BLEND pass's sort key
   };
   struct GpuMesh {
     std::vector<GpuPrimitive> primitives;
@@ -110,6 +121,7 @@ class Renderer {
   bool uploadEnvironment(const Environment& env, std::string* err);
   GLuint textureFor(int image, bool srgb, const Sampler& sampler);
   void drawBackground(const CameraMatrices& camera);
+  void drawPrimitive(const CameraMatrices& camera, const MeshInstance& inst, const GpuPrimitive& gp);
 
   bool reversed_z_ = false;
   RenderSettings settings_;

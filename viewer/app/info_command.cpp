@@ -1,0 +1,145 @@
+#include "info_command.h"
+
+#include <algorithm>
+#include <iostream>
+#include <limits>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "loader.h"
+#include "render/renderer.h"
+
+namespace gp {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+const char* frameName(TangentFrame f) {
+  switch (f) {
+    case TangentFrame::Worksheet: return "worksheet";
+    case TangentFrame::Gltf: return "gltf";
+    case TangentFrame::Uv: return "uv";
+    case TangentFrame::None: break;
+  }
+  return "none";
+}
+
+const char* alphaName(AlphaMode m) {
+  switch (m) {
+    case AlphaMode::Mask: return "MASK";
+    case AlphaMode::Blend: return "BLEND";
+    case AlphaMode::Opaque: break;
+  }
+  return "OPAQUE";
+}
+
+// "#define A\n#define B\n" -> ["A", "B"]
+Json defineList(const std::string& defines) {
+  Json list = Json::array();
+  std::istringstream in(defines);
+  std::string line;
+  const std::string prefix = "#define ";
+  while (std::getline(in, line))
+    if (line.rfind(prefix, 0) == 0) list.push_back(line.substr(prefix.size()));
+  return list;
+}
+
+Json vec3Json(const glm::dvec3& v) { return Json::array({v.x, v.y, v.z}); }
+
+}  // namespace
+
+std::string sceneInfoJson(const Scene& scene, const Options& options) {
+  Json j;
+  j["file"] = scene.file;
+  j["scene"] = scene.scene_index >= 0 ? Json(scene.scene_index) : Json(nullptr);
+  size_t primitives = 0, vertices = 0, triangles = 0;
+  for (const auto& m : scene.meshes)
+    for (const auto& p : m.primitives) {
+      ++primitives;
+      vertices += p.positions.size();
+      triangles += p.indices.size() / 3;
+    }
+  Json counts;
+  counts["nodes"] = scene.file_nodes;
+  counts["mesh_instances"] = scene.instances.size();
+  counts["meshes"] = scene.meshes.size();
+  counts["primitives"] = primitives;
+  // As uploaded: after strips and fans become lists and flat normals unweld the vertices.
+  counts["vertices"] = vertices;
+  counts["triangles"] = triangles;
+  counts["materials"] = scene.materials.size();
+  counts["textures"] = scene.file_textures;
+  counts["images"] = scene.image_sizes.size();
+  counts["cameras"] = scene.cameras.size();
+  j["counts"] = counts;
+  Json images = Json::array();
+  for (size_t i = 0; i < scene.image_sizes.size(); ++i)
+    images.push_back({{"index", i}, {"width", scene.image_sizes[i].first}, {"height", scene.image_sizes[i].second}});
+  j["images"] = images;
+  j["extensions_used"] = scene.extensions_used;
+  j["extensions_required"] = scene.extensions_required;
+
+  glm::dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
+  for (const auto& inst : scene.instances)
+    for (const auto& p : scene.meshes[size_t(inst.mesh)].primitives)
+      for (const auto& v : p.positions) {
+        const glm::dvec3 w = glm::dvec3(inst.world * glm::dvec4(glm::dvec3(v), 1.0));
+        lo = glm::min(lo, w);
+        hi = glm::max(hi, w);
+      }
+  const BoundingSphere sphere = worldBoundingSphere(scene);
+  if (sphere.empty) {
+    j["bounds"] = nullptr;
+  } else {
+    j["bounds"] = {{"min", vec3Json(lo)}, {"max", vec3Json(hi)}, {"center", vec3Json(sphere.center)},
+                   {"radius", sphere.radius}};
+  }
+
+  Json prims = Json::array();
+  for (size_t mi = 0; mi < scene.meshes.size(); ++mi)
+    for (const auto& p : scene.meshes[mi].primitives) {
+      const Material* mat = p.material >= 0 ? &scene.materials[size_t(p.material)] : nullptr;
+      const TangentFrame frame =
+          options.part >= 4 ? tangentFrameFor(p, mat, options.tangent_frame) : TangentFrame::None;
+      const ShaderKey key = shaderKeyFor(p, mat, scene.env_kind, options.part, options.tangent_frame);
+      Json e;
+      e["path"] = p.path;
+      e["material"] = p.material >= 0 ? Json(p.material) : Json(nullptr);
+      e["vertices"] = p.positions.size();
+      e["triangles"] = p.indices.size() / 3;
+      e["texcoord_sets"] = int(p.hasTexcoordSet(0)) + int(p.hasTexcoordSet(1));
+      e["alpha_mode"] = alphaName(mat ? mat->alpha_mode : AlphaMode::Opaque);
+      e["double_sided"] = mat && mat->double_sided;
+      e["tangent_frame"] = frameName(frame);
+      e["shader_defines"] = defineList(key.defines());
+      prims.push_back(e);
+    }
+  j["part"] = options.part;
+  j["primitives"] = prims;
+  j["warnings"] = scene.warnings;
+  return j.dump(2);
+}
+
+int infoCommand(const Options& options) {
+  if (options.inputs.size() != 1) {
+    std::cerr << "gltf-preview: info needs exactly one SCENE (see --help)\n";
+    return 1;
+  }
+  LoadOptions lo;
+  lo.scene = options.scene;
+  lo.env = options.env;
+  // Image sizes come from the headers the validation probes; nothing needs decoding.
+  lo.decode_normal_maps = false;
+  lo.decode_base_color = false;
+  Scene scene;
+  LoadError le;
+  if (!loadScene(options.inputs[0], lo, &scene, &le)) {
+    std::cerr << le.message << "\n";
+    return le.status == LoadStatus::Unsupported ? 5 : 2;
+  }
+  std::cout << sceneInfoJson(scene, options) << "\n";
+  return 0;
+}
+
+}  // namespace gp
