@@ -79,6 +79,16 @@ const char* tangentName(TangentFrameRequest t) {
   }
 }
 
+// The T key's cycle: auto -> worksheet -> uv -> gltf -> auto.
+TangentFrameRequest nextTangentFrame(TangentFrameRequest t) {
+  switch (t) {
+    case TangentFrameRequest::Auto: return TangentFrameRequest::Worksheet;
+    case TangentFrameRequest::Worksheet: return TangentFrameRequest::Uv;
+    case TangentFrameRequest::Uv: return TangentFrameRequest::Gltf;
+    default: return TangentFrameRequest::Auto;
+  }
+}
+
 struct FrameStats {
   double median = 0, min = 0, max = 0;
   size_t count = 0;
@@ -126,8 +136,10 @@ class Viewer {
   void message(const std::string& m) {
     if (o_.verbosity >= 1 || scripted()) std::cerr << "gltf-preview-view: " << m << "\n";
   }
+  // Errors go to stderr and stay in the title until the next good load.
   void showError(const std::string& m) {
     std::cerr << "gltf-preview-view: " << m << "\n";
+    error_ = m;
     updateTitle();
   }
 
@@ -173,6 +185,7 @@ class Viewer {
   bool screenshot_requested_ = false;
   bool front_readable_ = false;
   int exit_code_ = kOk;
+  std::string error_;  // the last error, shown in the title
 };
 
 void Viewer::updateSettings() {
@@ -202,10 +215,13 @@ bool Viewer::commitScene(bool first) {
   }
   renderer_has_scene_ = true;
   doc_.dropPrevious();
+  error_.clear();
+  bool camera_ok = true;
   if (!camera_selected_) {
     if (!camera_.select(doc_.scene(), first ? o_.camera : "", &err)) {
+      // A bad --camera: say so, and show the scene through its default camera meanwhile.
+      camera_ok = false;
       showError(doc_.path() + ": " + err);
-      if (first) return false;
       camera_.select(doc_.scene(), "", &err);
     }
     camera_selected_ = true;
@@ -214,7 +230,7 @@ bool Viewer::commitScene(bool first) {
   }
   if (!watcher_.watch(doc_.watchedFiles(), &err)) message("not watching for changes: " + err);
   updateTitle();
-  return true;
+  return camera_ok;
 }
 
 void Viewer::reloadFromDisk() {
@@ -251,7 +267,7 @@ void Viewer::updateTitle() {
   char ms[32];
   std::snprintf(ms, sizeof ms, " - %.1f ms", title_ms_);
   t << ms;
-  if (!doc_.error().empty()) t << " - error: " << doc_.error().substr(0, 200);
+  if (!error_.empty()) t << " - error: " << error_.substr(0, 200);
   window_.setTitle(t.str());
 }
 
@@ -366,10 +382,7 @@ void Viewer::onKey(int key) {
       updateSettings();
       break;
     case GLFW_KEY_T:
-      settings_.tangent_frame = settings_.tangent_frame == TangentFrameRequest::Auto ? TangentFrameRequest::Worksheet
-                                : settings_.tangent_frame == TangentFrameRequest::Worksheet ? TangentFrameRequest::Uv
-                                : settings_.tangent_frame == TangentFrameRequest::Uv ? TangentFrameRequest::Gltf
-                                                                                    : TangentFrameRequest::Auto;
+      settings_.tangent_frame = nextTangentFrame(settings_.tangent_frame);
       updateSettings();
       break;
     case GLFW_KEY_F: camera_.frame(w, h); updateTitle(); break;
