@@ -51,5 +51,6 @@ if(GP_BUILD_VIEWER)
   install(TARGETS gltf-preview-view RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 
-# The CPU reference renderer, linked into gltf-preview for --renderer cpu.
-add_subdirectory(reference)
+# Desktop integration: the freedesktop thumbnailer entry and the man page.
+install(FILES app/data/gltf-preview.thumbnailer DESTINATION ${CMAKE_INSTALL_DATADIR}/thumbnailers)
+install(FILES app/data/gltf-preview.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)

@@ -442,7 +442,6 @@ int main(int argc, char** argv) {
     // The freedesktop thumbnailer form: thumbnail -s SIZE INPUT OUTPUT.
     o.camera = "auto";
     o.background = Background{BackgroundMode::Transparent, glm::vec3(0.0f)};
-    o.ssaa = 4;
   }
   if (cmd != "render" && cmd != "thumbnail" && cmd != "compare" && cmd != "info") {
     std::cerr << "gltf-preview: unknown command '" << cmd << "' (see --help)\n";
@@ -462,6 +461,8 @@ int main(int argc, char** argv) {
     }
     o.output = o.inputs[1];
     o.inputs.pop_back();
+    // Supersampling 4x4 suits small pictures; large ones are capped at a 2048-pixel render.
+    if (o.ssaa < 0) o.ssaa = std::clamp(2048 / std::max(o.width, o.height), 1, 4);
   }
   return Headless(o).run();
 }
