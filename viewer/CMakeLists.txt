@@ -35,6 +35,9 @@ target_compile_definitions(gltf-preview PRIVATE GP_VERSION="${PROJECT_VERSION}")
 target_link_libraries(gltf-preview PRIVATE gp_app gp_osmesa nlohmann_json::nlohmann_json)
 install(TARGETS gltf-preview RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
+# The CPU reference renderer, linked into gltf-preview for --renderer cpu.
+add_subdirectory(reference)
+
 # The window app's CPU-only parts (orbit camera, drop handling, file watching): no GLFW, so
 # the unit tests link them too.
 add_library(gp_view STATIC app/view_orbit.cpp app/view_document.cpp app/view_watch.cpp)
