@@ -63,6 +63,12 @@ else()
                  RESIZE_FROM 320x240)
   gp_window_test(worksheet_auto_resized samples/worksheet/worksheet.gltf SIZE 480x320
                  RESIZE_FROM 256x400 ARGS --camera auto --part 3)
+  # A broken save keeps the window open; a good save by rename reloads and keeps the camera.
+  add_test(NAME window.reload_keeps_camera
+    COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/window_reload.sh ${GP_XVFB_RUN}
+            $<TARGET_FILE:gltf-preview-view> $<TARGET_FILE:gltf-preview> ${CMAKE_SOURCE_DIR}
+            ${GP_WINDOW_OUT}/reload)
+  set_tests_properties(window.reload_keeps_camera PROPERTIES LABELS window TIMEOUT 400 RESOURCE_LOCK xvfb)
   # Multisampled: the window's blit resolves the samples as the headless readback does.
   gp_window_test(nissibeach_msaa4 samples/nissibeach/nissibeach.gltf SIZE 300x300 ARGS --msaa 4)
   # Keys and drops through the window's own handlers, against the options they stand for.

@@ -48,6 +48,8 @@ Takes the shared options of `gltf-preview render` (--size, --scene, --camera, --
   --timings           on exit, frame times (median, min, max in ms) as JSON on stderr
   --drop PATH         scripted: drop PATH onto the window before the first frame (repeatable)
   --keys KEYS         scripted: press KEYS (e.g. 3TB) in order before the first frame
+  --until-reloads K   scripted: run until the scene has reloaded K times (file changes or
+                      drops), then end as --frames does (screenshot, exit)
 )";
 
 const char* kKeysText = R"(Keys and mouse:
@@ -109,6 +111,7 @@ struct ViewScript {
   int resize_w = 0, resize_h = 0;  // --resize WxH (after the first frame)
   std::vector<std::string> drops;  // --drop PATH, each as one drop
   std::string keys;                // --keys KEYS, pressed in order
+  int until_reloads = 0;           // --until-reloads K
 };
 
 class Viewer {
@@ -131,7 +134,7 @@ class Viewer {
     lo.decode_base_color = true;
     return lo;
   }
-  bool scripted() const { return o_.frames > 0; }
+  bool scripted() const { return o_.frames > 0 || script_.until_reloads > 0; }
 
   void message(const std::string& m) {
     if (o_.verbosity >= 1 || scripted()) std::cerr << "gltf-preview-view: " << m << "\n";
@@ -228,7 +231,9 @@ bool Viewer::commitScene(bool first) {
   } else {
     camera_.rebind(doc_.scene());  // a reload keeps the camera
   }
-  if (!watcher_.watch(doc_.watchedFiles(), &err)) message("not watching for changes: " + err);
+  const std::vector<std::string> watched = doc_.watchedFiles();
+  if (!watcher_.watch(watched, &err)) message("not watching for changes: " + err);
+  else if (o_.verbosity >= 2) message("watching " + std::to_string(watched.size()) + " files");
   updateTitle();
   return camera_ok;
 }
@@ -508,6 +513,7 @@ int Viewer::run() {
       continue;
     }
     const bool last = scripted() && frame + 1 >= o_.frames &&
+                      doc_.loads() - 1 >= script_.until_reloads &&
                       (resize == Resize::None || (resize == Resize::Done && frames_at_final_size >= 1));
     const bool capture = screenshot_requested_ || (last && !o_.screenshot.empty());
     const std::string shot_path = capture ? (last ? o_.screenshot : nextScreenshotPath()) : "";
@@ -561,7 +567,7 @@ int Viewer::run() {
 std::string takeViewOptions(std::vector<std::string>* args, ViewScript* script) {
   for (size_t i = 0; i < args->size(); ++i) {
     const std::string a = (*args)[i];
-    if (a != "--resize" && a != "--drop" && a != "--keys") continue;
+    if (a != "--resize" && a != "--drop" && a != "--keys" && a != "--until-reloads") continue;
     if (i + 1 >= args->size()) return a + " needs a value";
     const std::string v = (*args)[i + 1];
     if (a == "--resize") {
@@ -571,6 +577,9 @@ std::string takeViewOptions(std::vector<std::string>* args, ViewScript* script) 
         return "--resize " + v + ": expected WxH, from 1 to 16384";
       script->resize_w = w;
       script->resize_h = h;
+    } else if (a == "--until-reloads") {
+      if (std::sscanf(v.c_str(), "%d", &script->until_reloads) != 1 || script->until_reloads < 1)
+        return "--until-reloads needs K >= 1";
     } else if (a == "--drop") {
       script->drops.push_back(v);
     } else {
@@ -599,7 +608,8 @@ int main(int argc, char** argv) {
   Options o;
   if (e.empty()) e = parseOptions(args, &o, true);
   if (e.empty() && o.inputs.size() != 1) e = "view takes one SCENE";
-  if (e.empty() && script.resize_w > 0 && o.frames < 1) e = "--resize needs --frames N";
+  if (e.empty() && script.resize_w > 0 && o.frames < 1 && script.until_reloads < 1)
+    e = "--resize needs --frames N";
   if (!e.empty()) {
     std::cerr << "gltf-preview-view: " << e << " (see --help)\n";
     return kUsage;
