@@ -8,6 +8,7 @@ view=$1 headless=$2 src=$3 frames=${4:-150}
 size=1280x720
 echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//')"
 echo "size: $size, frames: $frames, part 4 (the default), the scene's default camera"
+echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
 for scene in worksheet/worksheet.gltf nissibeach/nissibeach.gltf; do
   name=$(basename "$scene" .gltf)
   # +10 frames: the window drops its first 10 intervals as warm-up.
@@ -17,3 +18,4 @@ for scene in worksheet/worksheet.gltf nissibeach/nissibeach.gltf; do
   echo "$name window (GLFW/Xvfb, blit + swap): $window"
   echo "$name headless (OSMesa FBO + glFinish): $offscreen"
 done
+echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
