@@ -17,8 +17,8 @@
 //   UNLIT                              KHR_materials_unlit: the colour is the base colour
 //   AUDIT_LINEAR | AUDIT_REFLECTION    numerics audit (tests only, RGBA32F target): write the
 //                                      linear colour before the encode, or the lookup direction
-//   AUDIT_UNGUARDED                    audit only: drop the normal-map texel guard, so that a
-//                                      test can plant a NaN and see the audit catch it
+//   AUDIT_UNGUARDED                    audit only: drop the NaN guards (safeNormalize), so that
+//                                      a test can plant a NaN and see the audit catch it
 in vec3 v_texdir;
 in vec3 v_position;
 #ifdef HAS_TEXCOORD
@@ -145,8 +145,12 @@ vec3 rotate_to_normal(vec3 n, vec3 v) {
 // A zero, tiny, huge or NaN vector would turn every later step into NaN (normalize(0) is
 // 0 * inf); such inputs take `fallback` instead. NaN fails both comparisons.
 vec3 safeNormalize(vec3 d, vec3 fallback) {
+#ifdef AUDIT_UNGUARDED
+  return normalize(d);
+#else
   float len2 = dot(d, d);
   return (len2 > 1.0e-30 && len2 < 1.0e30) ? d * inversesqrt(len2) : fallback;
+#endif
 }
 
 vec3 srgbEncode(vec3 c) {
@@ -173,12 +177,8 @@ void main() {
 #ifdef HAS_NORMAL_MAP
     // Linear data: [0,1] -> [-1,1], xy scaled by normalTexture.scale, normalised.
     vec3 t = texture(u_normal_map, normalUv()).rgb * 2.0 - 1.0;
-#ifdef AUDIT_UNGUARDED
-    t = normalize(vec3(t.xy * u_normal_scale, t.z));
-#else
     // An exact 0.5 texel (or scale 0 on a flat texel) is a zero vector: take the unbumped normal.
     t = safeNormalize(vec3(t.xy * u_normal_scale, t.z), vec3(0.0, 0.0, 1.0));
-#endif
 #if defined(TANGENT_WORKSHEET)
     n = safeNormalize(rotate_to_normal(n, t), n);
 #else

@@ -33,7 +33,7 @@ struct RenderSettings {
   Background background;
   TangentFrameRequest tangent_frame = TangentFrameRequest::Auto;
   AuditOutput audit = AuditOutput::None;
-  bool audit_unguarded = false;  // audit only: drop the normal-map texel guard (plants NaN)
+  bool audit_unguarded = false;  // audit only: drop the shader's NaN guards (plants NaN)
 };
 
 // The shader variant of one draw: derived from the scene by shaderKeyFor (a pure function).
