@@ -118,6 +118,10 @@ struct Environment {
   glm::dquat rotation{1.0, 0.0, 0.0, 0.0};  // (w, x, y, z)
   float intensity = 1.0f;
   std::string source;  // where it came from, for messages
+  // Prefiltered levels for rough metals (--roughness; docs/environments.md): level i serves
+  // roughness i / (levels - 1), each half the size of the one before, linear float RGB.
+  // The light's own specularImages when it has mips, else filled by prefilterEnvironment.
+  std::vector<std::array<Image, 6>> rough_levels;
 };
 
 enum class EnvKind { BuiltIn, Cube, None };
