@@ -1,6 +1,7 @@
 # Tests: unit/ (no GL), gl/ (an OSMesa context), render tests that drive the CLI against
 # baselines/, and the glTF validator over samples/. Each folder's *.cpp files are picked up.
 find_package(GTest REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 include(GoogleTest)
 
 set(GP_TEST_DEFS GP_SOURCE_DIR="${CMAKE_SOURCE_DIR}" GP_BINARY_DIR="${CMAKE_BINARY_DIR}"
@@ -11,7 +12,7 @@ add_executable(gp_unit_tests ${GP_UNIT_SOURCES})
 target_compile_options(gp_unit_tests PRIVATE ${GP_WARNINGS})
 target_compile_definitions(gp_unit_tests PRIVATE ${GP_TEST_DEFS})
 target_include_directories(gp_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_link_libraries(gp_unit_tests PRIVATE gp_app gp_render gp_loader GTest::gtest_main)
+target_link_libraries(gp_unit_tests PRIVATE gp_app gp_render gp_loader GTest::gtest_main nlohmann_json::nlohmann_json)
 add_dependencies(gp_unit_tests gltf-preview)
 gtest_discover_tests(gp_unit_tests TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
 

@@ -23,10 +23,11 @@ target_include_directories(gp_osmesa PRIVATE ${OSMESA_INCLUDE_DIRS})
 target_compile_options(gp_osmesa PRIVATE ${GP_WARNINGS})
 target_link_libraries(gp_osmesa PUBLIC gp_glad PRIVATE ${CMAKE_DL_LIBS})
 
-add_library(gp_app STATIC app/options.cpp)
+add_library(gp_app STATIC app/options.cpp app/supervisor.cpp app/batch.cpp)
 target_include_directories(gp_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/app)
 target_compile_options(gp_app PRIVATE ${GP_WARNINGS})
-target_link_libraries(gp_app PUBLIC gp_render)
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(gp_app PUBLIC gp_render PRIVATE nlohmann_json::nlohmann_json)
 
 find_package(nlohmann_json 3 REQUIRED)
 add_executable(gltf-preview app/main.cpp app/info_command.cpp)

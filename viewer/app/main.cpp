@@ -19,6 +19,8 @@
 #include "loader.h"
 #include "metrics.h"
 #include "options.h"
+#include "batch.h"
+#include "supervisor.h"
 #include "platform/headless_context.h"
 #include "prefilter.h"
 #include "reference/cpu_renderer.h"
@@ -90,6 +92,15 @@ Options:
                           headless context (default auto: OSMesa, else EGL); a backend asked for
                           by name that cannot start exits 3
   --timings               stage timings as one JSON object on stderr (with the backend used)
+  -j N                    a batch over N worker processes, each with its own context (default 1)
+  --report FILE           per-file status and timings of a batch as JSON
+  SCENE may be a folder (its .gltf/.glb files, recursively) or a list file (@FILE, *.txt,
+  *.list: one path per line); a batch prints a progress line on a terminal and a summary.
+  --timeout SECONDS       render each SCENE in a worker process and stop it after SECONDS:
+                          exit 6; a worker that crashes exits 3; the batch goes on either way
+  --limit file=MB,buffer=MB,pixels=N,decoded=MB
+                          raise the input limits (defaults file=256, buffer=256,
+                          pixels=67108864, decoded=1024; see docs/limits.md): over one, exit 2
   --renderer gl|cpu       gl (default), or cpu: the analytic CPU reference renderer (spheres only,
                           exit 5 otherwise; --ssaa N gives N x N rays per pixel, default 4)
   --mask sphere|background|band:N
@@ -152,13 +163,69 @@ class Headless {
   int run() {
     const auto t0 = Clock::now();
     if (o_.inputs.empty()) return usage("render needs at least one SCENE");
-    if (!o_.output.empty() && (o_.inputs.size() > 1 || !o_.out_dir.empty()))
+    std::vector<std::string> inputs;
+    std::string err;
+    if (!expandInputs(o_.inputs, &inputs, &err)) {
+      std::cerr << err << "\n";
+      return kInput;
+    }
+    const bool batch = inputs.size() > 1 || inputs.size() != o_.inputs.size();
+    if (!o_.output.empty() && (batch || !o_.out_dir.empty()))
       return usage("-o takes one SCENE; use --out-dir DIR for several");
     if (o_.output.empty() && o_.out_dir.empty()) return usage("render needs -o FILE or --out-dir DIR");
-    if (!o_.reference.empty() && o_.inputs.size() > 1) return usage("--reference takes one SCENE");
-    int code = kOk;
-    for (const auto& input : o_.inputs) code = worse(code, renderOne(input));
+    if (!o_.reference.empty() && batch) return usage("--reference takes one SCENE");
+    if (inputs.empty()) {
+      std::cerr << o_.inputs.front() << ": no .gltf or .glb scene found\n";
+      return kInput;
+    }
+    const bool progress = o_.verbosity >= 1 && batch && isatty(2);
+    size_t finished = 0;
+    auto renderIndex = [&](size_t i) {
+      FileRecord r;
+      r.index = i;
+      r.input = inputs[i];
+      r.output = outputPath(inputs[i]);
+      const auto t = Clock::now();
+      r.exit_code = o_.timeout_s > 0.0 ? renderSupervised(inputs[i]) : renderOne(inputs[i]);
+      r.ms = msSince(t);
+      return r;
+    };
+    auto report = [&](const FileRecord& r) {
+      ++finished;
+      if (progress)
+        std::fprintf(stderr, "\r\033[K[%zu/%zu] %s", finished, inputs.size(), inputs[r.index].c_str());
+    };
+    std::vector<FileRecord> records;
+    if (o_.jobs > 1 && inputs.size() > 1) {
+      // Each worker forks before any GL context exists here, and keeps its own context.
+      records = runWorkers(o_.jobs, inputs.size(), renderIndex, report);
+    } else {
+      for (size_t i = 0; i < inputs.size(); ++i) {
+        records.push_back(renderIndex(i));
+        report(records.back());
+      }
+    }
+    if (progress) std::fprintf(stderr, "\r\033[K");
+    int code = kOk, failed = 0;
+    for (auto& r : records) {
+      r.input = inputs[r.index];
+      if (r.output.empty()) r.output = outputPath(r.input);
+      if (r.exit_code != kOk) ++failed;
+      code = worse(code, r.exit_code);
+    }
     timings_.add("total", msSince(t0));
+    if (batch && o_.verbosity >= 1)
+      std::fprintf(stderr, "gltf-preview: %zu files, %d failed, %.2f s (%.1f files/s, -j %d)\n", records.size(),
+                   failed, timings_.ms["total"] / 1000.0, 1000.0 * double(records.size()) / timings_.ms["total"],
+                   o_.jobs);
+    if (!o_.report.empty()) {
+      std::ofstream f(o_.report);
+      f << reportJson(records, timings_.ms["total"], o_.jobs, code);
+      if (!f) {
+        std::cerr << o_.report << ": cannot write the report\n";
+        code = worse(code, kWrite);
+      }
+    }
     if (o_.timings) std::cerr << timings_.json() << "\n";
     return code;
   }

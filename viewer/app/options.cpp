@@ -107,6 +107,10 @@ std::string parseOptions(const std::vector<std::string>& args, Options* o, bool 
           !toDouble(v.substr(c + 1), &o->tolerance_percent) || o->tolerance_level < 0 ||
           o->tolerance_percent < 0 || o->tolerance_percent > 100)
         return "--tolerance " + v + ": expected L,P (levels out of 255, percent of pixels)";
+    } else if (a == "-j" || a == "--jobs") {
+      if (!value(&v) || !toInt(v, &o->jobs) || o->jobs < 1 || o->jobs > 64) return "-j needs 1..64";
+    } else if (a == "--report") {
+      if (!value(&o->report)) return "--report needs a file";
     } else if (a == "--backend") {
       if (!value(&o->backend) || (o->backend != "auto" && o->backend != "osmesa" && o->backend != "egl"))
         return "--backend needs auto, osmesa or egl";

@@ -26,7 +26,13 @@ struct Options {
   double tolerance_level = 5.0;     // in 8-bit levels
   double tolerance_percent = 0.1;   // share of pixels allowed over it
   bool timings = false;
+  // Safety (docs/limits.md): --limit raises the loader's caps; --timeout bounds each
+  // render, run in a supervised worker process (viewer/app/supervisor.h); 0 = none.
+  LoadLimits limits;
+  double timeout_s = 0.0;
   std::string backend = "auto";  // headless context: auto, osmesa or egl
+  int jobs = 1;                  // -j N: worker processes for a batch
+  std::string report;            // --report FILE: per-file JSON report
   std::string renderer = "gl";  // --renderer gl|cpu: the GL path or the CPU reference
   std::string mask;             // compare --mask sphere|background|band:N ("" = all pixels)
   // Environments and HDR (docs/environments.md).

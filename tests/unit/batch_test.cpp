@@ -1,0 +1,91 @@
+// Batch rendering: folders and list files as input, the batch keeps going past a broken
+// file and exits with the worst code, --report records each file, and -j 2 renders the same
+// pictures as one process.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+int run(const std::string& args, std::string* output = nullptr) {
+  const std::string cmd = std::string(GP_CLI) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf;
+  size_t n;
+  std::string out;
+  while (p && (n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
+  const int status = p ? pclose(p) : -1;
+  if (output) *output = out;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+fs::path makeBatchFolder() {
+  const fs::path d = fs::path(GP_BINARY_DIR) / "batch-test";
+  fs::remove_all(d);
+  fs::create_directories(d / "in" / "sub");
+  const fs::path src(GP_SOURCE_DIR);
+  fs::copy(src / "samples/worksheet", d / "in" / "a_worksheet");
+  fs::copy(src / "tests/data/builtin", d / "in" / "sub" / "c_builtin");
+  std::ofstream(d / "in" / "b_broken.gltf") << "{\"asset\": {\"version\": \"2.0\"}, \"scenes\": [{\"nodes\": [7]}]}";
+  return d;
+}
+
+TEST(Batch, FolderKeepsGoingPastABrokenFileAndReports) {
+  const fs::path d = makeBatchFolder();
+  std::string out;
+  const int code = run("render " + (d / "in").string() + " --size 48 --out-dir " + (d / "o1").string() +
+                           " --report " + (d / "r1.json").string(),
+                       &out);
+  EXPECT_EQ(code, 2) << out;  // the worst failure: an input error
+  EXPECT_NE(out.find("b_broken.gltf: scenes[0].nodes[0]"), std::string::npos) << out;
+  EXPECT_NE(out.find("3 files, 1 failed"), std::string::npos) << out;
+  EXPECT_TRUE(fs::exists(d / "o1" / "worksheet.png"));
+  EXPECT_TRUE(fs::exists(d / "o1" / "sphere.png"));
+  std::ifstream rf(d / "r1.json");
+  const auto report = nlohmann::json::parse(rf);
+  ASSERT_EQ(report["files"].size(), 3u);
+  EXPECT_EQ(report["files"][0]["status"], "ok");
+  EXPECT_EQ(report["files"][1]["exit_code"], 2);
+  EXPECT_EQ(report["files"][2]["status"], "ok");
+  EXPECT_EQ(report["summary"]["failed"], 1);
+  EXPECT_EQ(report["summary"]["exit_code"], 2);
+}
+
+TEST(Batch, TwoWorkersRenderTheSamePictures) {
+  const fs::path d = makeBatchFolder();
+  fs::remove(d / "in" / "b_broken.gltf");
+  // A list file: one path per line, relative to the list, with a comment.
+  std::ofstream(d / "scenes.list") << "# scenes\nin/a_worksheet/worksheet.gltf\n\nin/sub/c_builtin/sphere.gltf\n";
+  ASSERT_EQ(run("render @" + (d / "scenes.list").string() + " --size 48 --out-dir " + (d / "one").string()), 0);
+  std::string out;
+  ASSERT_EQ(run("render " + (d / "scenes.list").string() + " --size 48 -j 2 --out-dir " + (d / "two").string() +
+                    " --report " + (d / "r2.json").string(),
+                &out),
+            0)
+      << out;
+  for (const char* f : {"worksheet.png", "sphere.png"}) {
+    ASSERT_TRUE(fs::exists(d / "two" / f)) << f;
+    EXPECT_EQ(bytes(d / "one" / f), bytes(d / "two" / f)) << f;
+  }
+  std::ifstream rf(d / "r2.json");
+  const auto report = nlohmann::json::parse(rf);
+  EXPECT_EQ(report["summary"]["jobs"], 2);
+  // Two files over two workers: each worker rendered one.
+  EXPECT_NE(report["files"][0]["worker"], report["files"][1]["worker"]);
+}
+
+}  // namespace
