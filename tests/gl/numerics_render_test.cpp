@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -821,6 +822,45 @@ TEST(NumericsNanAudit, PlantedNanIsCaught) {
               planted.nonFinite(), guarded.nonFinite());
   EXPECT_GT(planted.nonFinite(), 0);
   EXPECT_EQ(guarded.nonFinite(), 0);
+}
+
+}  // namespace
+}  // namespace gp
+
+namespace gp {
+namespace {
+
+// Every other scene the project ships (samples/*, tests/data/assets, builtin, the zero-length
+// normal file) in Parts 2 and 4 through both audits; files the loader refuses are skipped (the
+// loader tests own them).
+TEST(NumericsNanAudit, EveryLoadableTestSceneHasNoNanOrInf) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> files;
+  for (const char* dir : {"samples", "tests/data/assets", "tests/data/builtin"})
+    for (const auto& e : fs::recursive_directory_iterator(std::string(GP_SOURCE_DIR) + "/" + dir))
+      if (e.path().extension() == ".gltf" || e.path().extension() == ".glb") files.push_back(e.path().string());
+  files.push_back(std::string(GP_SOURCE_DIR) + "/tests/data/hostile/normal_zero_length.gltf");
+  std::sort(files.begin(), files.end());
+  int renders = 0, scenes = 0;
+  for (const std::string& file : files) {
+    Scene scene;
+    LoadError e;
+    if (!loadScene(file, LoadOptions{}, &scene, &e)) continue;
+    std::vector<NamedPose> poses;
+    std::string err;
+    if (scene.instances.empty() || !selectCameras(scene, "", 1.0, &poses, &err)) continue;
+    ++scenes;
+    for (int part : {2, 4})
+      for (AuditOutput out : {AuditOutput::LinearColor, AuditOutput::Reflection}) {
+        RenderSettings s;
+        s.part = part;
+        const Audit a = renderAudit(scene, s, poses[0].pose, 48, 48, out);
+        ++renders;
+        EXPECT_EQ(a.nonFinite(), 0) << file << " part " << part << " audit " << int(out);
+      }
+  }
+  std::printf("[numerics] NaN audit over %d further scenes: %d audit renders, no NaN or Inf pixel\n", scenes, renders);
+  EXPECT_GE(scenes, 5);
 }
 
 }  // namespace
