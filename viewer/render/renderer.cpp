@@ -1,8 +1,10 @@
 #include "renderer.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
+#include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
 #include "embedded_shaders.h"
@@ -475,6 +477,31 @@ void Renderer::draw(const CameraMatrices& camera, unsigned fbo, int width, int h
   glBindVertexArray(0);
   glActiveTexture(GL_TEXTURE0);
   glUseProgram(0);
+}
+
+std::vector<ShaderKey> Renderer::compiledKeys() const {
+  std::vector<ShaderKey> keys;
+  for (const auto& [key, program] : programs_) keys.push_back(key);
+  return keys;
+}
+
+std::vector<std::string> Renderer::activeUniforms(const ShaderKey& key) const {
+  std::vector<std::string> names;
+  auto it = programs_.find(key);
+  if (it == programs_.end()) return names;
+  const GLuint p = it->second.program.id();
+  GLint count = 0;
+  glGetProgramiv(p, GL_ACTIVE_UNIFORMS, &count);
+  for (GLint i = 0; i < count; ++i) {
+    char name[256];
+    GLsizei len = 0;
+    GLint size = 0;
+    GLenum type = 0;
+    glGetActiveUniform(p, GLuint(i), sizeof name, &len, &size, &type, name);
+    names.emplace_back(name, size_t(len));
+  }
+  std::sort(names.begin(), names.end());
+  return names;
 }
 
 }  // namespace gp

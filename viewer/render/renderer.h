@@ -90,6 +90,15 @@ class Renderer {
 
   bool reversedZ() const { return reversed_z_; }
   int compiledVariants() const { return int(programs_.size()); }
+  // The keys of the compiled variants, and the active uniforms of one (for tests of what a
+  // scene leaves out). Needs the context current.
+  std::vector<ShaderKey> compiledKeys() const;
+  std::vector<std::string> activeUniforms(const ShaderKey& key) const;
+  // Milliseconds the last setScene spent compiling and linking shader variants.
+  double shaderCompileMs() const { return shader_compile_ms_; }
+  // Benchmark only (bench/sweep_*): normalise normals per vertex, not per fragment, in the
+  // variants of the next setScene. Never reachable from the command line.
+  void setBenchPerVertexNormals(bool on) { bench_per_vertex_normals_ = on; }
   const RenderSettings& settings() const { return settings_; }
   // GL names of the uploaded 2D texture of scene image `image` (0 when not uploaded) and of
   // the environment cube map (0 when none), for tests that query texture state.
