@@ -1,0 +1,8 @@
+# Hostile and broken input: the tests/data/hostile/ corpus through loadScene (exact
+# messages and statuses), the limits, and --limit / --timeout through the CLI.
+add_executable(gp_hostile_tests ${CMAKE_CURRENT_LIST_DIR}/hostile_test.cpp)
+target_compile_options(gp_hostile_tests PRIVATE ${GP_WARNINGS})
+target_compile_definitions(gp_hostile_tests PRIVATE ${GP_TEST_DEFS})
+target_link_libraries(gp_hostile_tests PRIVATE gp_loader GTest::gtest_main)
+add_dependencies(gp_hostile_tests gltf-preview)
+gtest_discover_tests(gp_hostile_tests TEST_PREFIX "hostile." DISCOVERY_TIMEOUT 60)
