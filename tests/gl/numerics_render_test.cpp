@@ -65,6 +65,10 @@ Audit renderAudit(const Scene& scene, RenderSettings settings, const CameraPose&
   return a;
 }
 
+// The Khronos sample lives in the shared assets folder beside the checkout, not in the repo.
+constexpr const char* kNtm = "../shared/assets/NormalTangentMirrorTest/NormalTangentMirrorTest.glb";
+bool haveNtm() { return std::filesystem::exists(std::string(GP_SOURCE_DIR) + "/" + kNtm); }
+
 RenderSettings mirrorSettings(TangentFrameRequest frame = TangentFrameRequest::Auto) {
   RenderSettings s;
   s.part = 4;
@@ -214,8 +218,14 @@ TEST(NumericsTangentFrame, GltfFrameReadsTangent) {
   EXPECT_GT(d_gltf, 30.0);  // the 30-degree tilt mirrored: about 2 x 2 x 30 degrees apart
   EXPECT_LT(d_uv, 1.0);
 
+  // The worksheet sample asks for its frame in the material.
+  Scene ws = test::loadSource("samples/worksheet/worksheet.gltf");
+  const Primitive& wp = ws.meshes[0].primitives[0];
+  EXPECT_EQ(tangentFrameFor(wp, &ws.materials[size_t(wp.material)], TangentFrameRequest::Auto), TangentFrame::Worksheet);
+  EXPECT_EQ(wp.uv_tangents.size(), wp.positions.size()) << "the loader fills the uv frame's tangents";
   // Through the loader: a file with TANGENT picks the gltf frame under auto and reads it.
-  Scene ntm = test::loadSource("../shared/assets/NormalTangentMirrorTest/NormalTangentMirrorTest.glb");
+  if (!haveNtm()) GTEST_SKIP() << kNtm << " is not there";
+  Scene ntm = test::loadSource(kNtm);
   ASSERT_FALSE(ntm.meshes.empty());
   const Primitive& prim = ntm.meshes[0].primitives[0];
   const Material* mat = &ntm.materials[size_t(prim.material)];
@@ -229,10 +239,6 @@ TEST(NumericsTangentFrame, GltfFrameReadsTangent) {
   stripped.tangents.clear();
   EXPECT_EQ(tangentFrameFor(stripped, mat, TangentFrameRequest::Auto), TangentFrame::Uv);
   EXPECT_EQ(tangentFrameFor(stripped, mat, TangentFrameRequest::Gltf), TangentFrame::Uv);
-  // The worksheet sample asks for its frame in the material.
-  Scene ws = test::loadSource("samples/worksheet/worksheet.gltf");
-  const Primitive& wp = ws.meshes[0].primitives[0];
-  EXPECT_EQ(tangentFrameFor(wp, &ws.materials[size_t(wp.material)], TangentFrameRequest::Auto), TangentFrame::Worksheet);
 }
 
 // The bumped normal of an orthographic view along -Z: n is proportional to r - v.
@@ -247,7 +253,8 @@ glm::dvec3 bumpedNormal(const Audit& a, int x, int y) {
 // centre, on every tile. Checked per bump: the mean of dot(in-plane normal, outward unit
 // vector) over the bump's pixels is positive for every bump.
 TEST(NumericsTangentFrame, NormalTangentMirrorTest) {
-  Scene scene = test::loadSource("../shared/assets/NormalTangentMirrorTest/NormalTangentMirrorTest.glb");
+  if (!haveNtm()) GTEST_SKIP() << kNtm << " is not there";
+  Scene scene = test::loadSource(kNtm);
   ASSERT_FALSE(scene.meshes.empty());
   CameraPose pose;
   pose.camera.type = Camera::Type::Orthographic;
@@ -762,9 +769,10 @@ TEST(NumericsNanAudit, SamplesAndExtremesHaveNoNanOrInf) {
                  {"samples/nissibeach/nissibeach.gltf", ""},
                  {"tests/data/orientation/orientation.gltf", ""},
                  {"samples/worksheet/worksheet.gltf", "none"},
-                 {"../shared/assets/NormalTangentMirrorTest/NormalTangentMirrorTest.glb", ""}};
+                 {kNtm, ""}};
   int renders = 0;
   for (const Sample& smp : samples) {
+    if (std::string(smp.file) == kNtm && !haveNtm()) continue;
     Scene scene = test::loadSource(smp.file, smp.env);
     std::vector<NamedPose> poses;
     std::string err;
