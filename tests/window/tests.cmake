@@ -22,6 +22,13 @@ if(GP_BUILD_VIEWER)
                       $<TARGET_FILE:gltf-preview-view> ${CMAKE_SOURCE_DIR}/samples/worksheet/worksheet.gltf)
 endif()
 
+if(GP_BUILD_VIEWER)
+  # --help lists the keys (H prints the same list in the window).
+  add_test(NAME window.help_lists_keys COMMAND gltf-preview-view --help)
+  set_tests_properties(window.help_lists_keys PROPERTIES LABELS window
+    PASS_REGULAR_EXPRESSION "left drag.*right / middle drag.*scroll.*F .*R .*C .*1 2 3 4.*B .*N .*T .*S .*H .*Esc, Q")
+endif()
+
 find_program(GP_XVFB_RUN xvfb-run)
 if(NOT GP_BUILD_VIEWER)
   message(STATUS "window tests: skipped (GP_BUILD_VIEWER is OFF)")
