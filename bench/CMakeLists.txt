@@ -12,3 +12,9 @@ if(GP_BUILD_VIEWER)
     USES_TERMINAL
     COMMENT "Viewer frame time at 1280x720, window vs headless")
 endif()
+
+# Thumbnails at scale (docs/thumbnails.md): what leaving out saves, batch throughput, and the
+# peer comparison with f3d. bench/thumbnails_bench.sh and bench/peer_f3d.sh print the numbers.
+add_executable(equirect_export equirect_export.cpp)
+target_compile_options(equirect_export PRIVATE ${GP_WARNINGS})
+target_link_libraries(equirect_export PRIVATE gp_loader)

@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Peer comparison: the same sample at 512x512 rendered to PNG by f3d (Debian package f3d,
+# under xvfb-run when there is no display, with an equirectangular version of the sample's
+# environment as its HDRI) and by gltf-preview, alternating runs in one session. Prints each
+# tool's wall time (median, min..max) and the ratio.
+#   bench/peer_f3d.sh [BUILD_DIR] [RUNS]
+set -euo pipefail
+src="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${1:-$src/build}"
+runs="${2:-11}"
+source "$src/bench/stats.sh"
+command -v f3d >/dev/null || { echo "f3d is not installed (apt-get install f3d)"; exit 1; }
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+scene="$src/samples/nissibeach/nissibeach.gltf"
+"$build/bench/equirect_export" "$scene" "$tmp/nissibeach_equirect.png" 1024
+run_f3d=(f3d "$scene" --output "$tmp/f3d.png" --resolution 512,512 --hdri "$tmp/nissibeach_equirect.png" -q)
+[[ -n "${DISPLAY:-}" ]] || run_f3d=(xvfb-run -a -s "-screen 0 1024x768x24" "${run_f3d[@]}")
+run_gp=("$build/viewer/gltf-preview" render "$scene" --size 512 -o "$tmp/gp.png")
+"${run_f3d[@]}" >/dev/null 2>&1 || { echo "f3d failed to render"; exit 1; }
+tf="" tg=""
+for ((i = 0; i < runs; i++)); do
+  s=$(now); "${run_f3d[@]}" >/dev/null 2>&1; tf+="$(echo "$(now) - $s" | bc) "
+  s=$(now); "${run_gp[@]}" 2>/dev/null; tg+="$(echo "$(now) - $s" | bc) "
+done
+echo "machine: $(machine)"
+echo "scene: samples/nissibeach/nissibeach.gltf at 512x512, $runs alternating runs"
+# shellcheck disable=SC2086
+echo "f3d $(f3d --version 2>&1 | head -1 | awk '{print $2}') (xvfb-run: ${DISPLAY:+no}${DISPLAY:-yes}): $(stats $tf) s"
+# shellcheck disable=SC2086
+echo "gltf-preview: $(stats $tg) s"
+# shellcheck disable=SC2086
+echo "ratio f3d / gltf-preview (medians): $(printf '%.2f' "$(echo "$(median $tf) / $(median $tg)" | bc -l)")"
+cp "$tmp/f3d.png" "${PEER_OUT:-/tmp}/peer_f3d.png" 2>/dev/null || true
+cp "$tmp/gp.png" "${PEER_OUT:-/tmp}/peer_gltf_preview.png" 2>/dev/null || true
