@@ -464,6 +464,7 @@ class Validator {
     if (pos == p.attributes.end()) return;
     // Values: read once here; the builder reads them again after validation.
     if (p.indices >= 0 && checked_indices_.insert({p.indices, count}).second) {
+      checkReadable(p.indices);
       const auto values = reader_.read(p.indices);
       for (size_t i = 0; i < values.size(); ++i)
         if (values[i] >= double(count))
@@ -474,6 +475,7 @@ class Validator {
     for (const char* name : {"POSITION", "NORMAL", "TEXCOORD_0", "TEXCOORD_1", "TANGENT"}) {
       auto it = p.attributes.find(name);
       if (it == p.attributes.end() || !checked_values_.insert(it->second).second) continue;
+      checkReadable(it->second);
       const auto values = reader_.read(it->second);
       const size_t n = size_t(componentCount(m_.accessors[size_t(it->second)].type));
       for (size_t i = 0; i < values.size(); ++i)
@@ -487,6 +489,17 @@ class Validator {
         if (zero) warn(path + ".attributes.NORMAL", str(zero) + " zero-length normals");
       }
     }
+  }
+
+  // An accessor is read as doubles (8 bytes a component, whatever its type): bound that
+  // allocation by the decoded limit before it is made.
+  void checkReadable(int index) {
+    const auto& a = m_.accessors[size_t(index)];
+    const uint64_t doubles = uint64_t(a.count) * uint64_t(componentCount(a.type));
+    if (doubles > opt_.limits.decoded_bytes / 8)
+      fail(idx("accessors", size_t(index)), "reading the accessor's " + str(a.count) +
+                                                " elements needs more than the decoded limit of " +
+                                                mb(opt_.limits.decoded_bytes) + " (raise it with --limit decoded=MB)");
   }
 
   // Over all nodes, reached or not: one parent at most, no cycle, bounded depth.

@@ -337,10 +337,12 @@ TEST(HostileCli, LimitOption) {
 TEST(HostileCli, TimeoutStopsAStuckRenderAndTheBatchGoesOn) {
   const fs::path d = scratch("timeout");
   const std::string ok = kDir + "texture_ok.gltf", stuck = kDir + "buffer_uri_ok.gltf";
-  Result r = run("render " + stuck + " " + ok + " --size 16 -q --timeout 2 --out-dir " + d.string(),
-                 "GP_TEST_MATCH=buffer_uri_ok GP_TEST_STALL_MS=20000");
+  // The deadline holds for every worker: generous, so that the good file renders in time
+  // on a loaded machine or under the sanitizers; the stall is far longer.
+  Result r = run("render " + stuck + " " + ok + " --size 16 -q --timeout 15 --out-dir " + d.string(),
+                 "GP_TEST_MATCH=buffer_uri_ok GP_TEST_STALL_MS=600000");
   EXPECT_EQ(r.code, 6);
-  EXPECT_EQ(r.output, stuck + ": the render took longer than --timeout 2 s and was stopped\n");
+  EXPECT_EQ(r.output, stuck + ": the render took longer than --timeout 15 s and was stopped\n");
   EXPECT_FALSE(fs::exists(d / "buffer_uri_ok.png"));
   EXPECT_TRUE(fs::exists(d / "texture_ok.png"));
   // Without the stall both render, each in its own worker.
