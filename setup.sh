@@ -14,7 +14,9 @@ packages=(build-essential cmake pkg-config libtinygltf-dev libopenimageio-dev li
           libosmesa6-dev libglfw3-dev libstb-dev nlohmann-json3-dev python3-glad libgtest-dev)
 if [[ "$mode" == test ]]; then
   # The window tests (Xvfb), the glTF validator (node), the assimp corpus, the sanitizer build.
-  packages+=(xvfb xauth nodejs npm assimp-testmodels clang libclang-rt-14-dev)
+  packages+=(xvfb xauth assimp-testmodels clang libclang-rt-14-dev)
+  # node and npm for the glTF validator: Debian's packages unless another install provides them.
+  command -v node >/dev/null && command -v npm >/dev/null || packages+=(nodejs npm)
 fi
 
 missing=()
