@@ -7,11 +7,13 @@ namespace gp {
 
 namespace {
 
-// The unit part of `d` orthogonal to unit `n`, or zero when nothing is left of it.
+// The unit part of `d` orthogonal to unit `n`, or zero when (almost) nothing is left of it.
+// Relative to |d|, so that a tiny mesh (|dP/du| ~ 1e-14) keeps its tangents.
 glm::dvec3 perpendicularPart(glm::dvec3 d, glm::dvec3 n) {
+  const double full = glm::length(d);
   d -= n * glm::dot(n, d);
   const double len = glm::length(d);
-  return len > 1e-12 ? d / len : glm::dvec3(0.0);
+  return full > 0.0 && len > 1e-6 * full ? d / len : glm::dvec3(0.0);
 }
 
 // Any unit vector perpendicular to unit `n` (the fixed-sign branch of Duff et al. 2017).

@@ -12,6 +12,7 @@ namespace gp {
 // cross(normal, xyz) * w points image-up, along -dP/dv, since glTF's v runs down the image).
 // Empty when `prim` has no TEXCOORD_0. Triangles with degenerate UVs are left out; a vertex
 // no usable triangle reaches gets any unit perpendicular to its normal and w = +1.
+// Not MikkTSpace (Debian packages none): vertices are not split, see docs/numerics.md.
 std::vector<glm::vec4> generateUvTangents(const Primitive& prim);
 
 }  // namespace gp

@@ -186,3 +186,18 @@ TEST(NumericsTangents, DegenerateUvsGiveUnitPerpendiculars) {
 
 }  // namespace
 }  // namespace gp
+
+namespace gp {
+namespace {
+
+// The guards are relative: a sphere of radius 1e-14 keeps the tangents of the unit sphere.
+TEST(NumericsTangents, TinyMeshKeepsItsTangents) {
+  Primitive unit = uvSphere(16, 8), tiny = unit;
+  for (glm::vec3& p : tiny.positions) p *= 1e-14f;
+  const std::vector<glm::vec4> a = generateUvTangents(unit), b = generateUvTangents(tiny);
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) EXPECT_NEAR(glm::length(a[i] - b[i]), 0.0f, 1e-4f) << i;
+}
+
+}  // namespace
+}  // namespace gp
