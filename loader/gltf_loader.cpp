@@ -1,6 +1,7 @@
 #include <tiny_gltf.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -13,6 +14,7 @@
 #include "fs_confine.h"
 #include "image.h"
 #include "loader.h"
+#include "panorama.h"
 #include "tangents.h"
 #include "validate.h"
 
@@ -406,7 +408,21 @@ class SceneBuilder {
     if (!opt_.env.empty()) {
       Environment env;
       std::string err;
-      if (!loadEnvironmentFolder(opt_.env, &env, &err)) fail("--env", err);
+      std::error_code ec;
+      // Reading --env is all image decoding (files, panorama resampling): timed as such.
+      const auto t0 = std::chrono::steady_clock::now();
+      struct DecodeTimer {
+        Scene* s;
+        std::chrono::steady_clock::time_point t0;
+        ~DecodeTimer() { s->decode_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count(); }
+      } timer{s_, t0};
+      if (fs::is_regular_file(opt_.env, ec)) {
+        if (!isPanoramaPath(opt_.env))
+          fail("--env", opt_.env + ": neither a folder of six cube faces nor a panorama (.hdr, .exr, .png, .jpg)");
+        if (!loadPanoramaEnvironment(opt_.env, opt_.env_size, &env, &err)) fail("--env", err);
+      } else if (!loadEnvironmentFolder(opt_.env, &env, &err)) {
+        fail("--env", err);
+      }
       s_->environment = std::move(env);
       s_->env_kind = EnvKind::Cube;
       return;
@@ -439,15 +455,53 @@ class SceneBuilder {
     }
     std::string err;
     if (!prepareEnvironmentFaces(&env, lpath, &err)) fail(lpath + ".specularImages[0]", err);
+    if (opt_.env_mips && mips->ArrayLen() > 1) loadLightMips(*mips, size, lpath, &env);
     s_->environment = std::move(env);
     s_->env_kind = EnvKind::Cube;
+  }
+
+  // The light's own prefiltered mips for --roughness: level i is specularImages[i]. A mip
+  // that is unreadable or of the wrong size drops them all with a warning; the tool then
+  // prefilters a chain of its own (loader/prefilter.h).
+  void loadLightMips(const tinygltf::Value& mips, int size, const std::string& lpath, Environment* env) {
+    std::vector<std::array<Image, 6>> levels(1, env->faces);
+    for (int mip = 1; mip < int(mips.ArrayLen()) && (size >> mip) >= 1; ++mip) {
+      const std::string mpath = lpath + ".specularImages[" + std::to_string(mip) + "]";
+      Environment level;
+      for (int f = 0; f < 6; ++f) {
+        const int image = mips.Get(mip).Get(f).GetNumberAsInt();
+        std::string err;
+        Image& face = level.faces[size_t(f)];
+        // validateModel probed every image: one that failed its probe or the pixels
+        // limit has no size there and is never decoded.
+        if (v_.image_sizes[size_t(image)].first == 0) {
+          warn(mpath, "images[" + std::to_string(image) + "] is unreadable or over a limit; the mips are prefiltered instead");
+          return;
+        }
+        if (!decodeImage(m_.images[size_t(image)].image, idx("images", size_t(image)), &face, &err) ||
+            face.width != (size >> mip) || face.height != (size >> mip)) {
+          warn(mpath, err.empty() ? "a face is not " + std::to_string(size >> mip) + " pixels square; the mips are prefiltered instead"
+                                  : err + "; the mips are prefiltered instead");
+          return;
+        }
+      }
+      std::string err;
+      if (!prepareEnvironmentFaces(&level, mpath, &err)) {
+        warn(mpath, err + "; the mips are prefiltered instead");
+        return;
+      }
+      levels.push_back(std::move(level.faces));
+    }
+    if (levels.size() > 1) env->rough_levels = std::move(levels);
   }
 
   void decodeInto(int image, Image* out) {
     const std::string ipath = idx("images", size_t(image));
     const auto& gi = m_.images[size_t(image)];
     std::string err;
+    const auto t0 = std::chrono::steady_clock::now();
     if (!decodeImage(gi.image, ipath, out, &err)) fail(ipath, err.substr(ipath.size() + 2));
+    s_->decode_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     ++s_->decoded_images;
   }
 
@@ -533,7 +587,7 @@ bool loadEnvironmentFolder(const std::string& dir, Environment* env, std::string
     for (const auto& p : files) {
       std::string ext = p.extension().string();
       std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-      if (ext != ".png" && ext != ".jpg" && ext != ".jpeg") continue;
+      if (ext != ".png" && ext != ".jpg" && ext != ".jpeg" && ext != ".hdr" && ext != ".exr") continue;
       const std::string stem = p.stem().string();
       for (const char* token : {kShort[f], kLong[f]}) {
         const std::string t = token;
@@ -567,7 +621,7 @@ std::string firstLine(const std::string& err) {
 std::string refusedBufferMessage(const tinygltf::Model& model, const detail::FsConfine& confine) {
   if (confine.refusals.empty()) return "";
   const auto& [uri, reason] = *confine.refusals.begin();
-  return idx("buffers", model.buffers.size()) + ".uri: cannot read buffer file '" + uri + "': it " + reason;
+  return idx("buffers", model.buffers.size()) + ".uri: cannot read buffer file '" + detail::printable(uri) + "': it " + reason;
 }
 
 }  // namespace
@@ -588,6 +642,11 @@ bool loadScene(const std::string& path, const LoadOptions& options, Scene* scene
   std::string read_err;
   if (!detail::readRegularFile(path, options.limits.file_bytes, "file", &bytes, &read_err)) {
     *error = {LoadStatus::Input, read_err};
+    return false;
+  }
+  if (bytes.size() > std::numeric_limits<uint32_t>::max()) {
+    // tinygltf takes the size as an unsigned int; a GLB cannot be larger either.
+    *error = {LoadStatus::Input, path + ": the file is over 4 GB, more than a glTF file can hold"};
     return false;
   }
   const bool glb = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;

@@ -21,6 +21,8 @@ struct LoadOptions {
   LoadLimits limits;
   int scene = -1;             // glTF scene index; -1 = the file's default scene, else 0
   std::string env;            // "" = the file's environment; "none"; or a folder of six faces
+  int env_size = 0;           // cube face size of a --env panorama; 0 = its width / 4
+  bool env_mips = false;      // also decode the light's specularImages mips 1.. (--roughness)
   bool decode_normal_maps = true;   // false when no rendered feature reads them
   bool decode_base_color = true;
 };
@@ -38,8 +40,8 @@ struct LoadError {
 bool loadScene(const std::string& path, const LoadOptions& options, Scene* scene,
                LoadError* error);
 
-// Loads six cube faces from a folder (px nx py ny pz nz or posx ... negz, PNG or
-// JPEG) as an environment. False + `err` when a face is missing or unreadable.
+// Loads six cube faces from a folder (px nx py ny pz nz or posx ... negz; PNG, JPEG,
+// HDR or EXR) as an environment. False + `err` when a face is missing or unreadable.
 bool loadEnvironmentFolder(const std::string& dir, Environment* env, std::string* err);
 
 // Converts decoded faces to the environment's texel form: 4-channel faces are

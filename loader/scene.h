@@ -147,6 +147,7 @@ struct Scene {
   int scene_index = -1;
   int file_nodes = 0;
   int file_textures = 0;
+  double decode_ms = 0.0;  // wall time the loader spent decoding images (--timings image_decode)
 };
 
 // World-space bounding sphere of the transformed vertex positions

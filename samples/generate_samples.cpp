@@ -790,6 +790,189 @@ void writeOrientation(const fs::path& dir, const SphereMesh& mesh, const BufferL
     writeScene(dir, "orientation.gltf", mesh, layout, spec);
 }
 
+// ---------------------------------------------------------------- HDR sky and rough metals
+
+// The panorama orientation of docs/environments.md: the centre column faces -Z, the column
+// a quarter turn to its right +X, the top row +Y.
+Vec3 panoramaDirection(double u, double v) {
+    const double phi = 2.0 * kPi * (u - 0.5);
+    const double lat = kPi * (0.5 - v);
+    return {std::sin(phi) * std::cos(lat), std::sin(lat), -std::cos(phi) * std::cos(lat)};
+}
+
+// The procedural sky's linear radiance in world direction d: a blue sky over a hazy horizon,
+// a sun of radiance 40 up and to the right of -Z, a checkered ground, and two markers on the
+// horizon (red toward -Z, green toward +X) that show the orientation.
+Vec3 skyRadiance(Vec3 d) {
+    const double y = std::clamp(d.y, -1.0, 1.0);
+    const double elevation = std::asin(y);
+    const double azimuth = std::atan2(d.x, -d.z);  // 0 toward -Z, +pi/2 toward +X
+    Vec3 c;
+    if (y >= 0) {
+        const double t = std::pow(y, 0.4);
+        c = {1.10 + (0.12 - 1.10) * t, 1.05 + (0.30 - 1.05) * t, 1.00 + (0.85 - 1.00) * t};
+    } else {
+        const int cells = static_cast<int>(std::floor(azimuth * 12.0 / kPi) + std::floor(elevation * 12.0 / kPi));
+        const double k = (cells % 2 == 0) ? 1.0 : 0.55;
+        const double haze = std::exp(y * 12.0);
+        c = {0.20 * k + 0.5 * haze, 0.16 * k + 0.5 * haze, 0.10 * k + 0.5 * haze};
+    }
+    const double deg = kPi / 180.0;
+    if (elevation >= 0 && elevation < 8 * deg) {
+        if (std::abs(azimuth) < 6 * deg) c = {1.6, 0.08, 0.06};
+        if (std::abs(azimuth - kPi / 2) < 6 * deg) c = {0.08, 1.2, 0.10};
+    }
+    const Vec3 sun = normalize({0.45, 0.55, -0.70});
+    const double cos_sun = std::clamp(dot(d, sun), -1.0, 1.0);
+    const double angle = std::acos(cos_sun);
+    const double glow = 1.5 * std::exp(-angle * angle / 0.02);
+    c = {c.x + glow, c.y + glow * 0.9, c.z + glow * 0.7};
+    if (angle < 2.5 * deg) c = {40.0, 38.0, 34.0};
+    return c;
+}
+
+// 2x2 supersampled per pixel, so that the sun's edge and the markers are antialiased.
+std::vector<float> makeSkyPanorama(int width, int height) {
+    std::vector<float> rgb(static_cast<size_t>(width) * height * 3);
+    for (int j = 0; j < height; ++j)
+        for (int i = 0; i < width; ++i) {
+            Vec3 sum;
+            for (int sy = 0; sy < 2; ++sy)
+                for (int sx = 0; sx < 2; ++sx) {
+                    const Vec3 c = skyRadiance(
+                        panoramaDirection((i + 0.25 + 0.5 * sx) / width, (j + 0.25 + 0.5 * sy) / height));
+                    sum = {sum.x + c.x, sum.y + c.y, sum.z + c.z};
+                }
+            float* p = &rgb[(static_cast<size_t>(j) * width + i) * 3];
+            p[0] = static_cast<float>(sum.x / 4);
+            p[1] = static_cast<float>(sum.y / 4);
+            p[2] = static_cast<float>(sum.z / 4);
+        }
+    return rgb;
+}
+
+// Babylon.js's RGBD (its toRGBD): rgb = pow(c * D, 1/2.2), a = D, D = floor(255 / max) / 255
+// clamped to [1/255, 1], so that decoding pow(rgb, 2.2) / a gives c back.
+std::vector<uint8_t> encodeRgbdPng(const std::vector<float>& rgb, int size) {
+    std::vector<uint8_t> rgba(static_cast<size_t>(size) * size * 4);
+    for (size_t p = 0; p < static_cast<size_t>(size) * size; ++p) {
+        const double mx = std::max({rgb[3 * p], rgb[3 * p + 1], rgb[3 * p + 2], 1e-6f});
+        const double d = std::clamp(std::floor(std::max(255.0 / mx, 1.0)), 1.0, 255.0) / 255.0;
+        for (int c = 0; c < 3; ++c) rgba[4 * p + c] = toByte(std::pow(rgb[3 * p + c] * d, 1.0 / 2.2));
+        rgba[4 * p + 3] = toByte(d);
+    }
+    std::vector<uint8_t> out;
+    if (!stbi_write_png_to_func(appendToVector, &out, size, size, 4, rgba.data(), size * 4))
+        throw Error{"PNG encoding failed."};
+    return out;
+}
+
+// Irradiance SH as irradianceSh, from linear float faces.
+std::array<std::array<double, 3>, 9> irradianceShLinear(const std::array<std::vector<float>, 6>& faces, int n) {
+    std::array<std::array<double, 3>, 9> sh{};
+    const double inv = 2.0 / n;
+    for (int f = 0; f < 6; ++f)
+        for (int y = 0; y < n; ++y)
+            for (int x = 0; x < n; ++x) {
+                const double s0 = x * inv - 1, s1 = (x + 1) * inv - 1, t0 = y * inv - 1, t1 = (y + 1) * inv - 1;
+                const double solid_angle = areaElement(s0, t0) - areaElement(s0, t1) - areaElement(s1, t0) +
+                                           areaElement(s1, t1);
+                const auto basis = shBasis(normalize(cubeDirection(f, (s0 + s1) * 0.5, (t0 + t1) * 0.5)));
+                const float* p = &faces[f][(static_cast<size_t>(y) * n + x) * 3];
+                for (int k = 0; k < 9; ++k)
+                    for (int c = 0; c < 3; ++c) sh[k][c] += p[c] * basis[k] * solid_angle;
+            }
+    constexpr std::array<double, 9> kCosKernel = {kPi, 2 * kPi / 3, 2 * kPi / 3, 2 * kPi / 3, kPi / 4,
+                                                  kPi / 4, kPi / 4, kPi / 4, kPi / 4};
+    for (int k = 0; k < 9; ++k)
+        for (int c = 0; c < 3; ++c) sh[k][c] *= kCosKernel[k];
+    return sh;
+}
+
+// samples/hdr: sky.hdr (Radiance RGBE, 1024x512, linear) and hdr.gltf, the mirror sphere
+// without an environment of its own (rendered with --env samples/hdr/sky.hdr).
+void writeHdr(const fs::path& dir, const SphereMesh& mesh, const BufferLayout& layout) {
+    fs::create_directories(dir);
+    constexpr int kWidth = 1024, kHeight = 512;
+    const std::vector<float> sky = makeSkyPanorama(kWidth, kHeight);
+    std::vector<uint8_t> hdr;
+    if (!stbi_write_hdr_to_func(appendToVector, &hdr, kWidth, kHeight, 3, sky.data()))
+        throw Error{"HDR encoding failed."};
+    writeBytes(dir / "sky.hdr", hdr);
+    SceneSpec spec;
+    spec.camera = true;
+    spec.face_uris.assign(6, "");  // buildGltf's light and images are removed below
+    spec.face_size = 1;
+    Json gltf = buildGltf(mesh, layout, spec);
+    gltf.erase("extensionsUsed");
+    gltf.erase("extensions");
+    gltf.erase("images");
+    gltf["scenes"][0].erase("extensions");
+    writeBytes(dir / "sphere.bin", layout.bytes);
+    writeText(dir / "hdr.gltf", formatJson(gltf));
+    std::cout << "wrote " << (dir / "hdr.gltf").string() << "\n";
+}
+
+// samples/rough: three spheres of roughness 0, 0.3 and 0.5 under the sky as an
+// EXT_lights_image_based light with RGBD PNG faces (mip 0 only: the tool prefilters).
+void writeRough(const fs::path& dir, const SphereMesh& mesh, const BufferLayout& layout) {
+    fs::create_directories(dir);
+    constexpr int kSize = 128, kSuper = 4;
+    std::array<std::vector<float>, 6> faces;
+    SceneSpec spec;
+    for (int f = 0; f < 6; ++f) {
+        faces[f].resize(static_cast<size_t>(kSize) * kSize * 3);
+        for (int y = 0; y < kSize; ++y)
+            for (int x = 0; x < kSize; ++x) {
+                Vec3 sum;
+                for (int sy = 0; sy < kSuper; ++sy)
+                    for (int sx = 0; sx < kSuper; ++sx) {
+                        const double s = -1.0 + (x + (sx + 0.5) / kSuper) * 2.0 / kSize;
+                        const double t = -1.0 + (y + (sy + 0.5) / kSuper) * 2.0 / kSize;
+                        const Vec3 c = normalize(cubeDirection(f, s, t));
+                        // The lookup rule reads world d at c = (-d.x, d.y, d.z).
+                        const Vec3 r = skyRadiance({-c.x, c.y, c.z});
+                        sum = {sum.x + r.x, sum.y + r.y, sum.z + r.z};
+                    }
+                float* p = &faces[f][(static_cast<size_t>(y) * kSize + x) * 3];
+                p[0] = static_cast<float>(sum.x / (kSuper * kSuper));
+                p[1] = static_cast<float>(sum.y / (kSuper * kSuper));
+                p[2] = static_cast<float>(sum.z / (kSuper * kSuper));
+            }
+        const std::string uri = std::string("sky_") + kFaceNames[f] + ".png";
+        writeBytes(dir / uri, encodeRgbdPng(faces[f], kSize));
+        spec.face_uris.push_back(uri);
+    }
+    spec.light_name = "procedural_sky_rgbd";
+    spec.face_mime = "image/png";
+    spec.face_size = kSize;
+    spec.sh = irradianceShLinear(faces, kSize);
+    Json gltf = buildGltf(mesh, layout, spec);
+    const Json primitive = gltf["meshes"][0]["primitives"][0];
+    const double roughness[3] = {0.0, 0.3, 0.5};
+    Json nodes = Json::array(), meshes = Json::array(), materials = Json::array();
+    for (int i = 0; i < 3; ++i) {
+        Json p = primitive;
+        p["material"] = i;
+        meshes.push_back({{"name", "uv_sphere_64x32"}, {"primitives", Json::array({p})}});
+        materials.push_back({{"name", "metal_roughness_" + std::to_string(i)},
+                             {"pbrMetallicRoughness",
+                              {{"baseColorFactor", Json::array({1.0, 1.0, 1.0, 1.0})},
+                               {"metallicFactor", 1.0},
+                               {"roughnessFactor", roughness[i]}}}});
+        nodes.push_back({{"name", "sphere_" + std::to_string(i)},
+                         {"mesh", i},
+                         {"translation", Json::array({2.25 * (i - 1), 0.0, 0.0})}});
+    }
+    gltf["nodes"] = nodes;
+    gltf["meshes"] = meshes;
+    gltf["materials"] = materials;
+    gltf["scenes"][0]["nodes"] = Json::array({0, 1, 2});
+    writeBytes(dir / "sphere.bin", layout.bytes);
+    writeText(dir / "rough.gltf", formatJson(gltf));
+    std::cout << "wrote " << (dir / "rough.gltf").string() << "\n";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -806,6 +989,8 @@ int main(int argc, char** argv) {
         const std::vector<uint8_t> normal_png = encodePng(makeNormalMap());
         writeWorksheet(out / "worksheet", mesh, layout, normal_png);
         writeNissiBeach(out / "nissibeach", assets, mesh, layout, normal_png);
+        writeHdr(out / "hdr", mesh, layout);
+        writeRough(out / "rough", mesh, layout);
         if (argc == 4) writeOrientation(fs::path(argv[3]) / "orientation", mesh, layout);
     } catch (const Error& e) {
         std::cerr << "gltf-preview-gen-samples: " << e.message << "\n";

@@ -15,10 +15,17 @@
 //   ALPHA_MASK | ALPHA_BLEND           base alpha below u_alpha_cutoff is discarded, or is the
 //                                      output alpha (straight; the renderer blends)
 //   UNLIT                              KHR_materials_unlit: the colour is the base colour
+//   ENV_ROUGH                          rough metal (--roughness, needs ENV_CUBE): reflections
+//                                      read the prefiltered levels on unit 3 at u_roughness
+//   EXPOSURE                           --exposure: the linear colour times u_exposure_scale
+//   TONEMAP_CLAMP | TONEMAP_NEUTRAL    --tonemap: clamp, or Khronos PBR Neutral, just before the
+//                                      one sRGB encode (neither: srgbEncode's clamp alone)
 //   AUDIT_LINEAR | AUDIT_REFLECTION    numerics audit (tests only, RGBA32F target): write the
 //                                      linear colour before the encode, or the lookup direction
 //   AUDIT_UNGUARDED                    audit only: drop the NaN guards (safeNormalize), so that
 //                                      a test can plant a NaN and see the audit catch it
+//   BENCH_PER_VERTEX_NORMALS           benchmark only (bench/sweep_*): the normal is normalised
+//                                      in the vertex shader and not again here
 in vec3 v_texdir;
 in vec3 v_position;
 #ifdef HAS_TEXCOORD
@@ -48,6 +55,14 @@ uniform float u_alpha;          // output alpha
 uniform samplerCube u_env;      // unit 0
 uniform mat3 u_env_rotation_t;  // transpose(R(q)) of the light's rotation
 uniform float u_env_intensity;
+#endif
+#ifdef ENV_ROUGH
+uniform samplerCube u_env_rough;  // unit 3: level i serves roughness i / u_env_rough_max_lod
+uniform float u_env_rough_max_lod;
+uniform float u_roughness;
+#endif
+#ifdef EXPOSURE
+uniform float u_exposure_scale;  // 2^EV
 #endif
 #ifdef ENV_BUILTIN
 uniform mat3 u_env_rotation_t;
@@ -93,7 +108,6 @@ vec2 normalUv() {
 }
 #endif
 
-
 #ifdef ENV_BUILTIN
 // The built-in default environment, computed here with no texture: a blue sky fading to a
 // pale horizon, a brown ground with a checker of 22.5-degree cells, and a small sun toward
@@ -127,6 +141,33 @@ vec3 environment(vec3 d) {
   return u_background_linear;
 #endif
 }
+
+#ifdef ENV_ROUGH
+// The rough-metal lookup: the same rule as environment(), in the prefiltered levels.
+vec3 environmentRough(vec3 d) {
+  vec3 c = u_env_rotation_t * vec3(-d.x, d.y, d.z);
+  return u_env_intensity * textureLod(u_env_rough, c, u_roughness * u_env_rough_max_lod).rgb;
+}
+#endif
+
+#ifdef TONEMAP_NEUTRAL
+// Khronos PBR Neutral (github.com/KhronosGroup/ToneMapping): linear in, [0, 1] out; colours
+// below 0.76 pass unchanged but for a small black offset.
+vec3 pbrNeutral(vec3 color) {
+  const float start_compression = 0.8 - 0.04;
+  const float desaturation = 0.15;
+  float x = min(color.r, min(color.g, color.b));
+  float offset = x < 0.08 ? x - 6.25 * x * x : 0.04;
+  color -= offset;
+  float peak = max(color.r, max(color.g, color.b));
+  if (peak < start_compression) return color;
+  const float d = 1.0 - start_compression;
+  float new_peak = 1.0 - d * d / (peak + d - start_compression);
+  color *= new_peak / peak;
+  float g = 1.0 - 1.0 / (desaturation * (peak - new_peak) + 1.0);
+  return mix(color, vec3(new_peak), g);
+}
+#endif
 
 #if defined(HAS_NORMAL_MAP) && defined(TANGENT_WORKSHEET)
 // The worksheet's change of basis (Frisvad 2012, revisited by Duff et al. 2017).
@@ -173,7 +214,11 @@ void main() {
     vec3 v = safeNormalize(v_position - u_eye, vec3(0.0, 0.0, -1.0));
     // Normalised before any use: interpolation shortens the normal, and rotate_to_normal
     // needs a unit vector.
+#ifdef BENCH_PER_VERTEX_NORMALS
+    vec3 n = texdir;  // benchmark only: normalised per vertex, used as interpolated
+#else
     vec3 n = safeNormalize(texdir, -v);
+#endif
 #ifdef HAS_NORMAL_MAP
     // Linear data: [0,1] -> [-1,1], xy scaled by normalTexture.scale, normalised.
     vec3 t = texture(u_normal_map, normalUv()).rgb * 2.0 - 1.0;
@@ -202,6 +247,8 @@ void main() {
     dir = reflect(v, n);
 #ifdef UNLIT
     color = base.rgb;  // linear; the one encode below
+#elif defined(ENV_ROUGH)
+    color = environmentRough(dir) * base.rgb;
 #else
     color = environment(dir) * base.rgb;
 #endif
@@ -214,6 +261,14 @@ void main() {
 #elif defined(AUDIT_REFLECTION)
   o_color = vec4(dir, alpha);
 #else
+#ifdef EXPOSURE
+  color *= u_exposure_scale;
+#endif
+#if defined(TONEMAP_NEUTRAL)
+  color = pbrNeutral(color);
+#elif defined(TONEMAP_CLAMP)
+  color = clamp(color, 0.0, 1.0);
+#endif
   // The output's one sRGB encode.
   o_color = vec4(srgbEncode(color), alpha);
 #endif

@@ -14,6 +14,13 @@ gp_render_test(worksheet_env_dir samples/worksheet/worksheet.gltf --env samples/
 gp_render_test(worksheet_env_none samples/worksheet/worksheet.gltf --env none --part 4 --background "#336699")
 gp_render_test(worksheet_transparent samples/worksheet/worksheet.gltf --part 4 --background none)
 gp_render_test(orientation_part3_front tests/data/orientation/orientation.gltf --part 3 --size 256)
+# Environments and HDR (docs/environments.md): the procedural sky panorama, exposure and tone
+# mapping, --env-rotate, and rough metals against a prefiltered RGBD light (off = mirrors).
+gp_render_test(hdr_sky_part3 samples/hdr/hdr.gltf --env samples/hdr/sky.hdr --part 3)
+gp_render_test(hdr_sky_neutral samples/hdr/hdr.gltf --env samples/hdr/sky.hdr --part 3 --exposure -1 --tonemap neutral)
+gp_render_test(hdr_sky_rotate90 samples/hdr/hdr.gltf --env samples/hdr/sky.hdr --part 3 --env-rotate 90)
+gp_render_test(rough_spheres samples/rough/rough.gltf --roughness --no-cache)
+gp_render_test(rough_spheres_mirror samples/rough/rough.gltf)
 # Real assets (issue 9, tests/data/assets/make_assets.py): KHR_texture_transform, doubleSided,
 # BLEND back to front over a transparent background, an orthographic mirror, a file without scenes.
 gp_render_test(assets_texture_transform tests/data/assets/texture_transform.gltf --part 3 --size 128)

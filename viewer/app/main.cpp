@@ -9,10 +9,12 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <optional>
 #include <sstream>
+#include <thread>
 
 #include "image.h"
 #include "info_command.h"
@@ -76,9 +78,21 @@ Options:
   --tangent-frame auto|worksheet|uv|gltf
                           bump-mapping frame (default auto: the material's extras.tangentFrame,
                           else TANGENT when present, else UV-generated)
-  --env DIR|none          six faces px nx py ny pz nz (or posx ... negz; PNG or JPEG) in GL face
-                          order, or no environment (default: the scene's EXT_lights_image_based
+  --env DIR|FILE|none     six faces px nx py ny pz nz (or posx ... negz; PNG, JPEG, HDR or EXR)
+                          in GL face order, a 2:1 panorama (.hdr .exr .png .jpg; its centre column
+                          faces -Z), or no environment (default: the scene's EXT_lights_image_based
                           light, else the built-in analytic sky)
+  --env-size N            cube face size of a --env panorama (default: its width / 4)
+  --env-rotate DEG        turn background and reflections about +Y, counter-clockwise seen from
+                          above (default 0)
+  --exposure EV           scale the linear colour by 2^EV before tone mapping (default 0)
+  --tonemap none|clamp|neutral
+                          before the sRGB encode: none (the encode's clamp), clamp, or Khronos
+                          PBR Neutral (default none)
+  --roughness             rough metals: a material with roughness > 0 reflects a GGX-prefiltered
+                          environment (default off: every surface is a perfect mirror)
+  --no-cache              do not read or write the prefilter cache
+                          ($XDG_CACHE_HOME/gltf-preview, else ~/.cache/gltf-preview)
   --background env|none|#rrggbb
                           behind the scene: the environment, transparent, or a colour
                           (default: Part 1 #000000, Parts 2-4 env)
@@ -250,17 +264,38 @@ class Headless {
     return true;
   }
 
+  // --timeout: each input in a fresh worker process, so that a stuck or crashing
+  // render costs only its own file; this process never makes a GL context then.
+  int renderSupervised(const std::string& input) {
+    std::string message;
+    const int code = runSupervised(
+        [&] {
+          applyTestHooks(input);
+          const int c = renderOne(input);
+          if (o_.timings) std::cerr << timings_.json() << "\n";
+          return c;
+        },
+        o_.timeout_s, &message);
+    if (!message.empty()) std::cerr << input << ": " << message << "\n";
+    return code;
+  }
+
   int renderOne(const std::string& input) {
     LoadOptions lo;
     lo.scene = o_.scene;
     lo.env = o_.env;
+    lo.env_size = o_.env_size;
+    lo.env_mips = o_.roughness;
     lo.decode_normal_maps = o_.part >= 4;
     lo.decode_base_color = o_.part >= 3;
+    lo.limits = o_.limits;
     Scene scene;
     LoadError le;
     auto t = Clock::now();
     const bool loaded = loadScene(input, lo, &scene, &le);
-    timings_.add("parse", msSince(t));
+    // The loader times its image decoding; parse is the rest of the load.
+    timings_.add("parse", msSince(t) - scene.decode_ms);
+    timings_.add("image_decode", scene.decode_ms);
     if (!loaded) {
       std::cerr << le.message << "\n";
       return le.status == LoadStatus::Unsupported ? kUnsupported : kInput;
@@ -269,6 +304,7 @@ class Headless {
       for (const auto& w : scene.warnings) std::cerr << "warning: " << input << ": " << w << "\n";
     // The CPU reference never creates a GL context.
     if (o_.renderer == "cpu") return renderCpu(input, scene);
+    if (o_.roughness) prefilter(input, &scene);
     std::string err;
     if (!ensureContext(&err)) {
       std::cerr << input << ": " << err << "\n";
@@ -278,12 +314,18 @@ class Headless {
     rs.part = o_.part;
     rs.background = resolvedBackground(o_);
     rs.tangent_frame = o_.tangent_frame;
+    rs.exposure = float(o_.exposure);
+    rs.tone_map = o_.tone_map;
+    rs.env_rotate_deg = o_.env_rotate;
+    rs.roughness = o_.roughness;
     t = Clock::now();
     if (!renderer_.setScene(scene, rs, &err)) {
       std::cerr << input << ": " << err << "\n";
       return kGl;
     }
-    timings_.add("upload", msSince(t));
+    // setScene compiles the shader variants it needs; upload is the rest.
+    timings_.add("upload", msSince(t) - renderer_.shaderCompileMs());
+    timings_.add("shader_compile", renderer_.shaderCompileMs());
     const double aspect = double(o_.width) / double(o_.height);
     std::vector<NamedPose> poses;
     if (!selectCameras(scene, o_.camera, aspect, &poses, &err)) {
@@ -297,6 +339,28 @@ class Headless {
       code = worse(code, renderCamera(input, np, out));
     }
     return code;
+  }
+
+  // --roughness: the light's own mips, the cache, or a GGX prefilter computed here.
+  void prefilter(const std::string& input, Scene* scene) {
+    if (scene->env_kind != EnvKind::Cube || !scene->environment) {
+      if (o_.verbosity >= 1 && scene->env_kind == EnvKind::BuiltIn)
+        std::cerr << "warning: " << input << ": --roughness needs a cube environment; the built-in sky stays a mirror\n";
+      return;
+    }
+    PrefilterOptions po;
+    if (!o_.no_cache) po.cache_dir = defaultCacheDir();
+    PrefilterInfo info;
+    const auto t = Clock::now();
+    prefilterEnvironment(&*scene->environment, po, &info);
+    timings_.add("prefilter", msSince(t));
+    if (o_.verbosity >= 2)
+      std::cerr << "gltf-preview: prefiltered environment: "
+                << (info.from_cache ? "read from " + info.cache_file
+                                    : info.computed ? (info.cache_file.empty() ? std::string("computed, not cached")
+                                                                               : "computed, cached in " + info.cache_file)
+                                                    : std::string("the light's own mips"))
+                << "\n";
   }
 
   std::string outputPath(const std::string& input) const {

@@ -32,6 +32,32 @@ bool parseColor(const std::string& s, glm::vec3* c) {
   return true;
 }
 
+// "file=MB,buffer=MB,pixels=N,decoded=MB", any subset, in any order.
+std::string parseLimits(const std::string& spec, LoadLimits* limits) {
+  size_t start = 0;
+  while (start <= spec.size()) {
+    size_t end = spec.find(',', start);
+    if (end == std::string::npos) end = spec.size();
+    const std::string item = spec.substr(start, end - start);
+    const auto eq = item.find('=');
+    const std::string key = item.substr(0, eq);
+    uint64_t n = 0;
+    const char* b = item.data() + (eq == std::string::npos ? item.size() : eq + 1);
+    const char* e = item.data() + item.size();
+    const auto r = std::from_chars(b, e, n);
+    const bool number = eq != std::string::npos && b != e && r.ec == std::errc() && r.ptr == e && n > 0;
+    // MB values stop at 1 TB, pixels at 2^40, so that the byte counts cannot overflow.
+    if (number && key == "file" && n <= (1u << 20)) limits->file_bytes = n << 20;
+    else if (number && key == "buffer" && n <= (1u << 20)) limits->buffer_bytes = n << 20;
+    else if (number && key == "decoded" && n <= (1u << 20)) limits->decoded_bytes = n << 20;
+    else if (number && key == "pixels" && n <= (uint64_t(1) << 40)) limits->pixels = n;
+    else
+      return "--limit " + item + ": expected file=MB, buffer=MB, decoded=MB or pixels=N with a positive whole number";
+    start = end + 1;
+  }
+  return "";
+}
+
 }  // namespace
 
 double failThreshold(double level) { return (level + 0.5) / 255.0; }
@@ -78,7 +104,25 @@ std::string parseOptions(const std::vector<std::string>& args, Options* o, bool 
       if (!value(&v) || !toInt(v, &o->part) || o->part < 1 || o->part > 4)
         return "--part needs 1, 2, 3 or 4";
     } else if (a == "--env") {
-      if (!value(&o->env) || o->env.empty()) return "--env needs DIR or none";
+      if (!value(&o->env) || o->env.empty()) return "--env needs DIR, FILE or none";
+    } else if (a == "--env-size") {
+      if (!value(&v) || !toInt(v, &o->env_size) || o->env_size < 1 || o->env_size > 4096)
+        return "--env-size needs a face size from 1 to 4096";
+    } else if (a == "--env-rotate") {
+      if (!value(&v) || !toDouble(v, &o->env_rotate)) return "--env-rotate needs DEGREES (a number)";
+    } else if (a == "--exposure") {
+      if (!value(&v) || !toDouble(v, &o->exposure) || std::abs(o->exposure) > 64)
+        return "--exposure needs EV, a number from -64 to 64";
+    } else if (a == "--tonemap") {
+      if (!value(&v)) return "--tonemap needs none, clamp or neutral";
+      if (v == "none") o->tone_map = ToneMap::None;
+      else if (v == "clamp") o->tone_map = ToneMap::Clamp;
+      else if (v == "neutral") o->tone_map = ToneMap::Neutral;
+      else return "--tonemap " + v + ": expected none, clamp or neutral";
+    } else if (a == "--roughness") {
+      o->roughness = true;
+    } else if (a == "--no-cache") {
+      o->no_cache = true;
     } else if (a == "--background") {
       if (!value(&v)) return "--background needs env, none or #rrggbb";
       Background b;
@@ -116,6 +160,13 @@ std::string parseOptions(const std::vector<std::string>& args, Options* o, bool 
         return "--backend needs auto, osmesa or egl";
     } else if (a == "--timings") {
       o->timings = true;
+    } else if (a == "--limit") {
+      if (!value(&v)) return "--limit needs file=MB,buffer=MB,pixels=N,decoded=MB";
+      const std::string e = parseLimits(v, &o->limits);
+      if (!e.empty()) return e;
+    } else if (a == "--timeout") {
+      if (!value(&v) || !toDouble(v, &o->timeout_s) || !(o->timeout_s > 0.0) || o->timeout_s > 86400.0)
+        return "--timeout needs SECONDS, more than 0 and at most 86400";
     } else if (a == "--renderer") {
       if (!value(&v) || (v != "gl" && v != "cpu")) return "--renderer needs gl or cpu";
       o->renderer = v;

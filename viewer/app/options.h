@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "loader.h"
 #include "render/renderer.h"
 
 namespace gp {

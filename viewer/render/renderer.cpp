@@ -64,6 +64,7 @@ std::string ShaderKey::defines() const {
   if (texcoord) d += "#define HAS_TEXCOORD\n";
   if (tangent_attribute) d += "#define HAS_TANGENT\n";
   if (base_color_map) d += "#define HAS_BASE_COLOR_MAP\n";
+  if (bench_per_vertex_normals) d += "#define BENCH_PER_VERTEX_NORMALS\n";
   if (texcoord1) d += "#define HAS_TEXCOORD1\n";
   if (base_color_uv1) d += "#define BASE_COLOR_UV1\n";
   if (normal_uv1) d += "#define NORMAL_UV1\n";
@@ -76,6 +77,10 @@ std::string ShaderKey::defines() const {
   if (audit == AuditOutput::LinearColor) d += "#define AUDIT_LINEAR\n";
   if (audit == AuditOutput::Reflection) d += "#define AUDIT_REFLECTION\n";
   if (audit_unguarded) d += "#define AUDIT_UNGUARDED\n";
+  if (env_rough) d += "#define ENV_ROUGH\n";
+  if (exposure) d += "#define EXPOSURE\n";
+  if (tone_map == ToneMap::Clamp) d += "#define TONEMAP_CLAMP\n";
+  if (tone_map == ToneMap::Neutral) d += "#define TONEMAP_NEUTRAL\n";
   return d;
 }
 
@@ -104,7 +109,17 @@ glm::mat4 toFloat(const glm::dmat4& m) { return glm::mat4(m); }
 ShaderKey auditedKey(ShaderKey k, const RenderSettings& settings) {
   k.audit = settings.audit;
   k.audit_unguarded = settings.audit_unguarded;
+  k.exposure = settings.exposure != 0.0f;
+  k.tone_map = settings.tone_map;
   return k;
+}
+
+// The environment's rotation with --env-rotate composed in, as the lookup rule's matrix: the
+// shader reads world d at transpose(R) * F * d, F = diag(-1, 1, 1); turning the environment by
+// Ry(a) reads d' = transpose(Ry(a)) * d, and F * transpose(Ry(a)) * F = Ry(a).
+glm::mat3 cubeLookupMatrix(const glm::dquat& rotation, double rotate_deg) {
+  const glm::dmat3 ry = glm::dmat3(glm::rotate(glm::dmat4(1.0), glm::radians(rotate_deg), glm::dvec3(0, 1, 0)));
+  return glm::mat3(glm::transpose(glm::mat3_cast(rotation)) * ry);
 }
 
 }  // namespace
@@ -142,6 +157,7 @@ bool Renderer::init(std::string* err) {
 Renderer::Program* Renderer::program(const ShaderKey& key, std::string* err) {
   auto it = programs_.find(key);
   if (it != programs_.end()) return &it->second;
+  const auto compile_start = std::chrono::steady_clock::now();
   const std::string header = "#version 330 core\n" + key.defines();
   GLuint vs = compile(GL_VERTEX_SHADER, header + shaders::k_preview_vert, err);
   if (!vs) return nullptr;
@@ -186,11 +202,18 @@ Renderer::Program* Renderer::program(const ShaderKey& key, std::string* err) {
   prog.u_alpha_cutoff = loc("u_alpha_cutoff");
   prog.u_base_color_uv_transform = loc("u_base_color_uv_transform");
   prog.u_normal_uv_transform = loc("u_normal_uv_transform");
+  prog.u_env_rough = loc("u_env_rough");
+  prog.u_env_rough_max_lod = loc("u_env_rough_max_lod");
+  prog.u_roughness = loc("u_roughness");
+  prog.u_exposure_scale = loc("u_exposure_scale");
   glUseProgram(p);
   if (prog.u_env >= 0) glUniform1i(prog.u_env, 0);
   if (prog.u_normal_map >= 0) glUniform1i(prog.u_normal_map, 1);
   if (prog.u_base_color_map >= 0) glUniform1i(prog.u_base_color_map, 2);
+  if (prog.u_env_rough >= 0) glUniform1i(prog.u_env_rough, 3);
   glUseProgram(0);
+  shader_compile_ms_ +=
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - compile_start).count();
   return &programs_.emplace(key, std::move(prog)).first->second;
 }
 
@@ -261,16 +284,59 @@ bool Renderer::uploadEnvironment(const Environment& env, std::string* err) {
   return true;
 }
 
+bool Renderer::uploadRoughEnvironment(const Environment& env, std::string* err) {
+  env_rough_ = gl::makeTexture();
+  glBindTexture(GL_TEXTURE_CUBE_MAP, env_rough_.id());
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  const int levels = int(env.rough_levels.size());
+  for (int level = 0; level < levels; ++level)
+    for (int f = 0; f < 6; ++f) {
+      // Every level as RGB16F: a light may mix RGBD (float) and sRGB mips, and a cube map's
+      // levels must share one format to be complete.
+      const Image& img = env.rough_levels[size_t(level)][size_t(f)];
+      std::vector<float> linear;
+      if (!img.isFloat()) {
+        linear.resize(img.pixels8.size());
+        for (size_t i = 0; i < linear.size(); ++i) {
+          const float c = img.pixels8[i] / 255.0f;
+          linear[i] = c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
+        }
+      }
+      glTexImage2D(GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f), level, GL_RGB16F, img.width, img.height, 0, GL_RGB,
+                   GL_FLOAT, img.isFloat() ? img.pixelsf.data() : linear.data());
+    }
+  // Level i is roughness i / (levels - 1): a chain that may stop above 1x1.
+  glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_BASE_LEVEL, 0);
+  glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAX_LEVEL, levels - 1);
+  glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  for (GLenum w : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R})
+    glTexParameteri(GL_TEXTURE_CUBE_MAP, w, GL_CLAMP_TO_EDGE);
+  env_rough_max_lod_ = float(levels - 1);
+  const GLenum e = glGetError();
+  if (e != GL_NO_ERROR) {
+    *err = "GL error " + std::to_string(e) + " while uploading the prefiltered environment";
+    return false;
+  }
+  return true;
+}
+
 bool Renderer::setScene(const Scene& scene, const RenderSettings& settings, std::string* err) {
   scene_ = &scene;
   settings_ = settings;
+  shader_compile_ms_ = 0.0;
   meshes_.clear();
   textures_.clear();
   env_cube_.reset();
-  env_rotation_t_ = glm::mat3(1.0f);
+  env_rough_.reset();
+  // The built-in sky reads world directions unflipped: --env-rotate alone, as transpose(Ry).
+  env_rotation_t_ = glm::transpose(cubeLookupMatrix(glm::dquat(1.0, 0.0, 0.0, 0.0), settings.env_rotate_deg));
   if (scene.env_kind == EnvKind::Cube && scene.environment) {
     if (!uploadEnvironment(*scene.environment, err)) return false;
-    env_rotation_t_ = glm::mat3(glm::transpose(glm::mat3_cast(scene.environment->rotation)));
+    env_rotation_t_ = cubeLookupMatrix(scene.environment->rotation, settings.env_rotate_deg);
+    if (settings.roughness && !scene.environment->rough_levels.empty() &&
+        !uploadRoughEnvironment(*scene.environment, err))
+      return false;
   }
   for (const Mesh& mesh : scene.meshes) {
     GpuMesh gm;
@@ -280,6 +346,11 @@ bool Renderer::setScene(const Scene& scene, const RenderSettings& settings, std:
       gp.key = shaderKeyFor(prim, mat, scene.env_kind, settings.part, settings.tangent_frame);
       gp.key.audit = settings.audit;
       gp.key.audit_unguarded = settings.audit_unguarded;
+      gp.key.bench_per_vertex_normals = bench_per_vertex_normals_;
+      gp.key.exposure = settings.exposure != 0.0f;
+      gp.key.tone_map = settings.tone_map;
+      // Roughness 0 keeps the mirror variant: the worksheet's lookup, unchanged.
+      gp.key.env_rough = env_rough_ && settings.part >= 3 && mat && mat->roughness_factor > 0.0f && !gp.key.unlit;
       gp.material = prim.material;
       gp.vao = gl::makeVertexArray();
       glBindVertexArray(gp.vao.id());
@@ -359,6 +430,7 @@ void Renderer::drawBackground(const CameraMatrices& camera) {
   glUniform1f(p->u_alpha, 1.0f);
   if (p->u_env_rotation_t >= 0) glUniformMatrix3fv(p->u_env_rotation_t, 1, GL_FALSE, glm::value_ptr(env_rotation_t_));
   if (p->u_env_intensity >= 0) glUniform1f(p->u_env_intensity, env_intensity_);
+  if (p->u_exposure_scale >= 0) glUniform1f(p->u_exposure_scale, std::exp2(settings_.exposure));
   // Drawn first with no depth test and no depth writes: it can never hide geometry.
   glDisable(GL_DEPTH_TEST);
   glDepthMask(GL_FALSE);
@@ -419,6 +491,13 @@ void Renderer::drawPrimitive(const CameraMatrices& camera, const MeshInstance& i
                          glm::value_ptr(mat->base_color_texture.uv_transform));
   }
   if (p->u_alpha_cutoff >= 0) glUniform1f(p->u_alpha_cutoff, mat ? mat->alpha_cutoff : 0.5f);
+  if (p->u_exposure_scale >= 0) glUniform1f(p->u_exposure_scale, std::exp2(settings_.exposure));
+  if (gp.key.env_rough) {
+    glActiveTexture(GL_TEXTURE3);
+    glBindTexture(GL_TEXTURE_CUBE_MAP, env_rough_.id());
+    glUniform1f(p->u_env_rough_max_lod, env_rough_max_lod_);
+    glUniform1f(p->u_roughness, std::clamp(mat->roughness_factor, 0.0f, 1.0f));
+  }
   glBindVertexArray(gp.vao.id());
   glDrawElements(GL_TRIANGLES, gp.index_count, GL_UNSIGNED_INT, nullptr);
 }

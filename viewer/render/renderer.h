@@ -28,12 +28,22 @@ enum class AuditOutput {
   Reflection,   // the world-space environment lookup direction (reflection or background ray)
 };
 
+// --tonemap: None is the plain clamp inside the sRGB encode; Clamp states it explicitly
+// (the same pixels); Neutral is the Khronos PBR Neutral curve.
+enum class ToneMap { None, Clamp, Neutral };
+
 struct RenderSettings {
   int part = 4;  // worksheet part 1..4
   Background background;
   TangentFrameRequest tangent_frame = TangentFrameRequest::Auto;
   AuditOutput audit = AuditOutput::None;
   bool audit_unguarded = false;  // audit only: drop the shader's NaN guards (plants NaN)
+  // Environments and HDR (docs/environments.md).
+  float exposure = 0.0f;             // --exposure EV: the linear colour times 2^EV
+  ToneMap tone_map = ToneMap::None;  // --tonemap, just before the one sRGB encode
+  double env_rotate_deg = 0.0;       // --env-rotate: about +Y, counter-clockwise from above
+  // --roughness: materials with roughness > 0 read Environment::rough_levels (Cube only).
+  bool roughness = false;
 };
 
 // The shader variant of one draw: derived from the scene by shaderKeyFor (a pure function).
@@ -44,6 +54,7 @@ struct ShaderKey {
   bool texcoord = false;
   bool tangent_attribute = false;
   bool base_color_map = false;
+  bool bench_per_vertex_normals = false;  // benchmark only (bench/sweep_*), never from the CLI
   // Material variants (issue 9): each adds a define only when a primitive needs it.
   bool texcoord1 = false;                // TEXCOORD_1 is read (a map uses set 1)
   bool base_color_uv1 = false;           // the base colour map reads TEXCOORD_1
@@ -55,6 +66,9 @@ struct ShaderKey {
   bool unlit = false;                    // Parts 3-4: KHR_materials_unlit, the base colour as is
   AuditOutput audit = AuditOutput::None;
   bool audit_unguarded = false;
+  bool exposure = false;             // EXPOSURE: --exposure is not 0
+  ToneMap tone_map = ToneMap::None;  // TONEMAP_CLAMP / TONEMAP_NEUTRAL
+  bool env_rough = false;            // ENV_ROUGH: --roughness and a material roughness > 0
   auto operator<=>(const ShaderKey&) const = default;
   std::string defines() const;  // the #define lines of this variant
 };
@@ -104,11 +118,13 @@ class Renderer {
   // the environment cube map (0 when none), for tests that query texture state.
   unsigned textureId(int image) const;
   unsigned environmentTexture() const { return env_cube_.id(); }
+  unsigned roughEnvironmentTexture() const { return env_rough_.id(); }
 
  private:
   struct Program {
     gl::Program program;
     int u_alpha_cutoff = -1, u_base_color_uv_transform = -1, u_normal_uv_transform = -1;
+    int u_env_rough = -1, u_env_rough_max_lod = -1, u_roughness = -1, u_exposure_scale = -1;
     int u_model = -1, u_normal_matrix = -1, u_view_proj = -1, u_mtex = -1, u_reflective = -1,
         u_eye = -1, u_base_color_factor = -1, u_alpha = -1, u_env = -1, u_env_rotation_t = -1,
         u_env_intensity = -1, u_background_linear = -1, u_normal_map = -1, u_normal_scale = -1,
@@ -128,6 +144,7 @@ class Renderer {
 
   Program* program(const ShaderKey& key, std::string* err);
   bool uploadEnvironment(const Environment& env, std::string* err);
+  bool uploadRoughEnvironment(const Environment& env, std::string* err);
   GLuint textureFor(int image, bool srgb, const Sampler& sampler);
   void drawBackground(const CameraMatrices& camera);
   void drawPrimitive(const CameraMatrices& camera, const MeshInstance& inst, const GpuPrimitive& gp);
@@ -139,10 +156,14 @@ class Renderer {
   std::vector<GpuMesh> meshes_;
   std::map<int, gl::Texture> textures_;  // by image index
   gl::Texture env_cube_;
+  gl::Texture env_rough_;  // the prefiltered levels (--roughness), unit 3
+  float env_rough_max_lod_ = 0.0f;
   gl::VertexArray quad_vao_;
   gl::Buffer quad_vbo_;
   glm::mat3 env_rotation_t_{1.0f};
   float env_intensity_ = 1.0f;
+  double shader_compile_ms_ = 0.0;
+  bool bench_per_vertex_normals_ = false;
 };
 
 }  // namespace gp

@@ -1,0 +1,119 @@
+// The environment and HDR options of the command line (docs/environments.md): defaults that
+// keep the LDR path's bytes, usage and input errors, the prefilter stage timing and its cache.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code = -1;
+  std::string output;  // stdout and stderr together
+};
+
+Result run(const std::string& args, const std::string& env = "") {
+  Result r;
+  const std::string cmd = env + " " + std::string(GP_CLI) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return r;
+}
+
+std::string src(const std::string& rel) { return std::string(GP_SOURCE_DIR) + "/" + rel; }
+
+fs::path scratch(const std::string& name) {
+  fs::path d = fs::path(GP_BINARY_DIR) / "cli-test" / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string bytes(const fs::path& f) {
+  std::ifstream in(f, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST(EnvCli, ExplicitDefaultsGiveIdenticalBytes) {
+  const fs::path d = scratch("env_defaults");
+  const std::string scene = src("samples/worksheet/worksheet.gltf");
+  ASSERT_EQ(run("render " + scene + " --size 128 -o " + (d / "a.png").string()).code, 0);
+  const Result b = run("render " + scene + " --size 128 --exposure 0 --tonemap none --env-rotate 0 -o " +
+                       (d / "b.png").string());
+  ASSERT_EQ(b.code, 0) << b.output;
+  EXPECT_EQ(bytes(d / "a.png"), bytes(d / "b.png"));
+  // And they do act: exposure changes the pixels.
+  ASSERT_EQ(run("render " + scene + " --size 128 --exposure 1 -o " + (d / "c.png").string()).code, 0);
+  EXPECT_NE(bytes(d / "a.png"), bytes(d / "c.png"));
+}
+
+TEST(EnvCli, BadValuesAreUsageErrors) {
+  const std::string scene = src("samples/worksheet/worksheet.gltf") + " -o /dev/null";
+  Result r = run("render " + scene + " --tonemap filmic");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.output.find("--tonemap filmic: expected none, clamp or neutral"), std::string::npos) << r.output;
+  EXPECT_EQ(run("render " + scene + " --env-size 0").code, 1);
+  EXPECT_EQ(run("render " + scene + " --exposure bright").code, 1);
+  EXPECT_EQ(run("render " + scene + " --env-rotate").code, 1);
+}
+
+TEST(EnvCli, PanoramaInputErrors) {
+  const std::string scene = src("samples/worksheet/worksheet.gltf");
+  Result r = run("render " + scene + " -o /dev/null --env " + src("samples/worksheet/env_px.png"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("a panorama must be 2:1 equirectangular; this image is 256x256"), std::string::npos)
+      << r.output;
+  r = run("render " + scene + " -o /dev/null --env " + src("samples/hdr/hdr.gltf"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("neither a folder of six cube faces nor a panorama"), std::string::npos) << r.output;
+}
+
+TEST(EnvCli, PanoramaFaceSize) {
+  const fs::path d = scratch("env_size");
+  const Result r = run("render " + src("samples/hdr/hdr.gltf") + " --env " + src("samples/hdr/sky.hdr") +
+                       " --env-size 32 --size 64 -o " + (d / "a.png").string());
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(d / "a.png"));
+}
+
+// --timings has a "prefilter" stage; the second run reads the cache (-v says so) and
+// --no-cache neither reads nor writes it.
+TEST(EnvCli, PrefilterTimingAndCache) {
+  const fs::path d = scratch("env_cache");
+  const std::string xdg = "XDG_CACHE_HOME=" + (d / "cache").string();
+  const std::string args = "render " + src("samples/rough/rough.gltf") + " --roughness --size 64 -v --timings -o " +
+                           (d / "a.png").string();
+  Result r = run(args, xdg);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("\"prefilter\": "), std::string::npos);
+  EXPECT_EQ(r.output.find("\"prefilter\": 0,"), std::string::npos) << "the prefilter was timed";
+  EXPECT_NE(r.output.find("computed, cached in " + (d / "cache" / "gltf-preview").string()), std::string::npos)
+      << r.output;
+  r = run(args, xdg);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("read from " + (d / "cache" / "gltf-preview").string()), std::string::npos) << r.output;
+  const std::string cached = bytes(d / "a.png");
+  fs::remove_all(d / "cache");
+  r = run(args + " --no-cache", xdg);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("computed, not cached"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d / "cache" / "gltf-preview"));  // (Mesa keeps its shader cache beside it)
+  EXPECT_EQ(bytes(d / "a.png"), cached) << "the cache returns what the prefilter computes";
+  // An unwritable cache folder is no error.
+  r = run(args, "XDG_CACHE_HOME=/dev/null");
+  EXPECT_EQ(r.code, 0) << r.output;
+}
+
+}  // namespace
