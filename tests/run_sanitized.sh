@@ -4,7 +4,9 @@
 # reports of what Mesa, LLVM and OpenImageIO keep at exit are suppressed by library
 # in tests/lsan.supp, never the project's own code.
 #   tests/run_sanitized.sh [extra ctest arguments]
-# GP_ASAN_BUILD (default build-asan) and GP_JOBS (default 2) adjust it.
+# GP_ASAN_BUILD (default build-asan) and GP_JOBS (default 2) adjust it; GP_ASAN_TARGETS
+# (default: all) builds only the named targets, for a quicker partial run together with
+# a ctest filter, e.g. GP_ASAN_TARGETS="gp_hostile_tests gp_unit_tests" ... -R '^(hostile|unit)[.]'.
 set -uo pipefail
 src=$(cd "$(dirname "$0")/.." && pwd)
 build=${GP_ASAN_BUILD:-$src/build-asan}
@@ -21,7 +23,12 @@ export LSAN_OPTIONS="suppressions=$src/tests/lsan.supp:print_suppressions=0"
 cmake -S "$src" -B "$build" -DGP_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo || exit 1
 # The build runs test binaries (gtest discovery), so the options hold for it too.
 rm -rf "$logs" && mkdir -p "$logs"
-cmake --build "$build" -j "$jobs" || exit 1
+if [ -n "${GP_ASAN_TARGETS:-}" ]; then
+  # shellcheck disable=SC2086
+  cmake --build "$build" -j "$jobs" --target $GP_ASAN_TARGETS || exit 1
+else
+  cmake --build "$build" -j "$jobs" || exit 1
+fi
 built=$(date +%s)
 rm -rf "$logs" && mkdir -p "$logs"
 (cd "$build" && ctest --output-on-failure -j "$jobs" "$@")
