@@ -13,6 +13,17 @@ if(GP_BUILD_VIEWER)
     COMMENT "Viewer frame time at 1280x720, window vs headless")
 endif()
 
+# Error against run time (docs/error-vs-time.md): the GL path swept over tessellation,
+# multisampling, supersampling, size and normal renormalisation, measured against the CPU
+# reference. bench/run_sweep.sh runs it and draws the plots.
+add_executable(gp_sweep sweep_main.cpp sweep_mesh.cpp)
+target_compile_options(gp_sweep PRIVATE ${GP_WARNINGS})
+target_include_directories(gp_sweep PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(gp_sweep PRIVATE GP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                           GP_CLI="$<TARGET_FILE:gltf-preview>")
+target_link_libraries(gp_sweep PRIVATE gp_reference gp_render gp_osmesa gp_loader)
+add_dependencies(gp_sweep gltf-preview)
+
 # Thumbnails at scale (docs/thumbnails.md): what leaving out saves, batch throughput, and the
 # peer comparison with f3d. bench/thumbnails_bench.sh and bench/peer_f3d.sh print the numbers.
 add_executable(equirect_export equirect_export.cpp)

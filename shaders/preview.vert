@@ -1,6 +1,7 @@
 // preview.vert: the one vertex shader of the mesh and the background quad.
 // Defines honoured: HAS_TEXCOORD (a_texcoord0 is read), HAS_TEXCOORD1 (a_texcoord1 is read),
-// HAS_TANGENT (a_tangent is read).
+// HAS_TANGENT (a_tangent is read), BENCH_PER_VERTEX_NORMALS (benchmark only: the normal is
+// normalised here instead of per fragment).
 // World positions are camera-relative (the eye is subtracted on the CPU in double).
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
@@ -34,6 +35,10 @@ void main() {
   vec4 t = u_mtex * vec4(u_normal_matrix * a_normal, 1.0);
   // A homogeneous direction: its sign follows w, and w is never divided by (w = 0 at infinity).
   v_texdir = t.w < 0.0 ? -t.xyz : t.xyz;
+#ifdef BENCH_PER_VERTEX_NORMALS
+  // Benchmark only: normalised here, not per fragment (the quad never takes this variant).
+  v_texdir = normalize(v_texdir);
+#endif
 #ifdef HAS_TEXCOORD
   v_texcoord0 = a_texcoord0;
 #endif

@@ -1,0 +1,48 @@
+#!/bin/bash
+# Regenerates the error-against-time report's data with one command: builds gp_sweep and
+# gltf-preview, runs the sweep (tens of minutes on 2 llvmpipe cores), and writes
+# docs/error-vs-time.csv, the docs/error-vs-time*.png plots and the table and machine line
+# inside docs/error-vs-time.md (between its sweep markers). The prose of the report
+# (conclusions) is written by hand from these numbers.
+#
+#   bench/run_sweep.sh [BUILD_DIR] [--quick]      (default BUILD_DIR: build)
+set -euo pipefail
+src=$(cd "$(dirname "$0")/.." && pwd)
+build=${1:-$src/build}
+quick=${2:-}
+cmake -S "$src" -B "$build" >/dev/null
+make -C "$build" -j2 gp_sweep gltf-preview
+out="$build/sweep"
+"$build/bench/gp_sweep" "$out" $quick 2>&1 | tee "$out.log"
+
+docs="$src/docs"
+mkdir -p "$docs"
+cp "$out/error-vs-time.csv" "$docs/error-vs-time.csv"
+gnuplot -e "dir='$out'; out='$docs'" "$src/bench/sweep_plot.gp"
+
+# The machine the numbers came from.
+renderer=$(sed -n 's/^sweep: //p' "$out.log" | head -1)
+cpu=$(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo | head -1)
+machine="$(date -u +%Y-%m-%d): $cpu, $(nproc) cores, $renderer; $(uname -sr)"
+{
+  echo "Machine: $machine."
+  echo
+  echo "Tessellation order (least squares of log RMSE on log triangles, meshes up to 5000 triangles):"
+  echo
+  sed 's/^/- /' "$out/tessellation-fit.txt"
+  echo
+  cat "$out/error-vs-time-table.md"
+} > "$out/generated.md"
+
+# Replace what lies between the markers of docs/error-vs-time.md.
+doc="$docs/error-vs-time.md"
+if [ -f "$doc" ] && grep -q '<!-- sweep:begin -->' "$doc"; then
+  awk -v gen="$out/generated.md" '
+    /<!-- sweep:begin -->/ { print; while ((getline line < gen) > 0) print line; skip = 1; next }
+    /<!-- sweep:end -->/ { skip = 0 }
+    !skip { print }' "$doc" > "$doc.tmp"
+  mv "$doc.tmp" "$doc"
+  echo "updated $doc"
+else
+  echo "docs/error-vs-time.md has no sweep markers; generated text is in $out/generated.md"
+fi
