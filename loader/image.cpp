@@ -108,6 +108,15 @@ const OiioApi* oiioApi(std::string* err) {
   return api;
 }
 
+namespace {
+// The OpenImageIO module for what the light path lacks; nullptr + `err` (naming `what`).
+const OiioApi* heavy(const std::string& what, std::string* err) {
+  const OiioApi* api = oiioApi(err);
+  if (!api) *err = what + ": " + *err;
+  return api;
+}
+}  // namespace
+
 bool decodeImage(const std::vector<uint8_t>& bytes, const std::string& what, Image* out, std::string* err) {
   const char* ext = formatExtension(bytes);
   if (!ext) {
@@ -115,12 +124,8 @@ bool decodeImage(const std::vector<uint8_t>& bytes, const std::string& what, Ima
     return false;
   }
   if (!light(ext)) {
-    const OiioApi* api = oiioApi(err);
-    if (!api) {
-      *err = what + ": " + *err;
-      return false;
-    }
-    return api->decode(bytes, ext, what, out, err);
+    const OiioApi* api = heavy(what, err);
+    return api && api->decode(bytes, ext, what, out, err);
   }
   if (bytes.size() > size_t(INT_MAX)) {
     *err = what + ": the image is too large";
@@ -170,12 +175,8 @@ bool probeImage(const std::vector<uint8_t>& bytes, const std::string& what, Imag
     return false;
   }
   if (!light(ext)) {
-    const OiioApi* api = oiioApi(err);
-    if (!api) {
-      *err = what + ": " + *err;
-      return false;
-    }
-    return api->probe(bytes, ext, what, out, err);
+    const OiioApi* api = heavy(what, err);
+    return api && api->probe(bytes, ext, what, out, err);
   }
   int w = 0, h = 0, n = 0;
   // stbi_info reads the header only; no pixel is decoded here.
@@ -207,12 +208,8 @@ bool writeImage(const std::string& path, int width, int height, int channels, co
   else if (ext == ".jpg" || ext == ".jpeg")
     ok = stbi_write_jpg(path.c_str(), width, height, channels, pixels, 95);
   if (ok == -1) {
-    const OiioApi* api = oiioApi(err);
-    if (!api) {
-      *err = path + ": " + *err;
-      return false;
-    }
-    return api->write(path, width, height, channels, pixels, err);
+    const OiioApi* api = heavy(path, err);
+    return api && api->write(path, width, height, channels, pixels, err);
   }
   if (!ok) *err = path + ": cannot write the image";
   return ok != 0;

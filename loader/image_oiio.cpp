@@ -10,43 +10,6 @@
 #include <memory>
 
 namespace gp {
-namespace {
-
-// OpenImageIO picks a reader by file extension; the bytes of an embedded
-// image carry no name, so the format is sniffed from its signature.
-const char* formatExtension(const std::vector<uint8_t>& b) {
-  auto starts = [&](const char* sig, size_t n) {
-    return b.size() >= n && std::memcmp(b.data(), sig, n) == 0;
-  };
-  if (starts("\x89PNG\r\n\x1a\n", 8)) return "png";
-  if (starts("\xff\xd8\xff", 3)) return "jpg";
-  if (starts("#?RADIANCE", 10) || starts("#?RGBE", 6)) return "hdr";
-  if (starts("\x76\x2f\x31\x01", 4)) return "exr";
-  return nullptr;
-}
-
-bool readWholeFile(const std::string& path, std::vector<uint8_t>* out, std::string* err) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    *err = path + ": cannot open the file";
-    return false;
-  }
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  if (size < 0) {
-    *err = path + ": cannot read the file";
-    return false;
-  }
-  in.seekg(0);
-  out->resize(static_cast<size_t>(size));
-  if (size > 0 && !in.read(reinterpret_cast<char*>(out->data()), size)) {
-    *err = path + ": cannot read the file";
-    return false;
-  }
-  return true;
-}
-
-}  // namespace
 
 bool oiioDecode(const std::vector<uint8_t>& bytes, const char* ext, const std::string& what, Image* out,
                 std::string* err) {
@@ -109,17 +72,6 @@ bool oiioProbe(const std::vector<uint8_t>& bytes, const char* ext, const std::st
   out->channels = std::min(spec.nchannels, 4);
   out->is_float = std::strcmp(ext, "hdr") == 0 || std::strcmp(ext, "exr") == 0;
   return true;
-}
-
-bool oiioRead(const std::string& path, Image* out, std::string* err) {
-  std::vector<uint8_t> bytes;
-  if (!readWholeFile(path, &bytes, err)) return false;
-  const char* ext = formatExtension(bytes);
-  if (!ext) {
-    *err = path + ": not a PNG, JPEG, HDR or EXR image";
-    return false;
-  }
-  return oiioDecode(bytes, ext, path, out, err);
 }
 
 bool oiioWrite(const std::string& path, int width, int height, int channels,
@@ -191,6 +143,6 @@ bool oiioCompare(const std::string& a, const std::string& b, double fail_thresho
 
 extern "C" __attribute__((visibility("default"))) const gp::OiioApi* gp_oiio_api() {
   static const gp::OiioApi api = {gp::kOiioApiVersion, gp::oiioDecode, gp::oiioProbe, gp::oiioWrite,
-                                  gp::oiioCompare, gp::oiioRead};
+                                  gp::oiioCompare};
   return &api;
 }

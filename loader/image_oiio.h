@@ -22,7 +22,6 @@ struct OiioApi {
                 const uint8_t* pixels, std::string* err);
   bool (*compare)(const std::string& a, const std::string& b, double fail_threshold,
                   const std::string& diff_path, CompareStats* stats, std::string* err);
-  bool (*read)(const std::string& path, Image* out, std::string* err);
 };
 
 constexpr int kOiioApiVersion = 1;
