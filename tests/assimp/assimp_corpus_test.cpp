@@ -11,6 +11,9 @@
 #include <filesystem>
 #include <map>
 #include <set>
+#include <vector>
+
+#include "image.h"
 
 namespace fs = std::filesystem;
 
@@ -89,6 +92,7 @@ TEST(AssimpCorpus, EveryModelRendersOrFailsCleanly) {
   fs::create_directories(out);
   std::set<std::string> seen;
   int rendered = 0, refused = 0, failed = 0;
+  std::vector<std::string> refusals;  // the messages of the models refused as unsupported
   for (const auto& e : fs::recursive_directory_iterator(root)) {
     const std::string ext = e.path().extension().string();
     if (ext != ".gltf" && ext != ".glb") continue;
@@ -96,8 +100,10 @@ TEST(AssimpCorpus, EveryModelRendersOrFailsCleanly) {
     SCOPED_TRACE(rel);
     seen.insert(rel);
     // The supervisor bounds each file: a hang is exit 6, a crash exit 3, both failures here.
-    const Result r = run("render '" + e.path().string() + "' --size 64 --timeout 120 -o '" +
-                         (out / (std::to_string(seen.size()) + ".png")).string() + "'");
+    // --background none: the covered pixels (alpha > 0) show that geometry was drawn.
+    const fs::path png = out / (std::to_string(seen.size()) + ".png");
+    const Result r = run("render '" + e.path().string() + "' --size 64 --background none --timeout 120 -o '" +
+                         png.string() + "'");
     EXPECT_FALSE(r.signaled) << r.output;
     auto it = kRefused.find(rel);
     const bool broken = kBroken.count(rel) > 0;
@@ -108,14 +114,27 @@ TEST(AssimpCorpus, EveryModelRendersOrFailsCleanly) {
       EXPECT_EQ(r.output.rfind(e.path().string() + ": ", 0), 0u) << r.output;
       EXPECT_NE(r.output.find(expect.message), std::string::npos) << r.output;
     }
+    if (r.code == 0) {
+      gp::Image img;
+      std::string err;
+      if (!gp::readImageFile(png.string(), &img, &err)) {
+        ADD_FAILURE() << err;
+      } else {
+        size_t covered = 0;
+        for (size_t i = 3; i < img.pixels8.size(); i += 4) covered += img.pixels8[i] > 0;
+        EXPECT_EQ(img.channels, 4) << png;
+        EXPECT_GT(covered, 0u) << "nothing drawn: " << png;
+      }
+    }
     if (r.code == 0) ++rendered;
-    else if (r.code == 5) ++refused;
+    else if (r.code == 5) ++refused, refusals.push_back(r.output.substr(0, r.output.find('\n')));
     else ++failed;
   }
   for (const auto& m : {kRefused, kBroken})
     for (const auto& [rel, expect] : m) EXPECT_TRUE(seen.count(rel)) << rel << " is listed but not installed";
   std::printf("assimp corpus: %zu files, %d rendered, %d refused as unsupported, %d failed cleanly\n", seen.size(),
               rendered, refused, failed);
+  for (const auto& line : refusals) std::printf("  refused: %s\n", line.c_str());
 }
 
 }  // namespace

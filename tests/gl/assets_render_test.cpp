@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <set>
 
 #include "gl_support.h"
 #include "loader.h"
@@ -220,6 +221,74 @@ TEST(AssetsRender, OrthographicMirrorReflectsOneDirection) {
   const uint8_t* c = px.at(kSize / 2, kSize / 2);
   for (auto [dx, dy] : {std::pair{-6, -4}, std::pair{6, -4}, std::pair{-6, 4}, std::pair{6, 4}})
     EXPECT_TRUE(near(px, kSize / 2 + dx, kSize / 2 + dy, {c[0], c[1], c[2]}, 0));
+}
+
+TEST(AssetsRender, MirroringNodeReversesTheWinding) {
+  // Scale (-1, 1, 1): culled as a back face unless the front face follows the determinant.
+  const test::Pixels px = draw(load("mirrored.gltf"), settings(3, BackgroundMode::Transparent));
+  EXPECT_EQ(coveredPixels(px), size_t(kSize * kSize));
+}
+
+// The material variants of this issue compile and link: each flag alone, and all of them
+// together with each tangent frame (a GLSL error in one #ifdef block fails here). Not every
+// combination: llvmpipe takes about a second per variant.
+TEST(AssetsRender, MaterialVariantsCompile) {
+  ASSERT_TRUE(test::ensureContext());
+  Scene s;
+  s.images.resize(1);
+  s.images[0].width = s.images[0].height = 1;
+  s.images[0].channels = 4;
+  s.images[0].pixels8 = {128, 128, 255, 255};
+  Mesh mesh;
+  Primitive tri;
+  tri.positions = {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}};
+  tri.normals.assign(3, glm::vec3(0, 0, 1));
+  tri.texcoords0 = {{0, 1}, {1, 1}, {1, 0}};
+  tri.texcoords1 = tri.texcoords0;
+  tri.tangents.assign(3, glm::vec4(1, 0, 0, 1));
+  tri.indices = {0, 1, 2};
+  constexpr int kFlags = 8;
+  auto material = [&](int bits, TangentFrameRequest frame) {
+    auto on = [&](int b) { return (bits >> b & 1) != 0; };
+    Material m;
+    m.base_color_texture.image = 0;
+    m.base_color_texture.texcoord = on(0) ? 1 : 0;
+    m.base_color_texture.has_uv_transform = on(1);
+    m.normal_texture.image = 0;
+    m.normal_texture.texcoord = on(2) ? 1 : 0;
+    m.normal_texture.has_uv_transform = on(3);
+    m.double_sided = on(4);
+    m.alpha_mode = on(5) ? AlphaMode::Mask : on(6) ? AlphaMode::Blend : AlphaMode::Opaque;
+    m.unlit = on(7);
+    m.tangent_frame = frame;
+    return m;
+  };
+  std::vector<Material> mats;
+  for (int b = 0; b < kFlags; ++b) mats.push_back(material(1 << b, TangentFrameRequest::Auto));
+  for (auto frame : {TangentFrameRequest::Worksheet, TangentFrameRequest::Gltf, TangentFrameRequest::Uv})
+    mats.push_back(material((1 << kFlags) - 1 - (1 << 5), frame));  // all but MASK (BLEND instead)
+  std::set<std::string> variants;
+  for (size_t i = 0; i < mats.size(); ++i) {
+    s.materials.push_back(mats[i]);
+    tri.material = int(i);
+    mesh.primitives.push_back(tri);
+    variants.insert(shaderKeyFor(tri, &mats[i], EnvKind::BuiltIn, 4, TangentFrameRequest::Auto).defines());
+  }
+  s.meshes.push_back(mesh);
+  s.instances.push_back({0, 0, glm::dmat4(1.0)});
+  Renderer r;
+  std::string err;
+  ASSERT_TRUE(r.init(&err)) << err;
+  ASSERT_TRUE(r.setScene(s, settings(4, BackgroundMode::Color), &err)) << err;
+  EXPECT_EQ(r.compiledVariants(), int(variants.size()));
+  OffscreenTarget target;
+  ASSERT_TRUE(target.create(16, 16, 0, &err)) << err;
+  r.draw(cameraMatrices(autoCamera(worldBoundingSphere(s), 1.0), 16, 16, r.reversedZ()), target.drawFramebuffer(), 16, 16);
+  // Read back before the target goes: llvmpipe still rasterises when draw returns, and
+  // destroying its framebuffer then crashes OSMesaDestroyContext at exit.
+  const std::vector<uint8_t> px = target.readRgba();
+  EXPECT_EQ(glGetError(), GLenum(GL_NO_ERROR));
+  EXPECT_EQ(px.size(), size_t(16 * 16 * 4));
 }
 
 }  // namespace

@@ -380,8 +380,17 @@ def make_samplers():
     g.write("samplers.gltf")
 
 
+def make_mirrored():
+    # A node scale of (-1, 1, 1) mirrors the quad: its winding reverses (glTF), so it still
+    # faces the camera at +Z and is not culled.
+    g = Gltf()
+    m = g.add("meshes", {"primitives": [quad(g, uv=False)]})
+    g.add("scenes", {"nodes": [g.add("nodes", {"mesh": m, "scale": [-1, 1, 1]}), ortho_camera(g)]})
+    g.write("mirrored.gltf")
+
+
 if __name__ == "__main__":
     for make in (make_modes, make_points_lines, make_sparse, make_skin_morph, make_no_scenes, make_extensions,
                  make_quantized, make_texture_transform, make_texcoord1, make_double_sided, make_alpha,
-                 make_unlit, make_cameras, make_samplers):
+                 make_unlit, make_cameras, make_samplers, make_mirrored):
         make()
