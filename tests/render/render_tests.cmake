@@ -16,11 +16,12 @@ gp_render_test(worksheet_transparent samples/worksheet/worksheet.gltf --part 4 -
 gp_render_test(orientation_part3_front tests/data/orientation/orientation.gltf --part 3 --size 256)
 # Environments and HDR (docs/environments.md): the procedural sky panorama, exposure and tone
 # mapping, --env-rotate, and rough metals against a prefiltered RGBD light (off = mirrors).
-gp_render_test(hdr_sky_part3 samples/hdr/hdr.gltf --env samples/hdr/sky.hdr --part 3)
-gp_render_test(hdr_sky_neutral samples/hdr/hdr.gltf --env samples/hdr/sky.hdr --part 3 --exposure -1 --tonemap neutral)
-gp_render_test(hdr_sky_rotate90 samples/hdr/hdr.gltf --env samples/hdr/sky.hdr --part 3 --env-rotate 90)
-gp_render_test(rough_spheres samples/rough/rough.gltf --roughness --no-cache)
-gp_render_test(rough_spheres_mirror samples/rough/rough.gltf)
+# --ssaa 1 pinned: these baselines do not follow a change of the default sampling.
+gp_render_test(hdr_sky_part3 samples/hdr/hdr.gltf --env samples/hdr/sky.hdr --part 3 --ssaa 1)
+gp_render_test(hdr_sky_neutral samples/hdr/hdr.gltf --env samples/hdr/sky.hdr --part 3 --exposure -1 --tonemap neutral --ssaa 1)
+gp_render_test(hdr_sky_rotate90 samples/hdr/hdr.gltf --env samples/hdr/sky.hdr --part 3 --env-rotate 90 --ssaa 1)
+gp_render_test(rough_spheres samples/rough/rough.gltf --roughness --no-cache --ssaa 1)
+gp_render_test(rough_spheres_mirror samples/rough/rough.gltf --ssaa 1)
 # Real assets (issue 9, tests/data/assets/make_assets.py): KHR_texture_transform, doubleSided,
 # BLEND back to front over a transparent background, an orthographic mirror, a file without scenes.
 gp_render_test(assets_texture_transform tests/data/assets/texture_transform.gltf --part 3 --size 128)
