@@ -15,6 +15,7 @@
 #include "image.h"
 #include "loader.h"
 #include "panorama.h"
+#include "prefilter.h"
 #include "tangents.h"
 #include "validate.h"
 
@@ -422,6 +423,9 @@ class SceneBuilder {
         if (!loadPanoramaEnvironment(opt_.env, opt_.env_size, &env, &err)) fail("--env", err);
       } else if (!loadEnvironmentFolder(opt_.env, &env, &err)) {
         fail("--env", err);
+      } else if (opt_.env_size > 0 && opt_.env_size != env.faces[0].width) {
+        // --env-size for a folder too: its faces resampled once, in linear light.
+        env.faces = resampleFaces(env.faces, opt_.env_size);
       }
       s_->environment = std::move(env);
       s_->env_kind = EnvKind::Cube;

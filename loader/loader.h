@@ -21,7 +21,7 @@ struct LoadOptions {
   LoadLimits limits;
   int scene = -1;             // glTF scene index; -1 = the file's default scene, else 0
   std::string env;            // "" = the file's environment; "none"; or a folder of six faces
-  int env_size = 0;           // cube face size of a --env panorama; 0 = its width / 4
+  int env_size = 0;           // --env cube face size: 0 = a panorama's width / 4, a folder's own
   bool env_mips = false;      // also decode the light's specularImages mips 1.. (--roughness)
   bool decode_normal_maps = true;   // false when no rendered feature reads them
   bool decode_base_color = true;

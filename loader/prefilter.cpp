@@ -235,6 +235,10 @@ std::string defaultCacheDir() {
   return "";
 }
 
+std::array<Image, 6> resampleFaces(const std::array<Image, 6>& faces, int size) {
+  return toFaces(resample(linearCube(faces), std::max(1, size)));
+}
+
 uint64_t prefilterHash(const Environment& env, const PrefilterOptions& o) {
   Hasher h;
   h.add(kMagic, sizeof kMagic);

@@ -25,6 +25,10 @@ struct PrefilterInfo {
 // $XDG_CACHE_HOME/gltf-preview, else $HOME/.cache/gltf-preview; "" when neither is set.
 std::string defaultCacheDir();
 
+// The six faces resampled to size x size texels as linear float RGB (8-bit faces are sRGB
+// decoded first); each texel averages a grid of bilinear samples over its patch of the source.
+std::array<Image, 6> resampleFaces(const std::array<Image, 6>& faces, int size);
+
 // A 64-bit content hash of the environment's faces, intensity excluded, and of `options`
 // (not its cache_dir): the name of its cache file.
 uint64_t prefilterHash(const Environment& env, const PrefilterOptions& options);

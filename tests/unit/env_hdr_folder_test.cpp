@@ -44,3 +44,26 @@ TEST(EnvHdrFolder, HdrFacesStayLinearFloatAboveOne) {
 
 }  // namespace
 }  // namespace gp
+
+namespace gp {
+namespace {
+
+// --env-size applies to a folder too: the faces are resampled once, in linear light.
+TEST(EnvHdrFolder, EnvSizeResamplesAFolder) {
+  Scene scene;
+  LoadOptions o;
+  o.env = std::string(GP_SOURCE_DIR) + "/tests/data/orientation";
+  o.env_size = 16;
+  LoadError e;
+  ASSERT_TRUE(loadScene(std::string(GP_SOURCE_DIR) + "/tests/data/orientation/orientation.gltf", o, &scene, &e))
+      << e.message;
+  const Image& px = scene.environment->faces[0];
+  EXPECT_EQ(px.width, 16);
+  ASSERT_TRUE(px.isFloat());
+  // The fixture's px face is full red above, half value below: linear 1.0 at the top row.
+  EXPECT_NEAR(px.pixelsf[3 * 8 + 0], 1.0f, 1e-3f);
+  EXPECT_NEAR(px.pixelsf[3 * 8 + 1], 0.0f, 1e-3f);
+}
+
+}  // namespace
+}  // namespace gp

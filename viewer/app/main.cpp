@@ -82,7 +82,8 @@ Options:
                           in GL face order, a 2:1 panorama (.hdr .exr .png .jpg; its centre column
                           faces -Z), or no environment (default: the scene's EXT_lights_image_based
                           light, else the built-in analytic sky)
-  --env-size N            cube face size of a --env panorama (default: its width / 4)
+  --env-size N            cube face size of --env (default: a panorama's width / 4, a folder's
+                          own size)
   --env-rotate DEG        turn background and reflections about +Y, counter-clockwise seen from
                           above (default 0)
   --exposure EV           scale the linear colour by 2^EV before tone mapping (default 0)
