@@ -24,8 +24,8 @@ gp_render_test(rough_spheres samples/rough/rough.gltf --roughness --no-cache --s
 gp_render_test(rough_spheres_mirror samples/rough/rough.gltf --ssaa 1)
 # Real assets (issue 9, tests/data/assets/make_assets.py): KHR_texture_transform, doubleSided,
 # BLEND back to front over a transparent background, an orthographic mirror, a file without scenes.
-gp_render_test(assets_texture_transform tests/data/assets/texture_transform.gltf --part 3 --size 128)
-gp_render_test(assets_double_sided tests/data/assets/double_sided.gltf --part 1 --size 128)
-gp_render_test(assets_alpha_blend tests/data/assets/alpha.gltf --scene 1 --part 3 --background none --size 128)
-gp_render_test(assets_ortho_camera tests/data/assets/ortho_camera.gltf --part 3 --size 128)
-gp_render_test(assets_no_scenes tests/data/assets/no_scenes.gltf --part 3 --size 128x64)
+gp_render_test(assets_texture_transform tests/data/assets/texture_transform.gltf --part 3 --size 128 --ssaa 1)
+gp_render_test(assets_double_sided tests/data/assets/double_sided.gltf --part 1 --size 128 --ssaa 1)
+gp_render_test(assets_alpha_blend tests/data/assets/alpha.gltf --scene 1 --part 3 --background none --size 128 --ssaa 1)
+gp_render_test(assets_ortho_camera tests/data/assets/ortho_camera.gltf --part 3 --size 128 --ssaa 1)
+gp_render_test(assets_no_scenes tests/data/assets/no_scenes.gltf --part 3 --size 128x64 --ssaa 1)
