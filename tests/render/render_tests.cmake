@@ -1,19 +1,23 @@
-# One line per render test; the baseline is tests/baselines/<name>.png
-# (regenerate with tests/update_baselines.sh, then look at every changed image).
+# One line per render test; the baseline is tests/baselines/<name>.png (regenerate with
+# `cmake --build build --target update-baselines`, then look at every changed image).
+# --ssaa 1 pins the sampling, so that a change of the default does not move these baselines;
+# the *_default tests render with the defaults of `render`.
 foreach(part 1 2 3 4)
-  gp_render_test(worksheet_part${part} samples/worksheet/worksheet.gltf --part ${part})
-  gp_render_test(nissibeach_part${part} samples/nissibeach/nissibeach.gltf --part ${part})
+  gp_render_test(worksheet_part${part} samples/worksheet/worksheet.gltf --part ${part} --ssaa 1)
+  gp_render_test(nissibeach_part${part} samples/nissibeach/nissibeach.gltf --part ${part} --ssaa 1)
   # EGL (surfaceless or device platform) must agree with OSMesa within the same tolerance.
-  gp_render_test_on(egl worksheet_part${part} samples/worksheet/worksheet.gltf --part ${part})
-  gp_render_test_on(egl nissibeach_part${part} samples/nissibeach/nissibeach.gltf --part ${part})
+  gp_render_test_on(egl worksheet_part${part} samples/worksheet/worksheet.gltf --part ${part} --ssaa 1)
+  gp_render_test_on(egl nissibeach_part${part} samples/nissibeach/nissibeach.gltf --part ${part} --ssaa 1)
 endforeach()
-gp_render_test(worksheet_auto_camera samples/worksheet/worksheet.gltf --camera auto --size 320x200)
-gp_render_test(builtin_env_part3 tests/data/builtin/sphere.gltf --part 3)
-gp_render_test(builtin_env_part1_color tests/data/builtin/sphere.gltf --part 1 --background "#336699")
-gp_render_test(worksheet_env_dir samples/worksheet/worksheet.gltf --env samples/nissibeach --part 3)
-gp_render_test(worksheet_env_none samples/worksheet/worksheet.gltf --env none --part 4 --background "#336699")
-gp_render_test(worksheet_transparent samples/worksheet/worksheet.gltf --part 4 --background none)
-gp_render_test(orientation_part3_front tests/data/orientation/orientation.gltf --part 3 --size 256)
+gp_render_test(worksheet_default samples/worksheet/worksheet.gltf)
+gp_render_test(nissibeach_default samples/nissibeach/nissibeach.gltf)
+gp_render_test(worksheet_auto_camera samples/worksheet/worksheet.gltf --camera auto --size 320x200 --ssaa 1)
+gp_render_test(builtin_env_part3 tests/data/builtin/sphere.gltf --part 3 --ssaa 1)
+gp_render_test(builtin_env_part1_color tests/data/builtin/sphere.gltf --part 1 --background "#336699" --ssaa 1)
+gp_render_test(worksheet_env_dir samples/worksheet/worksheet.gltf --env samples/nissibeach --part 3 --ssaa 1)
+gp_render_test(worksheet_env_none samples/worksheet/worksheet.gltf --env none --part 4 --background "#336699" --ssaa 1)
+gp_render_test(worksheet_transparent samples/worksheet/worksheet.gltf --part 4 --background none --ssaa 1)
+gp_render_test(orientation_part3_front tests/data/orientation/orientation.gltf --part 3 --size 256 --ssaa 1)
 # Environments and HDR (docs/environments.md): the procedural sky panorama, exposure and tone
 # mapping, --env-rotate, and rough metals against a prefiltered RGBD light (off = mirrors).
 # --ssaa 1 pinned: these baselines do not follow a change of the default sampling.

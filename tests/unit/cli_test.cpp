@@ -127,15 +127,15 @@ TEST(Cli, ReferenceMismatchWritesActualAndDiff) {
   const fs::path d = scratch("reference");
   const std::string scene = src("samples/worksheet/worksheet.gltf");
   // Part 3 against the Part 4 baseline: the bumps differ on most of the sphere.
-  const Result r = run("render " + scene + " --part 3 -o " + (d / "out.png").string() + " --reference " +
-                       src("tests/baselines/worksheet_part4.png"));
+  const Result r = run("render " + scene + " --part 3 --ssaa 1 -o " + (d / "out.png").string() +
+                       " --reference " + src("tests/baselines/worksheet_part4.png"));
   EXPECT_EQ(r.code, 4) << r.output;
   EXPECT_TRUE(fs::exists(d / "out.actual.png"));
   EXPECT_TRUE(fs::exists(d / "out.diff.png"));
   EXPECT_NE(r.output.find((d / "out.diff.png").string()), std::string::npos) << r.output;
   // The same render against its own baseline passes and writes no difference image.
   fs::remove(d / "out.diff.png");
-  EXPECT_EQ(run("render " + scene + " --part 3 -o " + (d / "out.png").string() + " --reference " +
+  EXPECT_EQ(run("render " + scene + " --part 3 --ssaa 1 -o " + (d / "out.png").string() + " --reference " +
                 src("tests/baselines/worksheet_part3.png")).code, 0);
   EXPECT_FALSE(fs::exists(d / "out.diff.png"));
 }
