@@ -97,8 +97,9 @@ Options:
   --background env|none|#rrggbb
                           behind the scene: the environment, transparent, or a colour
                           (default: Part 1 #000000, Parts 2-4 env)
-  --msaa N                multisample count (default 0)
-  --ssaa N                supersampling factor per axis, averaged in linear light (default 1)
+  --msaa N                multisample count (default 0: docs/error-vs-time.md)
+  --ssaa N                supersampling factor per axis, averaged in linear light (default 2:
+                          docs/error-vs-time.md; thumbnail 4; --renderer cpu: 4 x 4 rays)
   --reference FILE        compare with an expected image; on a mismatch write {out}.actual.png
                           and {out}.diff.png beside the output and exit 4
   --tolerance L,P         fail when more than P % of pixels differ by more than L/255 in some
@@ -370,8 +371,10 @@ class Headless {
   }
 
   int renderCamera(const std::string& input, const NamedPose& np, const std::string& out) {
-    const int ssaa = o_.ssaa > 0 ? o_.ssaa : 1;
-    const int msaa = o_.msaa > 0 ? o_.msaa : 0;
+    // Defaults from docs/error-vs-time.md: supersampling 2 x 2 cuts the error by 20-57 % for
+    // 0-33 % more end-to-end time at 512 px; multisampling does not reduce it measurably here.
+    const int ssaa = o_.ssaa > 0 ? o_.ssaa : 2;
+    const int msaa = o_.msaa >= 0 ? o_.msaa : 0;
     const int w = o_.width * ssaa, h = o_.height * ssaa;
     std::string err;
     OffscreenTarget target;
