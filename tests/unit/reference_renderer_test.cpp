@@ -199,6 +199,25 @@ TEST(ReferenceRenderer, MirrorCentreReflectsTowardTheCamera) {
   EXPECT_EQ(glm::ivec3(r.centre()), glm::ivec3(texel[0], texel[1], texel[2]));
 }
 
+// Orthographic: rays start on the near plane and all run along the forward axis, so the
+// background is the forward texel everywhere and the mirror's centre reflects straight back.
+TEST(ReferenceRenderer, OrthographicCamera) {
+  const Scene scene = load("tests/data/orientation/orientation.gltf");
+  CameraPose pose = lookAlong({0, 0.2, 5}, {0, 0, -1}, {0, 1, 0});
+  pose.camera.type = Camera::Type::Orthographic;
+  pose.camera.ymag = pose.camera.xmag = 2.0;
+  pose.camera.znear = 0.1;
+  pose.camera.zfar = 20.0;
+  const Rendered r = render(scene, 3, pose, 33);
+  // Centre ray at y = 0.2 hits the sphere, tilted up: the reflection is +Z tilted up, pz's upper half.
+  EXPECT_EQ(glm::ivec3(r.centre()), kFace[4]);
+  // A corner ray misses: the forward direction -Z, nz's face centre (the mean of its halves).
+  const uint8_t* corner = &r.img.rgba[0];
+  const int mean = encode(0.5 * (decode(255) + decode(128)));
+  EXPECT_EQ(glm::ivec3(corner[0], corner[1], corner[2]), glm::ivec3(mean, mean, 0));
+  EXPECT_EQ(r.img.coverage[0], 0);
+}
+
 TEST(ReferenceRenderer, TransparentBackgroundHasCoverageAlpha) {
   const Scene scene = load("tests/data/orientation/orientation.gltf");
   SphereFit fit;
