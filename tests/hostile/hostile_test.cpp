@@ -362,7 +362,7 @@ TEST(HostileCli, AWorkerCrashIsExit3AndOutranksTheRest) {
                  "GP_TEST_MATCH=buffer_uri_ok GP_TEST_CRASH=1");
   // cli.md's batch order: 3 before 6, 7, 2, 5, 4, 0.
   EXPECT_EQ(r.code, 3);
-  EXPECT_NE(r.output.find(crash + ": the render crashed (signal 11 SIGSEGV)\n"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(crash + ": the render crashed (signal 6 SIGABRT)\n"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find(bad + ": accessors[3]: index 7"), std::string::npos) << r.output;
   EXPECT_TRUE(fs::exists(d / "texture_ok.png"));
 }

@@ -78,7 +78,8 @@ void applyTestHooks(const std::string& input) {
     const long ms = std::strtol(v, &end, 10);
     if (*v && *end == '\0' && ms > 0 && ms < 3600 * 1000) std::this_thread::sleep_for(std::chrono::milliseconds(ms));
   }
-  if (std::getenv("GP_TEST_CRASH")) raise(SIGSEGV);
+  // SIGABRT, not SIGSEGV: AddressSanitizer turns a SEGV into its own report and exit.
+  if (std::getenv("GP_TEST_CRASH")) raise(SIGABRT);
 }
 
 }  // namespace gp

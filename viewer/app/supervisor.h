@@ -20,7 +20,7 @@ constexpr int kSupervisorTimeout = 6;  // the worker ran past the deadline (kill
 int runSupervised(const std::function<int()>& work, double timeout_s, std::string* message);
 
 // Test-only hooks honoured by a worker for `input`: GP_TEST_STALL_MS (milliseconds
-// to sleep before the work) and GP_TEST_CRASH (raise SIGSEGV), each limited to inputs
+// to sleep before the work) and GP_TEST_CRASH (raise SIGABRT), each limited to inputs
 // whose path contains GP_TEST_MATCH when that is set. Does nothing when unset.
 void applyTestHooks(const std::string& input);
 
