@@ -34,6 +34,9 @@ void renderOnce(const Scene& scene, int part, Frame* s) {
   glActiveTexture(GL_TEXTURE1);
   glGetIntegerv(GL_TEXTURE_BINDING_2D, &s->unit1);
   glActiveTexture(GL_TEXTURE0);
+  // Let llvmpipe finish the frame before its target goes: a pending draw into a deleted
+  // framebuffer crashes it when the context is destroyed at exit.
+  glFinish();
   s->keys = s->renderer.compiledKeys();
 }
 

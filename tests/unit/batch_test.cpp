@@ -33,8 +33,9 @@ std::string bytes(const fs::path& p) {
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
-fs::path makeBatchFolder() {
-  const fs::path d = fs::path(GP_BINARY_DIR) / "batch-test";
+// Each test its own folder: ctest runs them in parallel.
+fs::path makeBatchFolder(const std::string& name) {
+  const fs::path d = fs::path(GP_BINARY_DIR) / "batch-test" / name;
   fs::remove_all(d);
   fs::create_directories(d / "in" / "sub");
   const fs::path src(GP_SOURCE_DIR);
@@ -45,7 +46,7 @@ fs::path makeBatchFolder() {
 }
 
 TEST(Batch, FolderKeepsGoingPastABrokenFileAndReports) {
-  const fs::path d = makeBatchFolder();
+  const fs::path d = makeBatchFolder("folder");
   std::string out;
   const int code = run("render " + (d / "in").string() + " --size 48 --out-dir " + (d / "o1").string() +
                            " --report " + (d / "r1.json").string(),
@@ -66,7 +67,7 @@ TEST(Batch, FolderKeepsGoingPastABrokenFileAndReports) {
 }
 
 TEST(Batch, TwoWorkersRenderTheSamePictures) {
-  const fs::path d = makeBatchFolder();
+  const fs::path d = makeBatchFolder("workers");
   fs::remove(d / "in" / "b_broken.gltf");
   // A list file: one path per line, relative to the list, with a comment.
   std::ofstream(d / "scenes.list") << "# scenes\nin/a_worksheet/worksheet.gltf\n\nin/sub/c_builtin/sphere.gltf\n";

@@ -9,7 +9,9 @@ set(resize ${RESIZE})
 set(view_extra ${VIEW_ARGS})
 set(headless_extra ${HEADLESS_ARGS})
 
-execute_process(COMMAND ${CLI} render ${SCENE} --size ${SIZE} ${extra} ${headless_extra} -o ${OUT}.headless.png
+# --ssaa 1: the window draws one sample per pixel (it does not supersample), so the headless
+# render is asked for the same sampling rather than its default.
+execute_process(COMMAND ${CLI} render ${SCENE} --size ${SIZE} --ssaa 1 ${extra} ${headless_extra} -o ${OUT}.headless.png
                 RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "headless render failed (exit ${rc})")
