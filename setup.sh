@@ -48,7 +48,10 @@ case "$mode" in
   test)
     ctest --test-dir "$build" --output-on-failure -j "$jobs"
     if [[ -x tests/run_sanitized.sh && "${GP_SKIP_SANITIZED:-0}" != 1 ]]; then
-      tests/run_sanitized.sh
+      # The window tests stay out of the sanitizer run: GLFW, X11 and GLX under Xvfb leave
+      # threads and unloaded-library allocations that crash LeakSanitizer's tracer. The
+      # headless path, the loader and every other test run under ASan and UBSan.
+      tests/run_sanitized.sh -E '^window[.]'
     fi
     ;;
   *)

@@ -142,6 +142,10 @@ bool oiioCompare(const std::string& a, const std::string& b, double fail_thresho
 }  // namespace gp
 
 extern "C" __attribute__((visibility("default"))) const gp::OiioApi* gp_oiio_api() {
+  // No thread pool: a thumbnail compares or writes one small image, and pool threads left
+  // running at exit crash LeakSanitizer's tracer in the sanitizer build.
+  static const bool one_thread = OIIO::attribute("threads", 1);
+  (void)one_thread;
   static const gp::OiioApi api = {gp::kOiioApiVersion, gp::oiioDecode, gp::oiioProbe, gp::oiioWrite,
                                   gp::oiioCompare};
   return &api;
