@@ -48,10 +48,11 @@ case "$mode" in
   test)
     ctest --test-dir "$build" --output-on-failure -j "$jobs"
     if [[ -x tests/run_sanitized.sh && "${GP_SKIP_SANITIZED:-0}" != 1 ]]; then
-      # The window tests stay out of the sanitizer run: GLFW, X11 and GLX under Xvfb leave
-      # threads and unloaded-library allocations that crash LeakSanitizer's tracer. The
-      # headless path, the loader and every other test run under ASan and UBSan.
-      tests/run_sanitized.sh -E '^window[.]'
+      # ASan and UBSan over the suite, with LeakSanitizer off: its tracer crashes now and then
+      # on llvmpipe's threads at exit. The window tests (GLFW, X11, GLX under Xvfb) and the
+      # installed-thumbnailer test (run with a cleared environment, so without the sanitizer
+      # options) stay out. docs/limits.md says what this leaves unchecked.
+      GP_ASAN_LEAKS=0 tests/run_sanitized.sh -E '^(window|thumbnailer)[.]'
     fi
     ;;
   *)

@@ -16,7 +16,9 @@ start=$(date +%s)
 
 # Reports go to files as well as stderr, so that a report inside a test that expects a
 # failing exit code (the CLI tests) still fails the run below.
-export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:abort_on_error=0:strict_string_checks=1:check_initialization_order=1:detect_odr_violation=0:log_path=$logs/asan"
+# GP_ASAN_LEAKS=0 turns LeakSanitizer off (CI does: its tracer crashes now and then on
+# llvmpipe's threads at exit, "Tracer caught signal 11"); run by hand, leaks are checked.
+export ASAN_OPTIONS="detect_leaks=${GP_ASAN_LEAKS:-1}:halt_on_error=1:abort_on_error=0:strict_string_checks=1:check_initialization_order=1:detect_odr_violation=0:log_path=$logs/asan"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:log_path=$logs/ubsan"
 export LSAN_OPTIONS="suppressions=$src/tests/lsan.supp:print_suppressions=0"
 
