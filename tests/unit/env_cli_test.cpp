@@ -10,27 +10,14 @@
 #include <fstream>
 #include <iterator>
 
+#include "run_cli.h"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string output;  // stdout and stderr together
-};
-
-Result run(const std::string& args, const std::string& env = "") {
-  Result r;
-  const std::string cmd = env + " " + std::string(GP_CLI) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return r;
-}
+using Result = gp::test::CliResult;
+Result run(const std::string& args, const std::string& env = "") { return gp::test::runCli(args, env); }
 
 std::string src(const std::string& rel) { return std::string(GP_SOURCE_DIR) + "/" + rel; }
 
