@@ -13,8 +13,9 @@ jobs="${GP_JOBS:-$(nproc)}"
 packages=(build-essential cmake pkg-config libtinygltf-dev libopenimageio-dev libglm-dev
           libosmesa6-dev libglfw3-dev libstb-dev nlohmann-json3-dev python3-glad libgtest-dev)
 if [[ "$mode" == test ]]; then
-  # The window tests (Xvfb), the glTF validator (node), the assimp corpus, the sanitizer build.
-  packages+=(xvfb xauth assimp-testmodels clang libclang-rt-14-dev)
+  # The window tests (Xvfb), the glTF validator (node), the assimp corpus, the sanitizer build
+  # (clang, its runtimes, and llvm-14 for llvm-symbolizer) and the fuzz harness.
+  packages+=(xvfb xauth assimp-testmodels clang libclang-rt-14-dev llvm-14)
   # node and npm for the glTF validator: Debian's packages unless another install provides them.
   command -v node >/dev/null && command -v npm >/dev/null || packages+=(nodejs npm)
 fi
@@ -48,11 +49,8 @@ case "$mode" in
   test)
     ctest --test-dir "$build" --output-on-failure -j "$jobs"
     if [[ -x tests/run_sanitized.sh && "${GP_SKIP_SANITIZED:-0}" != 1 ]]; then
-      # ASan and UBSan over the suite, with LeakSanitizer off: its tracer crashes now and then
-      # on llvmpipe's threads at exit. The window tests (GLFW, X11, GLX under Xvfb) and the
-      # installed-thumbnailer test (run with a cleared environment, so without the sanitizer
-      # options) stay out. docs/limits.md says what this leaves unchecked.
-      GP_ASAN_LEAKS=0 tests/run_sanitized.sh -E '^(window|thumbnailer)[.]'
+      # The whole suite again under ASan, LeakSanitizer and UBSan (docs/limits.md).
+      tests/run_sanitized.sh
     fi
     ;;
   *)

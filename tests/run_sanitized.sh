@@ -7,22 +7,47 @@
 # GP_ASAN_BUILD (default build-asan) and GP_JOBS (default 2) adjust it; GP_ASAN_TARGETS
 # (default: all) builds only the named targets, for a quicker partial run together with
 # a ctest filter, e.g. GP_ASAN_TARGETS="gp_hostile_tests gp_unit_tests" ... -R '^(hostile|unit)[.]'.
+# The build uses clang: with GCC 12, UBSan's reports ignore log_path when ASan is linked
+# too (GCC bug 94328) and go to stderr only, where a test that captures its child's stderr
+# would hide them; clang writes them to the log folder below.
 set -uo pipefail
 src=$(cd "$(dirname "$0")/.." && pwd)
 build=${GP_ASAN_BUILD:-$src/build-asan}
 jobs=${GP_JOBS:-2}
+cxx=${GP_ASAN_CXX:-clang++} cc=${GP_ASAN_CC:-clang}
+command -v "$cxx" >/dev/null || { echo "run_sanitized.sh: $cxx not found (apt-get install clang)"; exit 1; }
+# A build folder configured with another compiler is made anew.
+if [ -f "$build/CMakeCache.txt" ] &&
+   ! grep -qx "CMAKE_CXX_COMPILER:[A-Z]*=$(command -v "$cxx")" "$build/CMakeCache.txt"; then
+  rm -rf "$build"
+fi
 logs=$build/sanitizer-logs
 start=$(date +%s)
 
 # Reports go to files as well as stderr, so that a report inside a test that expects a
 # failing exit code (the CLI tests) still fails the run below.
-# GP_ASAN_LEAKS=0 turns LeakSanitizer off (CI does: its tracer crashes now and then on
-# llvmpipe's threads at exit, "Tracer caught signal 11"); run by hand, leaks are checked.
-export ASAN_OPTIONS="detect_leaks=${GP_ASAN_LEAKS:-1}:halt_on_error=1:abort_on_error=0:strict_string_checks=1:check_initialization_order=1:detect_odr_violation=0:log_path=$logs/asan"
+# intercept_tls_get_addr=0: GCC 12's (and LLVM 14's) __tls_get_addr interceptor takes a
+# dynamic TLS block whose address is 16 bytes past a 4 KiB boundary for a pre-2.25 glibc
+# header and reads the two words before it as a range; the block is malloc'd (glibc 2.36),
+# so about one block in 256 lands there, and LeakSanitizer's tracer then faults scanning
+# that range at exit ("Tracer caught signal 11", no leak report). Mesa's libraries and
+# llvmpipe's threads make such blocks in every render. Without the interceptor LeakSanitizer
+# does not scan dynamic TLS as roots; the project keeps nothing there (its one dlopen'ed
+# module, gltf-preview-oiio.so, has no TLS segment), so this hides none of its leaks, and
+# tests/sanitizer/canary.sh checks that a leak of its own is still reported.
+# GP_ASAN_LEAKS=0 turns LeakSanitizer off, for a quicker look.
+export ASAN_OPTIONS="detect_leaks=${GP_ASAN_LEAKS:-1}:intercept_tls_get_addr=0:halt_on_error=1:abort_on_error=0:strict_string_checks=1:check_initialization_order=1:detect_odr_violation=0:log_path=$logs/asan"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:log_path=$logs/ubsan"
 export LSAN_OPTIONS="suppressions=$src/tests/lsan.supp:print_suppressions=0"
+# Function names in the reports (the canary test looks for one).
+if [ -z "${ASAN_SYMBOLIZER_PATH:-}" ]; then
+  for s in "$(command -v llvm-symbolizer)" /usr/lib/llvm-14/bin/llvm-symbolizer; do
+    if [ -x "$s" ]; then export ASAN_SYMBOLIZER_PATH=$s; break; fi
+  done
+fi
 
-cmake -S "$src" -B "$build" -DGP_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo || exit 1
+cmake -S "$src" -B "$build" -DGP_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_C_COMPILER="$cc" -DCMAKE_CXX_COMPILER="$cxx" || exit 1
 # The build runs test binaries (gtest discovery), so the options hold for it too.
 rm -rf "$logs" && mkdir -p "$logs"
 if [ -n "${GP_ASAN_TARGETS:-}" ]; then

@@ -52,6 +52,10 @@ if(GP_BUILD_VIEWER)
   add_executable(gltf-preview-view app/view_main.cpp platform/glfw_context.cpp)
   target_compile_options(gltf-preview-view PRIVATE ${GP_WARNINGS})
   target_link_libraries(gltf-preview-view PRIVATE gp_view gp_app gp_render glfw)
+  if(GP_SANITIZE)
+    # Only the sanitizer run keeps the GL driver mapped at exit (see glfw_context.cpp).
+    set_source_files_properties(platform/glfw_context.cpp PROPERTIES COMPILE_DEFINITIONS GP_SANITIZE_BUILD=1)
+  endif()
   install(TARGETS gltf-preview-view RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 

@@ -23,8 +23,14 @@ cmd=${exec_line//%s/128}
 cmd=${cmd//%i/$(printf '%q' "$input")}
 cmd=${cmd//%o/$(printf '%q' "$out")}
 echo "running: $cmd"
-# Only the installed tree: the installed binary must find its own OpenImageIO module.
-env -i PATH="$prefix/bin:/usr/bin:/bin" HOME="${HOME:-/tmp}" bash -c "$cmd"
+# Only the installed tree: the installed binary must find its own OpenImageIO module. The
+# sanitizer runtime's options, when set (tests/run_sanitized.sh), are the one thing kept:
+# without them a sanitizer build would report what tests/lsan.supp suppresses.
+keep=()
+for v in ASAN_OPTIONS UBSAN_OPTIONS LSAN_OPTIONS; do
+  [[ -n "${!v:-}" ]] && keep+=("$v=${!v}")
+done
+env -i PATH="$prefix/bin:/usr/bin:/bin" HOME="${HOME:-/tmp}" "${keep[@]}" bash -c "$cmd"
 [[ -f "$out" ]] || { echo "no thumbnail written"; exit 1; }
 python3 - "$out" <<'PY'
 import struct, sys, zlib

@@ -5,9 +5,36 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
+#if defined(GP_SANITIZE_BUILD)
+#include <dlfcn.h>
+#include <link.h>
+
+#include <vector>
+#endif
+
 namespace gp {
 
 namespace {
+#if defined(GP_SANITIZE_BUILD)
+// LeakSanitizer symbolises leak stacks at exit. glfwTerminate closes the display and unloads
+// libGL, which unloads Mesa's GLX driver (swrast_dri.so): what the driver kept would then show
+// as "<unknown module>", which no suppression by library can name. A sanitizer build keeps
+// every object loaded so far mapped (RTLD_NODELETE) before GLFW lets go of it; a normal build
+// does not need this and leaves it out.
+void keepLoadedObjectsMapped() {
+  std::vector<std::string> names;
+  dl_iterate_phdr(
+      [](dl_phdr_info* info, size_t, void* out) {
+        if (info->dlpi_name && info->dlpi_name[0])
+          static_cast<std::vector<std::string>*>(out)->emplace_back(info->dlpi_name);
+        return 0;
+      },
+      &names);
+  // dlopen outside the iteration: dl_iterate_phdr holds the loader's lock.
+  for (const std::string& name : names) dlopen(name.c_str(), RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
+}
+#endif
+
 std::string g_last_error;  // GLFW reports errors through a callback, not return values
 void onGlfwError(int code, const char* description) {
   g_last_error = std::string(description ? description : "unknown error") + " (GLFW error " +
@@ -17,6 +44,9 @@ void onGlfwError(int code, const char* description) {
 
 GlfwWindow::~GlfwWindow() {
   if (window_) glfwDestroyWindow(window_);
+#if defined(GP_SANITIZE_BUILD)
+  keepLoadedObjectsMapped();
+#endif
   if (initialised_) glfwTerminate();
 }
 
