@@ -89,4 +89,49 @@ TEST(Batch, TwoWorkersRenderTheSamePictures) {
   EXPECT_NE(report["files"][0]["worker"], report["files"][1]["worker"]);
 }
 
+// Khronos-style folders: the same stem in two places. The first in input order keeps
+// {stem}.png, the other writes {stem}-2.png with a warning (one process and two workers).
+TEST(Batch, SameStemInputsGetDistinctOutputs) {
+  const fs::path d = fs::path(GP_BINARY_DIR) / "batch-test" / "same-stem";
+  fs::remove_all(d);
+  fs::create_directories(d / "in");
+  const fs::path src(GP_SOURCE_DIR);
+  fs::copy(src / "samples/worksheet", d / "in" / "glTF");
+  fs::rename(d / "in" / "glTF" / "worksheet.gltf", d / "in" / "glTF" / "scene.gltf");
+  fs::copy(src / "tests/data/builtin", d / "in" / "glTF-Other");
+  fs::rename(d / "in" / "glTF-Other" / "sphere.gltf", d / "in" / "glTF-Other" / "scene.gltf");
+  // A file whose own stem is scene-2: the second scene.gltf must not take its name.
+  fs::create_directories(d / "in" / "z");
+  fs::copy(src / "tests/data/builtin", d / "in" / "z" / "b");
+  fs::rename(d / "in" / "z" / "b" / "sphere.gltf", d / "in" / "z" / "b" / "scene-2.gltf");
+  for (const std::string jobs : {"1", "2"}) {
+    const fs::path o = d / ("out" + jobs);
+    std::string out;
+    ASSERT_EQ(run("render " + (d / "in").string() + " --size 48 -j " + jobs + " --out-dir " + o.string() +
+                      " --report " + (d / ("r" + jobs + ".json")).string(),
+                  &out),
+              0)
+        << out;
+    // Folders list in string order: glTF-Other/ before glTF/.
+    EXPECT_NE(out.find((d / "in" / "glTF" / "scene.gltf").string() + ": " +
+                       (d / "in" / "glTF-Other" / "scene.gltf").string() +
+                       " writes scene.png too; this one writes scene-3.png"),
+              std::string::npos)
+        << out;
+    ASSERT_TRUE(fs::exists(o / "scene.png"));
+    ASSERT_TRUE(fs::exists(o / "scene-2.png"));
+    ASSERT_TRUE(fs::exists(o / "scene-3.png"));
+    // The worksheet (a cube environment) differs from the built-in sky; the two built-in
+    // copies render the same picture.
+    EXPECT_NE(bytes(o / "scene.png"), bytes(o / "scene-3.png"));
+    EXPECT_EQ(bytes(o / "scene.png"), bytes(o / "scene-2.png"));
+    std::ifstream rf(d / ("r" + jobs + ".json"));
+    const auto report = nlohmann::json::parse(rf);
+    ASSERT_EQ(report["files"].size(), 3u);
+    EXPECT_EQ(report["files"][0]["output"], (o / "scene.png").string());
+    EXPECT_EQ(report["files"][1]["output"], (o / "scene-3.png").string());
+    EXPECT_EQ(report["files"][2]["output"], (o / "scene-2.png").string());
+  }
+}
+
 }  // namespace

@@ -194,6 +194,7 @@ class Headless {
       std::cerr << o_.inputs.front() << ": no .gltf or .glb scene found\n";
       return kInput;
     }
+    if (batch) assignOutputs(inputs);
     const bool progress = o_.verbosity >= 1 && batch && isatty(2);
     size_t finished = 0;
     auto renderIndex = [&](size_t i) {
@@ -367,7 +368,31 @@ class Headless {
 
   std::string outputPath(const std::string& input) const {
     if (!o_.output.empty() && o_.out_dir.empty()) return o_.output;
+    if (auto it = outputs_.find(input); it != outputs_.end()) return it->second;
     return (fs::path(o_.out_dir) / (fs::path(input).stem().string() + ".png")).string();
+  }
+
+  // A batch writes DIR/{stem}.png; where two inputs share a stem (Model/glTF/Model.gltf and
+  // Model/glTF-Binary/Model.glb), the later one in input order writes {stem}-2.png (-3 ...,
+  // never a name another input takes), with a warning, instead of overwriting the first.
+  void assignOutputs(const std::vector<std::string>& inputs) {
+    std::map<std::string, std::string> taken;  // output file name -> input that writes it
+    for (const std::string& in : inputs) taken.emplace(fs::path(in).stem().string() + ".png", in);
+    for (const std::string& in : inputs) {
+      if (outputs_.count(in)) continue;  // the same file listed twice writes one picture
+      const std::string stem = fs::path(in).stem().string();
+      std::string name = stem + ".png";
+      if (taken[name] != in) {
+        for (int n = 2;; ++n) {
+          name = stem + "-" + std::to_string(n) + ".png";
+          if (taken.emplace(name, in).second) break;
+        }
+        if (o_.verbosity >= 1)
+          std::cerr << "warning: " << in << ": " << taken[stem + ".png"] << " writes " << stem
+                    << ".png too; this one writes " << name << "\n";
+      }
+      outputs_[in] = (fs::path(o_.out_dir) / name).string();
+    }
   }
 
   int renderCamera(const std::string& input, const NamedPose& np, const std::string& out) {
@@ -481,6 +506,7 @@ class Headless {
   std::unique_ptr<HeadlessContext> context_;
   Renderer renderer_;
   Timings timings_;
+  std::map<std::string, std::string> outputs_;  // a batch's output path of each input
 };
 
 int compareCommand(const Options& o) {
