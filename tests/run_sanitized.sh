@@ -27,14 +27,15 @@ start=$(date +%s)
 # Reports go to files as well as stderr, so that a report inside a test that expects a
 # failing exit code (the CLI tests) still fails the run below.
 # intercept_tls_get_addr=0: GCC 12's (and LLVM 14's) __tls_get_addr interceptor takes a
-# dynamic TLS block whose address is 16 bytes past a 4 KiB boundary for a pre-2.25 glibc
-# header and reads the two words before it as a range; the block is malloc'd (glibc 2.36),
-# so about one block in 256 lands there, and LeakSanitizer's tracer then faults scanning
-# that range at exit ("Tracer caught signal 11", no leak report). Mesa's libraries and
-# llvmpipe's threads make such blocks in every render. Without the interceptor LeakSanitizer
-# does not scan dynamic TLS as roots; the project keeps nothing there (its one dlopen'ed
-# module, gltf-preview-oiio.so, has no TLS segment), so this hides none of its leaks, and
-# tests/sanitizer/canary.sh checks that a leak of its own is still reported.
+# dynamic TLS block that starts 16 bytes past a 4 KiB boundary for a pre-2.25 glibc header
+# and reads the two words before it as a range to scan; with glibc 2.36 the block is a
+# plain heap block, so now and then (as threads change the allocation order) it lands
+# there and LeakSanitizer's tracer faults at exit ("Tracer caught signal 11", no leak
+# report). Mesa's dlopen'ed libraries make such a block in every render. Without the
+# interceptor LeakSanitizer does not scan dynamic TLS as roots; the project keeps nothing
+# there (its one dlopen'ed module, gltf-preview-oiio.so, has no TLS segment), and
+# tests/sanitizer/canary.sh checks that a leak of its own is still reported. See
+# docs/limits.md.
 # GP_ASAN_LEAKS=0 turns LeakSanitizer off, for a quicker look.
 export ASAN_OPTIONS="detect_leaks=${GP_ASAN_LEAKS:-1}:intercept_tls_get_addr=0:halt_on_error=1:abort_on_error=0:strict_string_checks=1:check_initialization_order=1:detect_odr_violation=0:log_path=$logs/asan"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:log_path=$logs/ubsan"
