@@ -4,9 +4,6 @@
 // a message naming the feature. Expected outcomes are pinned per file below.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
-#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -14,6 +11,7 @@
 #include <vector>
 
 #include "image.h"
+#include "run_cli.h"
 
 namespace fs = std::filesystem;
 
@@ -64,25 +62,8 @@ const std::map<std::string, Expect> kBroken = {
     {"issue_3269/texcoord_crash.gltf", {0, ""}},
 };
 
-struct Result {
-  int code = -1;
-  bool signaled = false;
-  std::string output;
-};
-
-Result run(const std::string& args) {
-  Result r;
-  const std::string cmd = std::string(GP_CLI) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
-  const int status = pclose(p);
-  r.signaled = WIFSIGNALED(status);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return r;
-}
+using Result = gp::test::CliResult;
+Result run(const std::string& args) { return gp::test::runCli(args); }
 
 TEST(AssimpCorpus, EveryModelRendersOrFailsCleanly) {
   const fs::path root = GP_ASSIMP_MODELS;

@@ -4,6 +4,7 @@ add_executable(gp_assimp_tests ${CMAKE_CURRENT_LIST_DIR}/assimp_corpus_test.cpp)
 target_compile_options(gp_assimp_tests PRIVATE ${GP_WARNINGS})
 target_compile_definitions(gp_assimp_tests PRIVATE ${GP_TEST_DEFS}
   GP_ASSIMP_MODELS="/usr/share/assimp/models/glTF2")
+target_include_directories(gp_assimp_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)  # run_cli.h
 target_link_libraries(gp_assimp_tests PRIVATE gp_loader GTest::gtest_main)  # gp::readImageFile
 add_dependencies(gp_assimp_tests gltf-preview)
 add_test(NAME assimp.corpus COMMAND gp_assimp_tests)

@@ -3,15 +3,12 @@
 // file access and the --timeout supervisor through the command line.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
 
 #include "loader.h"
+#include "run_cli.h"
 
 namespace fs = std::filesystem;
 using namespace gp;
@@ -273,23 +270,8 @@ TEST(Hostile, Limits) {
 
 // --- The command line: exit codes, --limit, --timeout and the supervisor.
 
-struct Result {
-  int code = -1;
-  std::string output;
-};
-
-Result run(const std::string& args, const std::string& env = "") {
-  Result r;
-  const std::string cmd = env + " " + std::string(GP_CLI) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return r;
-}
+using Result = gp::test::CliResult;
+Result run(const std::string& args, const std::string& env = "") { return gp::test::runCli(args, env); }
 
 fs::path scratch(const std::string& name) {
   fs::path d = fs::path(GP_BINARY_DIR) / "hostile-test" / name;

@@ -3,6 +3,7 @@
 add_executable(gp_hostile_tests ${CMAKE_CURRENT_LIST_DIR}/hostile_test.cpp)
 target_compile_options(gp_hostile_tests PRIVATE ${GP_WARNINGS})
 target_compile_definitions(gp_hostile_tests PRIVATE ${GP_TEST_DEFS})
+target_include_directories(gp_hostile_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)  # run_cli.h
 target_link_libraries(gp_hostile_tests PRIVATE gp_loader GTest::gtest_main)
 add_dependencies(gp_hostile_tests gltf-preview)
 gtest_discover_tests(gp_hostile_tests TEST_PREFIX "hostile." DISCOVERY_TIMEOUT 60)

@@ -1,5 +1,6 @@
 // Test support: runs the gltf-preview binary (GP_CLI) through the shell and captures its
-// exit code and its stdout and stderr together.
+// exit code and what `redirect` leaves on the pipe: stdout and stderr together by default,
+// "2>/dev/null" for stdout only, "2>&1 >/dev/null" for stderr only.
 #pragma once
 
 #include <sys/wait.h>
@@ -11,20 +12,24 @@
 namespace gp::test {
 
 struct CliResult {
-  int code = -1;       // exit status, or 128 + the signal that ended it
-  std::string output;  // stdout and stderr together
+  int code = -1;          // exit status, or 128 + the signal that ended it
+  bool signaled = false;  // a signal ended it
+  std::string output;     // what the redirection sent to the pipe
 };
 
-// `env` is prepended as shell variable assignments (e.g. "GP_EGL_LIBRARY=/x").
-inline CliResult runCli(const std::string& args, const std::string& env = "") {
+// Runs `env GP_CLI args redirect`. `env` is prepended as shell variable assignments
+// (e.g. "GP_EGL_LIBRARY=/x"); `redirect` is the shell redirection appended after args.
+inline CliResult runCli(const std::string& args, const std::string& env = "",
+                        const std::string& redirect = "2>&1") {
   CliResult r;
-  const std::string cmd = env + " " + std::string(GP_CLI) + " " + args + " 2>&1";
+  const std::string cmd = env + " " + std::string(GP_CLI) + " " + args + " " + redirect;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;
   std::array<char, 4096> buf;
   size_t n;
   while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
   const int status = pclose(p);
+  r.signaled = WIFSIGNALED(status);
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   return r;
 }

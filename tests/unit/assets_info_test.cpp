@@ -1,41 +1,25 @@
 // `gltf-preview info SCENE` (cli.md): the JSON on stdout, and the exit codes of render.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
-#include <array>
-#include <cstdio>
-
 #include <nlohmann/json.hpp>
+
+#include "run_cli.h"
 
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string out;  // stdout only: the JSON
-};
+using Result = gp::test::CliResult;
 
-Result info(const std::string& args) {
-  Result r;
-  const std::string cmd = std::string(GP_CLI) + " info " + args + " 2>/dev/null";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return r;
-}
+// stdout only: the JSON.
+Result info(const std::string& args) { return gp::test::runCli("info " + args, "", "2>/dev/null"); }
 
 std::string asset(const std::string& name) { return std::string(GP_SOURCE_DIR) + "/tests/data/assets/" + name; }
 
 nlohmann::json parse(const Result& r) {
-  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(r.code, 0) << r.output;
   try {
-    return nlohmann::json::parse(r.out);
+    return nlohmann::json::parse(r.output);
   } catch (const std::exception& e) {
-    ADD_FAILURE() << "not JSON: " << e.what() << "\n" << r.out;
+    ADD_FAILURE() << "not JSON: " << e.what() << "\n" << r.output;
     return {};
   }
 }
@@ -119,13 +103,8 @@ TEST(AssetsInfo, ExitCodesAsRender) {
   EXPECT_EQ(info("").code, 1);
   EXPECT_EQ(info(asset("quad_modes.gltf") + " --bogus").code, 1);
   // The refusal names the extension on stderr.
-  const std::string cmd = std::string(GP_CLI) + " info " + asset("required_unknown.gltf") + " 2>&1 >/dev/null";
-  FILE* p = popen(cmd.c_str(), "r");
-  ASSERT_NE(p, nullptr);
-  std::array<char, 4096> buf{};
-  const size_t n = fread(buf.data(), 1, buf.size() - 1, p);
-  pclose(p);
-  EXPECT_NE(std::string(buf.data(), n).find("KHR_draco_mesh_compression"), std::string::npos);
+  const std::string err = gp::test::runCli("info " + asset("required_unknown.gltf"), "", "2>&1 >/dev/null").output;
+  EXPECT_NE(err.find("KHR_draco_mesh_compression"), std::string::npos);
 }
 
 }  // namespace

@@ -2,31 +2,19 @@
 // cannot start exits 3 with no silent fallback; auto falls back from OSMesa to EGL.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
-#include <array>
-#include <cstdio>
 #include <filesystem>
+
+#include "run_cli.h"
 
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string output;
-};
+using Result = gp::test::CliResult;
 
 Result run(const std::string& env, const std::string& args) {
-  Result r;
   const std::string out = (std::filesystem::path(GP_BINARY_DIR) / "backend-test.png").string();
-  const std::string cmd = env + " " + GP_CLI + " render " + GP_SOURCE_DIR +
-                          "/samples/worksheet/worksheet.gltf --size 32 -o " + out + " --timings " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf;
-  size_t n;
-  while (p && (n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
-  const int status = p ? pclose(p) : -1;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return gp::test::runCli(std::string("render ") + GP_SOURCE_DIR + "/samples/worksheet/worksheet.gltf --size 32 -o " +
+                              out + " --timings " + args,
+                          env);
 }
 
 TEST(Backend, EachBackendRendersAndSaysSo) {

@@ -3,12 +3,11 @@
 // render loads neither OpenImageIO, nor GLFW, nor X11.
 #include <gtest/gtest.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
 #include "image.h"
+#include "run_cli.h"
 
 namespace fs = std::filesystem;
 
@@ -49,14 +48,7 @@ TEST(ImagePaths, PngAndJpegDecodeAlikeOnBothPaths) {
 
 // Each shared library the process loads, from the dynamic loader's own trace.
 std::string loadedLibraries(const std::string& args) {
-  const std::string cmd = "LD_DEBUG=files " + std::string(GP_CLI) + " " + args + " 2>&1 >/dev/null";
-  std::string out;
-  FILE* p = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf;
-  size_t n;
-  while (p && (n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
-  if (p) pclose(p);
-  return out;
+  return test::runCli(args, "LD_DEBUG=files", "2>&1 >/dev/null").output;
 }
 
 TEST(ImagePaths, HeadlessRenderLoadsNoOpenImageIoNoGlfwNoX11) {

@@ -4,13 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
 #include <fstream>
 
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "loader.h"
 #include "reference/cpu_renderer.h"
+#include "run_cli.h"
 
 namespace gp {
 namespace {
@@ -244,15 +244,11 @@ TEST(ReferenceRenderer, TransparentBackgroundHasCoverageAlpha) {
 // --renderer cpu creates no GL context and refuses a triangle with exit 5.
 TEST(ReferenceRenderer, CommandLine) {
   const std::string out = std::string(GP_BINARY_DIR) + "/reference_cli_test.png";
-  const std::string cmd = std::string(GP_CLI) + " render " + GP_SOURCE_DIR +
-                          "/samples/worksheet/worksheet.gltf --renderer cpu --size 32 --ssaa 2 --timings -o " +
-                          out + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  ASSERT_NE(p, nullptr);
-  std::string text;
-  char buf[512];
-  while (fgets(buf, sizeof buf, p)) text += buf;
-  EXPECT_EQ(pclose(p), 0) << text;
+  const test::CliResult r = test::runCli(std::string("render ") + GP_SOURCE_DIR +
+                                         "/samples/worksheet/worksheet.gltf --renderer cpu --size 32 --ssaa 2"
+                                         " --timings -o " + out);
+  const std::string& text = r.output;
+  EXPECT_EQ(r.code, 0) << text;
   EXPECT_NE(text.find("\"gl_context\": 0,"), std::string::npos) << text;
   EXPECT_TRUE(std::ifstream(out).good());
 
