@@ -29,13 +29,12 @@ start=$(date +%s)
 # intercept_tls_get_addr=0: GCC 12's (and LLVM 14's) __tls_get_addr interceptor takes a
 # dynamic TLS block that starts 16 bytes past a 4 KiB boundary for a pre-2.25 glibc header
 # and reads the two words before it as a range to scan; with glibc 2.36 the block is a
-# plain heap block, so now and then (as threads change the allocation order) it lands
-# there and LeakSanitizer's tracer faults at exit ("Tracer caught signal 11", no leak
-# report). Mesa's dlopen'ed libraries make such a block in every render. Without the
-# interceptor LeakSanitizer does not scan dynamic TLS as roots; the project keeps nothing
-# there (its one dlopen'ed module, gltf-preview-oiio.so, has no TLS segment), and
-# tests/sanitizer/canary.sh checks that a leak of its own is still reported. See
-# docs/limits.md.
+# plain heap block that sometimes lands there, and LeakSanitizer's tracer then faults at
+# exit ("Tracer caught signal 11", no leak report; render.assets_ortho_camera hits it in
+# this build, docs/limits.md). Without the interceptor LeakSanitizer does not scan dynamic
+# TLS as roots; the project keeps nothing there (its one dlopen'ed module,
+# gltf-preview-oiio.so, has no TLS segment), and tests/sanitizer/canary.sh checks that a
+# leak of its own is still reported.
 # GP_ASAN_LEAKS=0 turns LeakSanitizer off, for a quicker look.
 export ASAN_OPTIONS="detect_leaks=${GP_ASAN_LEAKS:-1}:intercept_tls_get_addr=0:halt_on_error=1:abort_on_error=0:strict_string_checks=1:check_initialization_order=1:detect_odr_violation=0:log_path=$logs/asan"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:log_path=$logs/ubsan"
