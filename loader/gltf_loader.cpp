@@ -699,6 +699,7 @@ bool loadScene(const std::string& path, const LoadOptions& options, Scene* scene
     *error = {LoadStatus::Input, path + ": " + (refused.empty() ? firstLine(err) : refused)};
     return false;
   }
+  bool empty = true;
   try {
     detail::ValidationInput in;
     in.options = &options;
@@ -707,14 +708,15 @@ bool loadScene(const std::string& path, const LoadOptions& options, Scene* scene
     const detail::Validation v = detail::validateModel(model, in, &scene->warnings);
     SceneBuilder builder(model, v, options, scene);
     builder.build();
-    if (worldBoundingSphere(*scene).empty && !builder.pointsOrLines().empty())
+    empty = worldBoundingSphere(*scene).empty;
+    if (empty && !builder.pointsOrLines().empty())
       fail(builder.pointsOrLines(), "the scene has only points and lines, which the tool does not draw",
            LoadStatus::Unsupported);
   } catch (const Failure& f) {
     *error = {f.status, path + ": " + f.path + ": " + f.message};
     return false;
   }
-  if (worldBoundingSphere(*scene).empty) {
+  if (empty) {
     *error = {LoadStatus::Input, path + ": scenes: the scene has no mesh to render"};
     return false;
   }
@@ -735,6 +737,8 @@ BoundingSphere worldBoundingSphere(const Scene& scene) {
   BoundingSphere s;
   if (!any) return s;
   s.empty = false;
+  s.min = lo;
+  s.max = hi;
   s.center = 0.5 * (lo + hi);
   for (const auto& inst : scene.instances)
     for (const auto& p : scene.meshes[size_t(inst.mesh)].primitives)

@@ -150,10 +150,11 @@ struct Scene {
   double decode_ms = 0.0;  // wall time the loader spent decoding images (--timings image_decode)
 };
 
-// World-space bounding sphere of the transformed vertex positions
-// (Ritter's approximation refined to contain every vertex).
+// World-space bounds of the transformed vertex positions: their box, and the sphere about
+// the box's centre that reaches the farthest vertex.
 struct BoundingSphere {
-  glm::dvec3 center{0.0};
+  glm::dvec3 min{0.0}, max{0.0};  // the world-space box of the drawn vertices
+  glm::dvec3 center{0.0};         // the box's centre
   double radius = 0.0;
   bool empty = true;
 };

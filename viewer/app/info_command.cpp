@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <iostream>
-#include <limits>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -80,19 +79,11 @@ std::string sceneInfoJson(const Scene& scene, const Options& options) {
   j["extensions_used"] = scene.extensions_used;
   j["extensions_required"] = scene.extensions_required;
 
-  glm::dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
-  for (const auto& inst : scene.instances)
-    for (const auto& p : scene.meshes[size_t(inst.mesh)].primitives)
-      for (const auto& v : p.positions) {
-        const glm::dvec3 w = glm::dvec3(inst.world * glm::dvec4(glm::dvec3(v), 1.0));
-        lo = glm::min(lo, w);
-        hi = glm::max(hi, w);
-      }
   const BoundingSphere sphere = worldBoundingSphere(scene);
   if (sphere.empty) {
     j["bounds"] = nullptr;
   } else {
-    j["bounds"] = {{"min", vec3Json(lo)}, {"max", vec3Json(hi)}, {"center", vec3Json(sphere.center)},
+    j["bounds"] = {{"min", vec3Json(sphere.min)}, {"max", vec3Json(sphere.max)}, {"center", vec3Json(sphere.center)},
                    {"radius", sphere.radius}};
   }
 
