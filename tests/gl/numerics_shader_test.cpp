@@ -26,21 +26,6 @@ std::string rotateToNormalSource() {
   return end == std::string::npos ? std::string() : src.substr(begin, end + 2 - begin) + "\n";
 }
 
-GLuint compileShader(GLenum type, const std::string& src) {
-  GLuint s = glCreateShader(type);
-  const char* p = src.c_str();
-  glShaderSource(s, 1, &p, nullptr);
-  glCompileShader(s);
-  GLint ok = 0;
-  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    char log[2048] = {};
-    glGetShaderInfoLog(s, sizeof log, nullptr, log);
-    ADD_FAILURE() << log << "\n" << src;
-  }
-  return s;
-}
-
 // Runs rotate_to_normal(n_i, e_k) for k = x, y, z and every normal of `normals` (one pixel
 // each, three colour attachments) and returns the frame columns per normal.
 struct FrameColumns {
@@ -67,13 +52,9 @@ FrameColumns runShader(const std::vector<glm::vec3>& normals) {
       "  o_b1 = vec4(rotate_to_normal(n, vec3(1.0, 0.0, 0.0)), 1.0);\n"
       "  o_b2 = vec4(rotate_to_normal(n, vec3(0.0, 1.0, 0.0)), 1.0);\n"
       "  o_b3 = vec4(rotate_to_normal(n, vec3(0.0, 0.0, 1.0)), 1.0);\n}\n";
-  GLuint prog = glCreateProgram();
-  GLuint v = compileShader(GL_VERTEX_SHADER, vs), f = compileShader(GL_FRAGMENT_SHADER, fs);
-  glAttachShader(prog, v);
-  glAttachShader(prog, f);
-  glLinkProgram(prog);
-  glDeleteShader(v);
-  glDeleteShader(f);
+  std::string err;
+  const GLuint prog = linkProgram(vs, fs, &err);
+  if (!prog) ADD_FAILURE() << err << "\n" << fs;
 
   std::vector<float> texels(size_t(width) * size_t(height) * 4, 0.0f);
   for (size_t i = 0; i < normals.size(); ++i)

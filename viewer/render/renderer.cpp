@@ -124,6 +124,32 @@ glm::mat3 cubeLookupMatrix(const glm::dquat& rotation, double rotate_deg) {
 
 }  // namespace
 
+GLuint linkProgram(const std::string& vertex_src, const std::string& fragment_src, std::string* err) {
+  const GLuint vs = compile(GL_VERTEX_SHADER, vertex_src, err);
+  if (!vs) return 0;
+  const GLuint fs = compile(GL_FRAGMENT_SHADER, fragment_src, err);
+  if (!fs) {
+    glDeleteShader(vs);
+    return 0;
+  }
+  GLuint p = glCreateProgram();
+  glAttachShader(p, vs);
+  glAttachShader(p, fs);
+  glLinkProgram(p);
+  glDeleteShader(vs);
+  glDeleteShader(fs);
+  GLint ok = 0;
+  glGetProgramiv(p, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    char log[4096] = {};
+    glGetProgramInfoLog(p, sizeof log, nullptr, log);
+    *err = std::string("shader link: ") + log;
+    glDeleteProgram(p);
+    return 0;
+  }
+  return p;
+}
+
 Renderer::Renderer() = default;
 Renderer::~Renderer() = default;
 
@@ -159,28 +185,8 @@ Renderer::Program* Renderer::program(const ShaderKey& key, std::string* err) {
   if (it != programs_.end()) return &it->second;
   const auto compile_start = std::chrono::steady_clock::now();
   const std::string header = "#version 330 core\n" + key.defines();
-  GLuint vs = compile(GL_VERTEX_SHADER, header + shaders::k_preview_vert, err);
-  if (!vs) return nullptr;
-  GLuint fs = compile(GL_FRAGMENT_SHADER, header + shaders::k_preview_frag, err);
-  if (!fs) {
-    glDeleteShader(vs);
-    return nullptr;
-  }
-  GLuint p = glCreateProgram();
-  glAttachShader(p, vs);
-  glAttachShader(p, fs);
-  glLinkProgram(p);
-  glDeleteShader(vs);
-  glDeleteShader(fs);
-  GLint ok = 0;
-  glGetProgramiv(p, GL_LINK_STATUS, &ok);
-  if (!ok) {
-    char log[4096] = {};
-    glGetProgramInfoLog(p, sizeof log, nullptr, log);
-    *err = std::string("shader link: ") + log;
-    glDeleteProgram(p);
-    return nullptr;
-  }
+  const GLuint p = linkProgram(header + shaders::k_preview_vert, header + shaders::k_preview_frag, err);
+  if (!p) return nullptr;
   Program prog;
   prog.program = gl::Program(p);
   auto loc = [&](const char* n) { return glGetUniformLocation(p, n); };

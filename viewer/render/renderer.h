@@ -84,6 +84,10 @@ ShaderKey shaderKeyFor(const Primitive& prim, const Material* mat, EnvKind env, 
 // The variant of the background quad.
 ShaderKey backgroundKey(EnvKind env);
 
+// Compiles a vertex and a fragment shader and links them into a program: its id, or 0 and
+// `err` (the stage and the driver's log) when a stage does not compile or the link fails.
+GLuint linkProgram(const std::string& vertex_src, const std::string& fragment_src, std::string* err);
+
 class Renderer {
  public:
   Renderer();
