@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "image.h"
+#include "srgb.h"
 
 namespace gp {
 namespace {
@@ -16,10 +17,6 @@ constexpr double kPi = 3.14159265358979323846;
 // Beyond this many samples per axis a texel near a pole costs more than it gains: the
 // panorama's rows there hold almost one colour each.
 constexpr int kMaxSamplesPerAxis = 32;
-
-double srgbToLinear(double c) {
-  return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
-}
 
 // The panorama as linear RGB float, whatever its source format.
 std::vector<float> linearRgb(const Image& img) {

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "panorama.h"
+#include "srgb.h"
 
 namespace gp {
 namespace fs = std::filesystem;
@@ -48,10 +49,6 @@ struct Cube {
                     glm::mix(texel(f, x0, y1), texel(f, x1, y1), ax), ay);
   }
 };
-
-float srgbToLinear(float c) {
-  return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
-}
 
 Cube linearCube(const std::array<Image, 6>& faces) {
   Cube cube;

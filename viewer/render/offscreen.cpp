@@ -1,11 +1,31 @@
 #include "offscreen.h"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstring>
+
+#include "srgb.h"
 
 namespace gp {
 
 namespace {
+// The RGBA colour of `fbo` as `type` (GL_UNSIGNED_BYTE or GL_FLOAT, T to match), top row
+// first: OpenGL reads the bottom row first, images are written top row first.
+template <typename T>
+std::vector<T> readTopRowFirst(GLuint fbo, int w, int h, GLenum type) {
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);  // RGBA rows are whole multiples of 4 bytes
+  std::vector<T> bottom_up(size_t(w) * size_t(h) * 4);
+  glReadPixels(0, 0, w, h, GL_RGBA, type, bottom_up.data());
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+  std::vector<T> out(bottom_up.size());
+  const size_t row = size_t(w) * 4;
+  for (int y = 0; y < h; ++y)
+    std::memcpy(out.data() + size_t(y) * row, bottom_up.data() + size_t(h - 1 - y) * row, row * sizeof(T));
+  return out;
+}
+
 bool attach(gl::Framebuffer* fbo, gl::Renderbuffer* color, gl::Renderbuffer* depth, int w, int h,
             int samples, std::string* err, GLenum color_format = GL_RGBA8) {
   *fbo = gl::makeFramebuffer();
@@ -60,17 +80,7 @@ bool OffscreenTarget::createAudit(int width, int height, std::string* err) {
 }
 
 std::vector<float> OffscreenTarget::readRgbaFloat() {
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_.id());
-  glPixelStorei(GL_PACK_ALIGNMENT, 4);
-  std::vector<float> bottom_up(size_t(width_) * size_t(height_) * 4);
-  glReadPixels(0, 0, width_, height_, GL_RGBA, GL_FLOAT, bottom_up.data());
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
-  std::vector<float> out(bottom_up.size());
-  const size_t row = size_t(width_) * 4;
-  for (int y = 0; y < height_; ++y)
-    std::memcpy(out.data() + size_t(y) * row, bottom_up.data() + size_t(height_ - 1 - y) * row,
-                row * sizeof(float));
-  return out;
+  return readTopRowFirst<float>(fbo_.id(), width_, height_, GL_FLOAT);
 }
 
 std::vector<uint8_t> OffscreenTarget::readRgba() {
@@ -79,16 +89,7 @@ std::vector<uint8_t> OffscreenTarget::readRgba() {
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo_.id());
     glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   }
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_.id());
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  std::vector<uint8_t> bottom_up(size_t(width_) * size_t(height_) * 4);
-  glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, bottom_up.data());
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
-  // OpenGL reads bottom row first; images are written top row first.
-  std::vector<uint8_t> out(bottom_up.size());
-  const size_t row = size_t(width_) * 4;
-  for (int y = 0; y < height_; ++y)
-    std::memcpy(out.data() + size_t(y) * row, bottom_up.data() + size_t(height_ - 1 - y) * row, row);
+  std::vector<uint8_t> out = readTopRowFirst<uint8_t>(fbo_.id(), width_, height_, GL_UNSIGNED_BYTE);
   // Over the transparent clear (0, 0, 0, 0) the framebuffer holds colour times alpha (BLEND
   // surfaces, multisample resolve); images are straight alpha. Alpha 0 and 255 are unchanged.
   for (size_t i = 0; i < out.size(); i += 4) {
@@ -99,23 +100,13 @@ std::vector<uint8_t> OffscreenTarget::readRgba() {
   return out;
 }
 
-}  // namespace gp
-
-#include <cmath>
-
-namespace gp {
-
 std::vector<uint8_t> downsampleRgba(const std::vector<uint8_t>& px, int width, int height, int f) {
   if (f <= 1) return px;
-  static float lut[256];
-  static bool init = false;
-  if (!init) {
-    for (int i = 0; i < 256; ++i) {
-      const float c = float(i) / 255.0f;
-      lut[i] = c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
-    }
-    init = true;
-  }
+  static const std::array<float, 256> lut = [] {
+    std::array<float, 256> t{};
+    for (int i = 0; i < 256; ++i) t[size_t(i)] = srgbToLinear(float(i) / 255.0f);
+    return t;
+  }();
   const int w = width / f, h = height / f;
   std::vector<uint8_t> out(size_t(w) * size_t(h) * 4);
   const float inv = 1.0f / float(f * f);
@@ -133,8 +124,7 @@ std::vector<uint8_t> downsampleRgba(const std::vector<uint8_t>& px, int width, i
       uint8_t* o = &out[(size_t(y) * size_t(w) + size_t(x)) * 4];
       for (int c = 0; c < 3; ++c) {
         const float l = sum[3] > 0.0f ? std::clamp(sum[c] / sum[3], 0.0f, 1.0f) : 0.0f;
-        const float e = l <= 0.0031308f ? l * 12.92f : 1.055f * std::pow(l, 1.0f / 2.4f) - 0.055f;
-        o[c] = uint8_t(std::lround(e * 255.0f));
+        o[c] = uint8_t(std::lround(linearToSrgb(l) * 255.0f));
       }
       o[3] = uint8_t(std::lround(std::clamp(sum[3] * inv, 0.0f, 1.0f) * 255.0f));
     }

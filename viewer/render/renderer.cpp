@@ -8,6 +8,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "embedded_shaders.h"
+#include "srgb.h"
 #include "tangents.h"
 
 namespace gp {
@@ -304,8 +305,7 @@ bool Renderer::uploadRoughEnvironment(const Environment& env, std::string* err) 
       if (!img.isFloat()) {
         linear.resize(img.pixels8.size());
         for (size_t i = 0; i < linear.size(); ++i) {
-          const float c = img.pixels8[i] / 255.0f;
-          linear[i] = c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
+          linear[i] = srgbToLinear(img.pixels8[i] / 255.0f);
         }
       }
       glTexImage2D(GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f), level, GL_RGB16F, img.width, img.height, 0, GL_RGB,
@@ -414,12 +414,6 @@ bool Renderer::setScene(const Scene& scene, const RenderSettings& settings, std:
   }
   return true;
 }
-
-namespace {
-float srgbToLinear(float c) {
-  return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
-}
-}  // namespace
 
 void Renderer::drawBackground(const CameraMatrices& camera) {
   Program* p = program(auditedKey(backgroundKey(scene_->env_kind), settings_), nullptr);
