@@ -329,19 +329,25 @@ class Headless {
     // setScene compiles the shader variants it needs; upload is the rest.
     timings_.add("upload", msSince(t) - renderer_.shaderCompileMs());
     timings_.add("shader_compile", renderer_.shaderCompileMs());
-    const double aspect = double(o_.width) / double(o_.height);
     std::vector<NamedPose> poses;
-    if (!selectCameras(scene, o_.camera, aspect, &poses, &err)) {
-      std::cerr << input << ": " << err << "\n";
-      return kInput;
-    }
+    if (int c = cameraPoses(scene, input, &poses); c != kOk) return c;
     int code = kOk;
-    for (const auto& np : poses) {
-      std::string out = outputPath(input);
-      if (o_.camera == "all") out = withSuffix(out, ".cam" + std::to_string(std::max(np.index, 0)));
-      code = worse(code, renderCamera(input, np, out));
-    }
+    for (const auto& np : poses) code = worse(code, renderCamera(input, np, cameraOutputPath(input, np)));
     return code;
+  }
+
+  // The cameras --camera picks from the scene, or exit 2 with the reason.
+  int cameraPoses(const Scene& scene, const std::string& input, std::vector<NamedPose>* poses) {
+    std::string err;
+    if (selectCameras(scene, o_.camera, double(o_.width) / double(o_.height), poses, &err)) return kOk;
+    std::cerr << input << ": " << err << "\n";
+    return kInput;
+  }
+
+  // One camera's output: --camera all adds .cam{N} before the extension.
+  std::string cameraOutputPath(const std::string& input, const NamedPose& np) const {
+    const std::string out = outputPath(input);
+    return o_.camera == "all" ? withSuffix(out, ".cam" + std::to_string(std::max(np.index, 0))) : out;
   }
 
   // --roughness: the light's own mips, the cache, or a GGX prefilter computed here.
@@ -437,14 +443,10 @@ class Headless {
     rs.background = resolvedBackground(o_);
     rs.tangent_frame = o_.tangent_frame;
     std::vector<NamedPose> poses;
-    if (!selectCameras(scene, o_.camera, double(o_.width) / double(o_.height), &poses, &err)) {
-      std::cerr << input << ": " << err << "\n";
-      return kInput;
-    }
+    if (int c = cameraPoses(scene, input, &poses); c != kOk) return c;
     int code = kOk;
     for (const auto& np : poses) {
-      std::string out = outputPath(input);
-      if (o_.camera == "all") out = withSuffix(out, ".cam" + std::to_string(std::max(np.index, 0)));
+      const std::string out = cameraOutputPath(input, np);
       const auto t = Clock::now();
       ReferenceImage ref;
       if (!renderReference(scene, sphere, rs, np.pose, o_.width, o_.height, o_.ssaa > 0 ? o_.ssaa : 4,
