@@ -9,6 +9,7 @@
 
 #include "loader.h"
 #include "run_cli.h"
+#include "test_files.h"
 
 namespace fs = std::filesystem;
 using namespace gp;
@@ -273,12 +274,7 @@ TEST(Hostile, Limits) {
 using Result = gp::test::CliResult;
 Result run(const std::string& args, const std::string& env = "") { return gp::test::runCli(args, env); }
 
-fs::path scratch(const std::string& name) {
-  fs::path d = fs::path(GP_BINARY_DIR) / "hostile-test" / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path scratch(const std::string& name) { return gp::test::scratchDir("hostile-test", name); }
 
 TEST(HostileCli, ExitCodesAndMessages) {
   const fs::path d = scratch("codes");

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "run_cli.h"
+#include "test_files.h"
 
 namespace fs = std::filesystem;
 
@@ -20,15 +21,9 @@ int run(const std::string& args, std::string* output = nullptr) {
   return r.code;
 }
 
-std::string bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
 // Each test its own folder: ctest runs them in parallel.
 fs::path makeBatchFolder(const std::string& name) {
-  const fs::path d = fs::path(GP_BINARY_DIR) / "batch-test" / name;
-  fs::remove_all(d);
+  const fs::path d = gp::test::scratchDir("batch-test", name);
   fs::create_directories(d / "in" / "sub");
   const fs::path src(GP_SOURCE_DIR);
   fs::copy(src / "samples/worksheet", d / "in" / "a_worksheet");
@@ -72,7 +67,7 @@ TEST(Batch, TwoWorkersRenderTheSamePictures) {
       << out;
   for (const char* f : {"worksheet.png", "sphere.png"}) {
     ASSERT_TRUE(fs::exists(d / "two" / f)) << f;
-    EXPECT_EQ(bytes(d / "one" / f), bytes(d / "two" / f)) << f;
+    EXPECT_EQ(gp::test::fileBytes(d / "one" / f), gp::test::fileBytes(d / "two" / f)) << f;
   }
   std::ifstream rf(d / "r2.json");
   const auto report = nlohmann::json::parse(rf);
@@ -84,8 +79,7 @@ TEST(Batch, TwoWorkersRenderTheSamePictures) {
 // Khronos-style folders: the same stem in two places. The first in input order keeps
 // {stem}.png, the other writes {stem}-2.png with a warning (one process and two workers).
 TEST(Batch, SameStemInputsGetDistinctOutputs) {
-  const fs::path d = fs::path(GP_BINARY_DIR) / "batch-test" / "same-stem";
-  fs::remove_all(d);
+  const fs::path d = gp::test::scratchDir("batch-test", "same-stem");
   fs::create_directories(d / "in");
   const fs::path src(GP_SOURCE_DIR);
   fs::copy(src / "samples/worksheet", d / "in" / "glTF");
@@ -115,8 +109,8 @@ TEST(Batch, SameStemInputsGetDistinctOutputs) {
     ASSERT_TRUE(fs::exists(o / "scene-3.png"));
     // The worksheet (a cube environment) differs from the built-in sky; the two built-in
     // copies render the same picture.
-    EXPECT_NE(bytes(o / "scene.png"), bytes(o / "scene-3.png"));
-    EXPECT_EQ(bytes(o / "scene.png"), bytes(o / "scene-2.png"));
+    EXPECT_NE(gp::test::fileBytes(o / "scene.png"), gp::test::fileBytes(o / "scene-3.png"));
+    EXPECT_EQ(gp::test::fileBytes(o / "scene.png"), gp::test::fileBytes(o / "scene-2.png"));
     std::ifstream rf(d / ("r" + jobs + ".json"));
     const auto report = nlohmann::json::parse(rf);
     ASSERT_EQ(report["files"].size(), 3u);

@@ -10,6 +10,7 @@
 #include <fstream>
 
 #include "run_cli.h"
+#include "test_files.h"
 
 namespace fs = std::filesystem;
 
@@ -18,19 +19,12 @@ namespace {
 using Result = gp::test::CliResult;
 Result run(const std::string& args) { return gp::test::runCli(args); }
 
-std::string src(const std::string& rel) { return std::string(GP_SOURCE_DIR) + "/" + rel; }
-
-fs::path scratch(const std::string& name) {
-  fs::path d = fs::path(GP_BINARY_DIR) / "cli-test" / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path scratch(const std::string& name) { return gp::test::scratchDir("cli-test", name); }
 
 // Copies the worksheet sample into a scratch folder so that tests can break it.
 fs::path copyWorksheet(const std::string& name) {
   const fs::path d = scratch(name);
-  for (const auto& e : fs::directory_iterator(src("samples/worksheet"))) fs::copy(e.path(), d / e.path().filename());
+  for (const auto& e : fs::directory_iterator(gp::test::sourcePath("samples/worksheet"))) fs::copy(e.path(), d / e.path().filename());
   return d;
 }
 
@@ -55,9 +49,9 @@ TEST(Cli, HelpAndVersion) {
 }
 
 TEST(Cli, UsageErrorsExit1) {
-  EXPECT_EQ(run("render " + src("samples/worksheet/worksheet.gltf") + " -o x.png --part 5").code, 1);
-  EXPECT_EQ(run("render " + src("samples/worksheet/worksheet.gltf") + " -o x.png --bogus").code, 1);
-  EXPECT_EQ(run("render " + src("samples/worksheet/worksheet.gltf") + " -o x.png --size 0x3").code, 1);
+  EXPECT_EQ(run("render " + gp::test::sourcePath("samples/worksheet/worksheet.gltf") + " -o x.png --part 5").code, 1);
+  EXPECT_EQ(run("render " + gp::test::sourcePath("samples/worksheet/worksheet.gltf") + " -o x.png --bogus").code, 1);
+  EXPECT_EQ(run("render " + gp::test::sourcePath("samples/worksheet/worksheet.gltf") + " -o x.png --size 0x3").code, 1);
   EXPECT_EQ(run("frobnicate").code, 1);
 }
 
@@ -112,10 +106,10 @@ TEST(Cli, MalformedEnvironment) {
 
 TEST(Cli, ReferenceMismatchWritesActualAndDiff) {
   const fs::path d = scratch("reference");
-  const std::string scene = src("samples/worksheet/worksheet.gltf");
+  const std::string scene = gp::test::sourcePath("samples/worksheet/worksheet.gltf");
   // Part 3 against the Part 4 baseline: the bumps differ on most of the sphere.
   const Result r = run("render " + scene + " --part 3 --ssaa 1 -o " + (d / "out.png").string() +
-                       " --reference " + src("tests/baselines/worksheet_part4.png"));
+                       " --reference " + gp::test::sourcePath("tests/baselines/worksheet_part4.png"));
   EXPECT_EQ(r.code, 4) << r.output;
   EXPECT_TRUE(fs::exists(d / "out.actual.png"));
   EXPECT_TRUE(fs::exists(d / "out.diff.png"));
@@ -123,17 +117,17 @@ TEST(Cli, ReferenceMismatchWritesActualAndDiff) {
   // The same render against its own baseline passes and writes no difference image.
   fs::remove(d / "out.diff.png");
   EXPECT_EQ(run("render " + scene + " --part 3 --ssaa 1 -o " + (d / "out.png").string() + " --reference " +
-                src("tests/baselines/worksheet_part3.png")).code, 0);
+                gp::test::sourcePath("tests/baselines/worksheet_part3.png")).code, 0);
   EXPECT_FALSE(fs::exists(d / "out.diff.png"));
 }
 
 TEST(Cli, CameraAllNamesEachCamera) {
   const fs::path d = scratch("camera-all");
-  const Result r = run("render " + src("samples/worksheet/worksheet.gltf") + " --camera all --size 64 -o " +
+  const Result r = run("render " + gp::test::sourcePath("samples/worksheet/worksheet.gltf") + " --camera all --size 64 -o " +
                        (d / "w.png").string());
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(fs::exists(d / "w.cam0.png"));
-  EXPECT_EQ(run("render " + src("samples/worksheet/worksheet.gltf") + " --camera 4 -o " + (d / "x.png").string()).code, 2);
+  EXPECT_EQ(run("render " + gp::test::sourcePath("samples/worksheet/worksheet.gltf") + " --camera 4 -o " + (d / "x.png").string()).code, 2);
 }
 
 }  // namespace

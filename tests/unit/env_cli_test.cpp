@@ -11,6 +11,7 @@
 #include <iterator>
 
 #include "run_cli.h"
+#include "test_files.h"
 
 namespace fs = std::filesystem;
 
@@ -19,35 +20,23 @@ namespace {
 using Result = gp::test::CliResult;
 Result run(const std::string& args, const std::string& env = "") { return gp::test::runCli(args, env); }
 
-std::string src(const std::string& rel) { return std::string(GP_SOURCE_DIR) + "/" + rel; }
-
-fs::path scratch(const std::string& name) {
-  fs::path d = fs::path(GP_BINARY_DIR) / "cli-test" / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-std::string bytes(const fs::path& f) {
-  std::ifstream in(f, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+fs::path scratch(const std::string& name) { return gp::test::scratchDir("cli-test", name); }
 
 TEST(EnvCli, ExplicitDefaultsGiveIdenticalBytes) {
   const fs::path d = scratch("env_defaults");
-  const std::string scene = src("samples/worksheet/worksheet.gltf");
+  const std::string scene = gp::test::sourcePath("samples/worksheet/worksheet.gltf");
   ASSERT_EQ(run("render " + scene + " --size 128 -o " + (d / "a.png").string()).code, 0);
   const Result b = run("render " + scene + " --size 128 --exposure 0 --tonemap none --env-rotate 0 -o " +
                        (d / "b.png").string());
   ASSERT_EQ(b.code, 0) << b.output;
-  EXPECT_EQ(bytes(d / "a.png"), bytes(d / "b.png"));
+  EXPECT_EQ(gp::test::fileBytes(d / "a.png"), gp::test::fileBytes(d / "b.png"));
   // And they do act: exposure changes the pixels.
   ASSERT_EQ(run("render " + scene + " --size 128 --exposure 1 -o " + (d / "c.png").string()).code, 0);
-  EXPECT_NE(bytes(d / "a.png"), bytes(d / "c.png"));
+  EXPECT_NE(gp::test::fileBytes(d / "a.png"), gp::test::fileBytes(d / "c.png"));
 }
 
 TEST(EnvCli, BadValuesAreUsageErrors) {
-  const std::string scene = src("samples/worksheet/worksheet.gltf") + " -o /dev/null";
+  const std::string scene = gp::test::sourcePath("samples/worksheet/worksheet.gltf") + " -o /dev/null";
   Result r = run("render " + scene + " --tonemap filmic");
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.output.find("--tonemap filmic: expected none, clamp or neutral"), std::string::npos) << r.output;
@@ -57,19 +46,19 @@ TEST(EnvCli, BadValuesAreUsageErrors) {
 }
 
 TEST(EnvCli, PanoramaInputErrors) {
-  const std::string scene = src("samples/worksheet/worksheet.gltf");
-  Result r = run("render " + scene + " -o /dev/null --env " + src("samples/worksheet/env_px.png"));
+  const std::string scene = gp::test::sourcePath("samples/worksheet/worksheet.gltf");
+  Result r = run("render " + scene + " -o /dev/null --env " + gp::test::sourcePath("samples/worksheet/env_px.png"));
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("a panorama must be 2:1 equirectangular; this image is 256x256"), std::string::npos)
       << r.output;
-  r = run("render " + scene + " -o /dev/null --env " + src("samples/hdr/hdr.gltf"));
+  r = run("render " + scene + " -o /dev/null --env " + gp::test::sourcePath("samples/hdr/hdr.gltf"));
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("neither a folder of six cube faces nor a panorama"), std::string::npos) << r.output;
 }
 
 TEST(EnvCli, PanoramaFaceSize) {
   const fs::path d = scratch("env_size");
-  const Result r = run("render " + src("samples/hdr/hdr.gltf") + " --env " + src("samples/hdr/sky.hdr") +
+  const Result r = run("render " + gp::test::sourcePath("samples/hdr/hdr.gltf") + " --env " + gp::test::sourcePath("samples/hdr/sky.hdr") +
                        " --env-size 32 --size 64 -o " + (d / "a.png").string());
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(fs::exists(d / "a.png"));
@@ -80,7 +69,7 @@ TEST(EnvCli, PanoramaFaceSize) {
 TEST(EnvCli, PrefilterTimingAndCache) {
   const fs::path d = scratch("env_cache");
   const std::string xdg = "XDG_CACHE_HOME=" + (d / "cache").string();
-  const std::string args = "render " + src("samples/rough/rough.gltf") + " --roughness --size 64 -v --timings -o " +
+  const std::string args = "render " + gp::test::sourcePath("samples/rough/rough.gltf") + " --roughness --size 64 -v --timings -o " +
                            (d / "a.png").string();
   Result r = run(args, xdg);
   ASSERT_EQ(r.code, 0) << r.output;
@@ -91,13 +80,13 @@ TEST(EnvCli, PrefilterTimingAndCache) {
   r = run(args, xdg);
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("read from " + (d / "cache" / "gltf-preview").string()), std::string::npos) << r.output;
-  const std::string cached = bytes(d / "a.png");
+  const std::string cached = gp::test::fileBytes(d / "a.png");
   fs::remove_all(d / "cache");
   r = run(args + " --no-cache", xdg);
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("computed, not cached"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(d / "cache" / "gltf-preview"));  // (Mesa keeps its shader cache beside it)
-  EXPECT_EQ(bytes(d / "a.png"), cached) << "the cache returns what the prefilter computes";
+  EXPECT_EQ(gp::test::fileBytes(d / "a.png"), cached) << "the cache returns what the prefilter computes";
   // An unwritable cache folder is no error.
   r = run(args, "XDG_CACHE_HOME=/dev/null");
   EXPECT_EQ(r.code, 0) << r.output;

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "test_files.h"
 #include "view_document.h"
 #include "view_watch.h"
 
@@ -17,12 +18,7 @@ namespace {
 const std::string kSamples = std::string(GP_SOURCE_DIR) + "/samples";
 
 // A fresh folder under the build tree for one test.
-fs::path scratch(const std::string& name) {
-  const fs::path p = fs::path(GP_BINARY_DIR) / "view-test-tmp" / name;
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
+fs::path scratch(const std::string& name) { return gp::test::scratchDir("view-test-tmp", name); }
 
 void writeFile(const fs::path& p, const std::string& text) {
   std::ofstream out(p, std::ios::binary);
