@@ -6,12 +6,12 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "gl_support.h"
+#include "orientation_cases.h"
 
 namespace gp {
 namespace {
 
-// Face colours at full value, in GL face order px nx py ny pz nz.
-const glm::ivec3 kFace[6] = {{255, 0, 0}, {0, 255, 255}, {0, 255, 0}, {255, 0, 255}, {0, 0, 255}, {255, 255, 0}};
+using test::kFace;
 
 // Which face a pixel shows, by which channels are lit (the hue), -1 for none (the white
 // notch lights all three). `upper`: full value (upper half) rather than half value; a pixel
@@ -28,14 +28,7 @@ int faceOf(const uint8_t* p, bool* upper, bool* split = nullptr) {
 }
 
 // A narrow camera (1 degree) at the origin looking along `dir`, with `up` as its up vector.
-CameraPose lookAlong(glm::dvec3 dir, glm::dvec3 up) {
-  CameraPose pose;
-  pose.camera.yfov = glm::radians(1.0);
-  pose.camera.znear = 0.01;
-  pose.camera.zfar = 10.0;
-  pose.world = glm::inverse(glm::lookAt(glm::dvec3(0.0), dir, up));
-  return pose;
-}
+CameraPose lookAlong(glm::dvec3 dir, glm::dvec3 up) { return test::lookAlong(glm::dvec3(0.0), dir, up, 1.0, 10.0); }
 
 class Orientation : public ::testing::Test {
  protected:
@@ -60,14 +53,7 @@ class Orientation : public ::testing::Test {
 // conventions.md: d is looked up as (-d.x, d.y, d.z); the px image is what you see looking
 // toward world -X.
 TEST_F(Orientation, AxisDirectionsLandOnFaceCentres) {
-  struct {
-    glm::dvec3 dir, up;
-    int face;
-  } cases[] = {
-      {{-1, 0, 0}, {0, 1, 0}, 0}, {{1, 0, 0}, {0, 1, 0}, 1}, {{0, 1, 0}, {0, 0, -1}, 2},
-      {{0, -1, 0}, {0, 0, 1}, 3}, {{0, 0, 1}, {0, 1, 0}, 4}, {{0, 0, -1}, {0, 1, 0}, 5},
-  };
-  for (const auto& c : cases) {
+  for (const auto& c : test::kAxisCases) {
     bool upper = false;
     // Face centres lie on the split between the full and the half-value halves.
     EXPECT_EQ(background(c.dir, c.up, &upper), c.face) << "direction " << c.dir.x << "," << c.dir.y << "," << c.dir.z;

@@ -8,6 +8,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "gl_support.h"
+#include "orientation_cases.h"
 #include "metrics.h"
 #include "reference/cpu_renderer.h"
 
@@ -20,14 +21,7 @@ int encode(double l) {
   return int(std::lround(e * 255.0));
 }
 
-CameraPose lookAlong(glm::dvec3 dir, glm::dvec3 up) {
-  CameraPose pose;
-  pose.camera.yfov = glm::radians(0.5);
-  pose.camera.znear = 0.01;
-  pose.camera.zfar = 10.0;
-  pose.world = glm::inverse(glm::lookAt(glm::dvec3(0.0), dir, up));
-  return pose;
-}
+CameraPose lookAlong(glm::dvec3 dir, glm::dvec3 up) { return test::lookAlong(glm::dvec3(0.0), dir, up, 0.5, 10.0); }
 
 // preview.frag's builtinEnvironment and builtinEnvironmentReference are one function in two
 // languages: the background of the built-in sky, looked at through a narrow camera in many

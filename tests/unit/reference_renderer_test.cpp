@@ -10,6 +10,7 @@
 
 #include "loader.h"
 #include "reference/cpu_renderer.h"
+#include "orientation_cases.h"
 #include "run_cli.h"
 
 namespace gp {
@@ -33,12 +34,7 @@ int encode(double l) {
 }
 
 CameraPose lookAlong(glm::dvec3 eye, glm::dvec3 dir, glm::dvec3 up, double fov_deg = 1.0) {
-  CameraPose pose;
-  pose.camera.yfov = glm::radians(fov_deg);
-  pose.camera.znear = 0.01;
-  pose.camera.zfar = 100.0;
-  pose.world = glm::inverse(glm::lookAt(eye, eye + dir, up));
-  return pose;
+  return test::lookAlong(eye, dir, up, fov_deg, 100.0);
 }
 
 struct Rendered {
@@ -60,7 +56,7 @@ Rendered render(const Scene& scene, int part, const CameraPose& pose, int size =
   return r;
 }
 
-const glm::ivec3 kFace[6] = {{255, 0, 0}, {0, 255, 255}, {0, 255, 0}, {255, 0, 255}, {0, 0, 255}, {255, 255, 0}};
+using test::kFace;
 
 TEST(ReferenceRenderer, FitsTheSampleSphere) {
   const Scene scene = load("samples/worksheet/worksheet.gltf");
@@ -137,14 +133,7 @@ TEST(ReferenceRenderer, BackgroundCentreIsTheForwardTexel) {
 // Seen from the origin, inside the sphere, whose back faces are culled as on the GL path.
 TEST(ReferenceRenderer, AxisDirectionsLandOnFaceCentres) {
   const Scene scene = load("tests/data/orientation/orientation.gltf");
-  const struct {
-    glm::dvec3 dir, up;
-    int face;
-  } cases[] = {
-      {{-1, 0, 0}, {0, 1, 0}, 0}, {{1, 0, 0}, {0, 1, 0}, 1}, {{0, 1, 0}, {0, 0, -1}, 2},
-      {{0, -1, 0}, {0, 0, 1}, 3}, {{0, 0, 1}, {0, 1, 0}, 4}, {{0, 0, -1}, {0, 1, 0}, 5},
-  };
-  for (const auto& c : cases) {
+  for (const auto& c : test::kAxisCases) {
     const Rendered r = render(scene, 2, lookAlong({0, 0, 0}, c.dir, c.up, 0.01));
     glm::ivec4 expected(0, 0, 0, 255);
     for (int k = 0; k < 3; ++k)
