@@ -50,21 +50,6 @@ namespace {
 
 double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
-struct Stats {
-  double median = 0, min = 0, max = 0;
-  int n = 0;
-};
-Stats stats(std::vector<double> v) {
-  Stats s;
-  if (v.empty()) return s;
-  std::sort(v.begin(), v.end());
-  s.n = int(v.size());
-  s.min = v.front();
-  s.max = v.back();
-  s.median = v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-  return s;
-}
-
 struct Config {
   std::string group;  // tess, aa, size, e2e
   std::string mesh;   // tetraN, uvSxR, sample
@@ -330,11 +315,11 @@ class Sweep {
   void markPareto() {
     for (Config& a : configs_) {
       if (a.group == "e2e" || a.frame_ms.empty()) continue;
-      const double ta = stats(a.frame_ms).median;
+      const double ta = summarizeTimings(a.frame_ms).median;
       a.pareto = true;
       for (const Config& b : configs_) {
         if (&a == &b || b.group == "e2e" || b.part != a.part || b.size != a.size || b.frame_ms.empty()) continue;
-        const double tb = stats(b.frame_ms).median;
+        const double tb = summarizeTimings(b.frame_ms).median;
         if (tb <= ta && b.all.rmse <= a.all.rmse && (tb < ta || b.all.rmse < a.all.rmse)) {
           a.pareto = false;
           break;
@@ -357,12 +342,12 @@ class Sweep {
            "rmse_band2,ssim_band2,pareto\n";
     char line[1024];
     for (const Config& c : configs_) {
-      const Stats t = stats(c.frame_ms);
+      const TimingSummary t = summarizeTimings(c.frame_ms);
       std::snprintf(line, sizeof line,
                     "%s,%s,%d,%d,%d,%d,%d,%s,%d,%s,%.3f,%.3f,%.3f,%d,%.2f,%.6f,%.3f,%.5f,%.4f,%.5f,%.6f,%.5f,%.6f,%.5f,%s\n",
                     c.group.c_str(), c.mesh.c_str(), c.triangles, c.size, c.msaa, c.samples, c.ssaa,
                     c.per_vertex ? "vertex" : "fragment", c.part, c.group == "e2e" ? "process" : "render", t.median,
-                    t.min, t.max, t.n, c.readback_ms, c.all.rmse, c.all.psnr, c.all.max_error, c.all.over_percent,
+                    t.min, t.max, int(t.count), c.readback_ms, c.all.rmse, c.all.psnr, c.all.max_error, c.all.over_percent,
                     c.all.ssim, c.sphere.rmse, c.sphere.ssim, c.band.rmse, c.band.ssim, c.pareto ? "yes" : "no");
       csv << line;
     }
@@ -373,7 +358,7 @@ class Sweep {
           "| RMSE x255 | PSNR dB | max x255 | > 5/255 % | SSIM | RMSE band:2 x255 | Pareto |\n"
           "|---|---|---:|---:|---:|---:|---|---:|---|---:|---:|---:|---:|---:|---:|---|\n";
     for (const Config& c : configs_) {
-      const Stats t = stats(c.frame_ms);
+      const TimingSummary t = summarizeTimings(c.frame_ms);
       std::snprintf(line, sizeof line,
                     "| %s | %s | %d | %d | %d (%d) | %d | %s | %d | %s %.1f [%.1f, %.1f] | %.2f | %.2f | %.0f | %.2f | "
                     "%.4f | %.2f | %s |\n",
@@ -392,10 +377,10 @@ class Sweep {
           if (c.part == part && !c.frame_ms.empty() && pred(c)) rows.push_back(&c);
         if (sort_by_time)
           std::sort(rows.begin(), rows.end(),
-                    [](auto* a, auto* b) { return stats(a->frame_ms).median < stats(b->frame_ms).median; });
+                    [](auto* a, auto* b) { return summarizeTimings(a->frame_ms).median < summarizeTimings(b->frame_ms).median; });
         dat << "# " << name << "\n";
         for (const Config* c : rows)
-          dat << stats(c->frame_ms).median << " " << c->all.rmse * 255.0 << " " << c->mesh << "/m" << c->msaa << "s"
+          dat << summarizeTimings(c->frame_ms).median << " " << c->all.rmse * 255.0 << " " << c->mesh << "/m" << c->msaa << "s"
               << c->ssaa << " " << c->triangles << "\n";
         if (rows.empty()) dat << "nan nan none 0\n";
         dat << "\n\n";

@@ -188,4 +188,15 @@ bool computeMetrics(const Image& a, const Image& b, const std::vector<uint8_t>& 
   return true;
 }
 
+TimingSummary summarizeTimings(std::vector<double> v) {
+  TimingSummary s;
+  if (v.empty()) return s;
+  std::sort(v.begin(), v.end());
+  s.count = v.size();
+  s.min = v.front();
+  s.max = v.back();
+  s.median = v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+  return s;
+}
+
 }  // namespace gp

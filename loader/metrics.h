@@ -58,4 +58,11 @@ bool computeMetrics(const Image& a, const Image& b, const std::vector<uint8_t>& 
 double ssim(const std::vector<double>& a, const std::vector<double>& b, int width, int height,
             const std::vector<uint8_t>& mask);
 
+// Median, minimum and maximum of a set of timings (benchmarks and the window's --timings).
+struct TimingSummary {
+  double median = 0.0, min = 0.0, max = 0.0;
+  size_t count = 0;
+};
+TimingSummary summarizeTimings(std::vector<double> samples);
+
 }  // namespace gp

@@ -190,5 +190,18 @@ TEST(Metrics, CoverageComesFromAlpha) {
   EXPECT_TRUE(coverageFromAlpha(solid(4, 4, 3, 10)).empty());
 }
 
+TEST(Metrics, TimingSummaryIsMedianMinMax) {
+  const TimingSummary odd = summarizeTimings({5.0, 1.0, 9.0});
+  EXPECT_EQ(odd.count, 3u);
+  EXPECT_EQ(odd.median, 5.0);
+  EXPECT_EQ(odd.min, 1.0);
+  EXPECT_EQ(odd.max, 9.0);
+  // An even count takes the mean of the middle two.
+  EXPECT_EQ(summarizeTimings({4.0, 1.0, 3.0, 10.0}).median, 3.5);
+  const TimingSummary none = summarizeTimings({});
+  EXPECT_EQ(none.count, 0u);
+  EXPECT_EQ(none.median, 0.0);
+}
+
 }  // namespace
 }  // namespace gp

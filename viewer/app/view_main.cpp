@@ -18,6 +18,7 @@
 #include <GLFW/glfw3.h>
 
 #include "image.h"
+#include "metrics.h"
 #include "options.h"
 #include "platform/glfw_context.h"
 #include "render/offscreen.h"
@@ -91,20 +92,6 @@ TangentFrameRequest nextTangentFrame(TangentFrameRequest t) {
   }
 }
 
-struct FrameStats {
-  double median = 0, min = 0, max = 0;
-  size_t count = 0;
-};
-FrameStats stats(std::vector<double> v) {
-  FrameStats s;
-  if (v.empty()) return s;
-  std::sort(v.begin(), v.end());
-  s.count = v.size();
-  s.min = v.front();
-  s.max = v.back();
-  s.median = v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-  return s;
-}
 
 // Scripted input for tests: what a person would do, applied before the first frame.
 struct ViewScript {
@@ -554,7 +541,7 @@ int Viewer::run() {
   if (o_.timings) {
     // The first intervals include first-use costs (shader linking on first draw, page-ins).
     const size_t warmup = std::min<size_t>(10, frame_ms_.size() / 10);
-    const FrameStats s = stats(std::vector<double>(frame_ms_.begin() + long(warmup), frame_ms_.end()));
+    const TimingSummary s = summarizeTimings(std::vector<double>(frame_ms_.begin() + long(warmup), frame_ms_.end()));
     std::fprintf(stderr,
                  "{\"frames\": %d, \"measured_frames\": %zu, \"width\": %d, \"height\": %d, "
                  "\"frame_ms_median\": %.3f, \"frame_ms_min\": %.3f, \"frame_ms_max\": %.3f}\n",
