@@ -9,34 +9,34 @@ set -uo pipefail
 canary="$1" out="$2"
 rm -rf "$out" && mkdir -p "$out"
 : "${ASAN_OPTIONS:?run this under tests/run_sanitized.sh}"
-# The run's options with the log path moved here.
-asan=$(sed 's/log_path=[^:]*/log_path='"${out//\//\\/}"'\/asan/' <<<"$ASAN_OPTIONS")
-ubsan=$(sed 's/log_path=[^:]*/log_path='"${out//\//\\/}"'\/ubsan/' <<<"${UBSAN_OPTIONS:-}")
+# The run's options with the log path moved here (a later flag overrides an earlier one).
+asan="$ASAN_OPTIONS:log_path=$out/asan"
+ubsan="${UBSAN_OPTIONS:-}:log_path=$out/ubsan"
 fail=0
 
-ASAN_OPTIONS="$asan" UBSAN_OPTIONS="$ubsan" "$canary" leak
-status=$?
-# With both runtimes the one log path in use is UBSAN_OPTIONS', whichever report it is.
-report=$(cat "$out"/asan.* "$out"/ubsan.* 2>/dev/null)
-if [[ $status -eq 0 ]] || ! grep -q "LeakSanitizer: detected memory leaks" <<<"$report" ||
-   ! grep -q "4242 byte(s) in 1 object(s)" <<<"$report" || ! grep -q "loseAllocation" <<<"$report"; then
-  echo "canary.sh: the lost 4242-byte allocation was not reported (exit $status):"
-  echo "$report" | head -40
-  fail=1
-else
-  echo "canary.sh: leak reported (exit $status) with the project's function in its stack"
-fi
-if grep -q "Tracer caught" <<<"$report"; then echo "canary.sh: LeakSanitizer's tracer crashed"; fail=1; fi
+# expect MODE WHAT PATTERN...: the canary run in MODE must fail and leave a report that
+# holds every PATTERN, and no tracer crash.
+expect() {
+  local mode=$1 what=$2 status report ok=1 p
+  shift 2
+  rm -f "$out"/asan.* "$out"/ubsan.*
+  ASAN_OPTIONS="$asan" UBSAN_OPTIONS="$ubsan" "$canary" "$mode"
+  status=$?
+  # With both runtimes the one log path in use is UBSAN_OPTIONS', whichever report it is.
+  report=$(cat "$out"/asan.* "$out"/ubsan.* 2>/dev/null)
+  [[ $status -ne 0 ]] || ok=0
+  for p in "$@"; do grep -qF "$p" <<<"$report" || ok=0; done
+  if grep -q "Tracer caught" <<<"$report"; then echo "canary.sh: LeakSanitizer's tracer crashed"; ok=0; fi
+  if (( ok )); then
+    echo "canary.sh: $what reported (exit $status)"
+  else
+    echo "canary.sh: $what not reported (exit $status):"
+    echo "$report" | head -40
+    fail=1
+  fi
+}
 
-rm -f "$out"/asan.* "$out"/ubsan.*
-ASAN_OPTIONS="$asan" UBSAN_OPTIONS="$ubsan" "$canary" ubsan
-status=$?
-report=$(cat "$out"/ubsan.* "$out"/asan.* 2>/dev/null)
-if [[ $status -eq 0 ]] || ! grep -q "signed integer overflow" <<<"$report"; then
-  echo "canary.sh: the signed overflow was not reported (exit $status):"
-  echo "$report" | head -20
-  fail=1
-else
-  echo "canary.sh: signed overflow reported (exit $status)"
-fi
+expect leak "the lost 4242-byte allocation (its stack naming loseAllocation)" \
+  "LeakSanitizer: detected memory leaks" "4242 byte(s) in 1 object(s)" "loseAllocation"
+expect ubsan "the signed overflow" "signed integer overflow"
 exit $fail
