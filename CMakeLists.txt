@@ -27,6 +27,9 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 # which exists only with libopencv-dev installed.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_program(GLAD_EXECUTABLE glad REQUIRED)
+# The light image path (loader/image_png.cpp, image_jpeg.cpp): libpng and libjpeg-turbo.
+find_package(PNG REQUIRED)
+pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
 
 add_subdirectory(loader)
 add_subdirectory(shaders)

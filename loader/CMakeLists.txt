@@ -1,9 +1,10 @@
-add_library(gp_loader STATIC gltf_loader.cpp image.cpp metrics.cpp tangents.cpp
+add_library(gp_loader STATIC gltf_loader.cpp image.cpp image_png.cpp image_jpeg.cpp metrics.cpp tangents.cpp
   validate.cpp fs_confine.cpp panorama.cpp prefilter.cpp)
 target_include_directories(gp_loader PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(gp_loader PRIVATE ${GP_WARNINGS})
-target_link_libraries(gp_loader PUBLIC glm::glm PRIVATE TinyGLTF::TinyGLTF ${CMAKE_DL_LIBS})
-target_include_directories(gp_loader SYSTEM PRIVATE /usr/include/stb)
+# PNG and JPEG: libpng and libjpeg-turbo, security-maintained and fuzzed upstream.
+target_link_libraries(gp_loader PUBLIC glm::glm PRIVATE TinyGLTF::TinyGLTF PNG::PNG PkgConfig::TURBOJPEG
+                      ${CMAKE_DL_LIBS})
 
 # OpenImageIO lives in a module opened on first use (image_oiio.h): a PNG/JPEG render
 # never loads its ~260 shared libraries.

@@ -88,6 +88,19 @@ std::string resolve(const FsConfine& c, const std::string& path, std::string* re
     *reason = "climbs out of the asset's folder with '..'";
     return "";
   }
+  if (c.memory) {
+    const auto it = c.memory->find(*rel);
+    if (it == c.memory->end()) {
+      *reason = "names no existing file";
+      return "";
+    }
+    if (uint64_t(it->second.size()) > c.max_file_bytes) {
+      *reason = "is " + std::to_string(it->second.size()) + " bytes, over the buffer limit of " +
+                megabytes(c.max_file_bytes) + " (raise it with --limit buffer=MB)";
+      return "";
+    }
+    return *rel;
+  }
   char resolved[PATH_MAX];
   if (!realpath(path.c_str(), resolved)) {
     *reason = errno == ENOENT ? "names no existing file" : std::string("cannot be resolved (") +
@@ -142,6 +155,10 @@ bool readWholeFile(std::vector<unsigned char>* out, std::string* err, const std:
     c->refusals.emplace(rel, reason);
     if (err) *err = "'" + rel + "' " + reason;
     return false;
+  }
+  if (c->memory) {
+    *out = c->memory->at(canonical);
+    return true;
   }
   std::string e;
   if (!readRegularFile(canonical, c->max_file_bytes, "buffer", out, &e)) {

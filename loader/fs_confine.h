@@ -16,6 +16,9 @@ struct FsConfine {
   uint64_t max_file_bytes = 0;   // cap on each file read through a URI
   // Why a URI was refused, keyed by the percent-decoded URI tinygltf asked for.
   std::map<std::string, std::string> refusals;
+  // When set, URIs resolve in these files (relative path -> bytes) instead of the folder,
+  // after the same lexical checks and cap (loadSceneFromMemory: the fuzz harness, tests).
+  const std::map<std::string, std::vector<unsigned char>>* memory = nullptr;
 };
 
 // Callbacks whose user data is `confine` (which must outlive the load): a path

@@ -482,7 +482,7 @@ class SceneBuilder {
           warn(mpath, "images[" + std::to_string(image) + "] is unreadable or over a limit; the mips are prefiltered instead");
           return;
         }
-        if (!decodeImage(m_.images[size_t(image)].image, idx("images", size_t(image)), &face, &err) ||
+        if (!decodeImage(m_.images[size_t(image)].image, idx("images", size_t(image)), &face, &err, opt_.limits.pixels) ||
             face.width != (size >> mip) || face.height != (size >> mip)) {
           warn(mpath, err.empty() ? "a face is not " + std::to_string(size >> mip) + " pixels square; the mips are prefiltered instead"
                                   : err + "; the mips are prefiltered instead");
@@ -504,7 +504,7 @@ class SceneBuilder {
     const auto& gi = m_.images[size_t(image)];
     std::string err;
     const auto t0 = std::chrono::steady_clock::now();
-    if (!decodeImage(gi.image, ipath, out, &err)) fail(ipath, err.substr(ipath.size() + 2));
+    if (!decodeImage(gi.image, ipath, out, &err, opt_.limits.pixels)) fail(ipath, err.substr(ipath.size() + 2));
     s_->decode_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     ++s_->decoded_images;
   }
@@ -612,6 +612,23 @@ bool loadEnvironmentFolder(const std::string& dir, Environment* env, std::string
   return prepareEnvironmentFaces(env, dir, err);
 }
 
+namespace detail {
+
+void prescan(const std::vector<unsigned char>& bytes) {
+  // Before tinygltf: its parser recurses per nesting level and trusts GLB lengths.
+  if (bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0) {
+    checkGlbContainer(bytes);
+    return;
+  }
+  size_t i = 0;
+  while (i < bytes.size() && std::isspace(bytes[i])) ++i;
+  if (i == bytes.size() || bytes[i] != '{') fail("", "not a glTF file (neither JSON nor GLB)");
+  checkJsonDepth(bytes.data(), bytes.size(), "");
+  checkRequiredExtensions(bytes.data(), bytes.size());
+}
+
+}  // namespace detail
+
 namespace {
 
 // tinygltf's own message, first line, when nothing better is known.
@@ -630,50 +647,27 @@ std::string refusedBufferMessage(const tinygltf::Model& model, const detail::FsC
 
 }  // namespace
 
-bool loadScene(const std::string& path, const LoadOptions& options, Scene* scene, LoadError* error) {
-  *scene = Scene();
-  scene->file = path;
-  std::vector<unsigned char> bytes;
-  std::error_code ec;
-  if (!fs::exists(path, ec)) {
-    *error = {LoadStatus::Input, path + ": no such file"};
-    return false;
-  }
-  if (!fs::is_regular_file(path, ec)) {
-    *error = {LoadStatus::Input, path + ": not a regular file"};
-    return false;
-  }
-  std::string read_err;
-  if (!detail::readRegularFile(path, options.limits.file_bytes, "file", &bytes, &read_err)) {
-    *error = {LoadStatus::Input, read_err};
-    return false;
-  }
+namespace {
+
+// Everything after the file read: `path` names the file in messages, `base` is the folder
+// URIs resolve in (canonical), `memory` (optional) replaces that folder's files.
+bool loadBytes(const std::string& path, const std::vector<unsigned char>& bytes, const std::string& base,
+               const MemoryFiles* memory, const LoadOptions& options, Scene* scene, LoadError* error) {
   if (bytes.size() > std::numeric_limits<uint32_t>::max()) {
     // tinygltf takes the size as an unsigned int; a GLB cannot be larger either.
     *error = {LoadStatus::Input, path + ": the file is over 4 GB, more than a glTF file can hold"};
     return false;
   }
-  const bool glb = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
   try {
-    // Before tinygltf: its parser recurses per nesting level and trusts GLB lengths.
-    if (glb) {
-      detail::checkGlbContainer(bytes);
-    } else {
-      size_t i = 0;
-      while (i < bytes.size() && std::isspace(bytes[i])) ++i;
-      if (i == bytes.size() || bytes[i] != '{')
-        fail("", "not a glTF file (neither JSON nor GLB)");
-      detail::checkJsonDepth(bytes.data(), bytes.size(), "");
-      detail::checkRequiredExtensions(bytes.data(), bytes.size());
-    }
+    detail::prescan(bytes);
   } catch (const Failure& f) {
     *error = {f.status, path + ": " + (f.path.empty() ? "" : f.path + ": ") + f.message};
     return false;
   }
-  // The canonical folder: URIs are confined to it by prefix after resolving links.
-  const fs::path base = fs::weakly_canonical(fs::absolute(path, ec), ec).parent_path();
+  const bool glb = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
   detail::FsConfine confine;
-  confine.base = base.string();
+  confine.base = base;
+  confine.memory = memory;
   confine.max_file_bytes = options.limits.buffer_bytes;
   tinygltf::TinyGLTF gltf;
   tinygltf::Model model;
@@ -721,6 +715,44 @@ bool loadScene(const std::string& path, const LoadOptions& options, Scene* scene
     return false;
   }
   return true;
+}
+
+
+}  // namespace
+
+bool loadScene(const std::string& path, const LoadOptions& options, Scene* scene, LoadError* error) {
+  *scene = Scene();
+  scene->file = path;
+  std::vector<unsigned char> bytes;
+  std::error_code ec;
+  if (!fs::exists(path, ec)) {
+    *error = {LoadStatus::Input, path + ": no such file"};
+    return false;
+  }
+  if (!fs::is_regular_file(path, ec)) {
+    *error = {LoadStatus::Input, path + ": not a regular file"};
+    return false;
+  }
+  std::string read_err;
+  if (!detail::readRegularFile(path, options.limits.file_bytes, "file", &bytes, &read_err)) {
+    *error = {LoadStatus::Input, read_err};
+    return false;
+  }
+  // The canonical folder: URIs are confined to it by prefix after resolving links.
+  const fs::path base = fs::weakly_canonical(fs::absolute(path, ec), ec).parent_path();
+  return loadBytes(path, bytes, base.string(), nullptr, options, scene, error);
+}
+
+bool loadSceneFromMemory(const std::string& name, const std::vector<unsigned char>& bytes, const MemoryFiles& files,
+                         const LoadOptions& options, Scene* scene, LoadError* error) {
+  *scene = Scene();
+  scene->file = name;
+  if (uint64_t(bytes.size()) > options.limits.file_bytes) {
+    *error = {LoadStatus::Input, name + ": the file is " + std::to_string(bytes.size()) +
+                                     " bytes, over the file limit (raise it with --limit file=MB)"};
+    return false;
+  }
+  return loadBytes(name, bytes, "/memory", &files, options, scene, error);
 }
 
 BoundingSphere worldBoundingSphere(const Scene& scene) {

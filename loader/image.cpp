@@ -1,33 +1,22 @@
-// The light path of the image module: PNG, JPEG and Radiance HDR through stb_image /
-// stb_image_write; everything else (EXR, TIFF, comparison) through the OpenImageIO module,
-// opened on first use (image_oiio.h).
+// The light path of the image module: PNG through libpng and JPEG through libjpeg-turbo
+// (image_codecs.h), both maintained for hostile input; everything else (Radiance HDR, EXR,
+// TIFF, comparison) through the OpenImageIO module, opened on first use (image_oiio.h).
 #include "image.h"
 
 #include <dlfcn.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <climits>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 
+#include "image_codecs.h"
 #include "image_oiio.h"
 
-#define STB_IMAGE_STATIC
-#define STB_IMAGE_IMPLEMENTATION
-#define STBI_NO_STDIO
-#define STBI_ONLY_PNG
-#define STBI_ONLY_JPEG
-#define STBI_ONLY_HDR
-#define STB_IMAGE_WRITE_STATIC
-#define STB_IMAGE_WRITE_IMPLEMENTATION
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wunused-function"
-#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
-#include <stb_image.h>
-#include <stb_image_write.h>
-#pragma GCC diagnostic pop
 
 namespace gp {
 namespace fs = std::filesystem;
@@ -60,7 +49,10 @@ bool readWholeFile(const std::string& path, std::vector<uint8_t>* out, std::stri
   return true;
 }
 
-bool light(const char* ext) { return std::strcmp(ext, "exr") != 0; }
+// zlib's level for PNG output: size against time in docs/performance.md.
+constexpr int kPngLevel = 3;
+
+bool light(const char* ext) { return std::strcmp(ext, "png") == 0 || std::strcmp(ext, "jpg") == 0; }
 
 std::string lowerExtension(const std::string& path) {
   std::string e = fs::path(path).extension().string();
@@ -117,48 +109,30 @@ const OiioApi* heavy(const std::string& what, std::string* err) {
 }
 }  // namespace
 
-bool decodeImage(const std::vector<uint8_t>& bytes, const std::string& what, Image* out, std::string* err) {
+bool decodeImage(const std::vector<uint8_t>& bytes, const std::string& what, Image* out, std::string* err,
+                 uint64_t max_pixels) {
   const char* ext = formatExtension(bytes);
   if (!ext) {
     *err = what + ": not a PNG, JPEG, HDR or EXR image";
     return false;
   }
   if (!light(ext)) {
+    // The module's decode allocates from the header: check the limit on the header first.
     const OiioApi* api = heavy(what, err);
-    return api && api->decode(bytes, ext, what, out, err);
-  }
-  if (bytes.size() > size_t(INT_MAX)) {
-    *err = what + ": the image is too large";
-    return false;
-  }
-  int w = 0, h = 0, n = 0;
-  const auto* data = bytes.data();
-  const int size = int(bytes.size());
-  if (!stbi_info_from_memory(data, size, &w, &h, &n)) {
-    *err = what + ": cannot decode the " + ext + " image (" + stbi_failure_reason() + ")";
-    return false;
-  }
-  out->width = w;
-  out->height = h;
-  out->channels = n;
-  if (std::strcmp(ext, "hdr") == 0) {
-    std::unique_ptr<float, void (*)(void*)> px(stbi_loadf_from_memory(data, size, &w, &h, &n, 0), stbi_image_free);
-    if (!px) {
-      *err = what + ": cannot decode the hdr image (" + stbi_failure_reason() + ")";
+    ImageProbe probe;
+    if (!api || !api->probe(bytes, ext, what, &probe, err)) return false;
+    if (uint64_t(probe.width) * uint64_t(probe.height) > max_pixels) {
+      *err = what + ": " + codec::overPixelsLimit(probe.width, probe.height, max_pixels);
       return false;
     }
-    out->pixels8.clear();
-    out->pixelsf.assign(px.get(), px.get() + size_t(w) * size_t(h) * size_t(n));
-  } else {
-    std::unique_ptr<stbi_uc, void (*)(void*)> px(stbi_load_from_memory(data, size, &w, &h, &n, 0), stbi_image_free);
-    if (!px) {
-      *err = what + ": cannot decode the " + ext + " image (" + stbi_failure_reason() + ")";
-      return false;
-    }
-    out->pixelsf.clear();
-    out->pixels8.assign(px.get(), px.get() + size_t(w) * size_t(h) * size_t(n));
+    return api->decode(bytes, ext, what, out, err);
   }
-  return true;
+  std::string reason;
+  const bool png = std::strcmp(ext, "png") == 0;
+  const bool ok = png ? codec::pngDecode(bytes.data(), bytes.size(), max_pixels, out, &reason)
+                      : codec::jpegDecode(bytes.data(), bytes.size(), max_pixels, out, &reason);
+  if (!ok) *err = what + ": cannot decode the " + ext + " image (" + reason + ")";
+  return ok;
 }
 
 bool decodeImageWithOiio(const std::vector<uint8_t>& bytes, const std::string& what, Image* out, std::string* err) {
@@ -178,17 +152,19 @@ bool probeImage(const std::vector<uint8_t>& bytes, const std::string& what, Imag
     const OiioApi* api = heavy(what, err);
     return api && api->probe(bytes, ext, what, out, err);
   }
-  int w = 0, h = 0, n = 0;
-  // stbi_info reads the header only; no pixel is decoded here.
-  if (bytes.size() > size_t(INT_MAX) || !stbi_info_from_memory(bytes.data(), int(bytes.size()), &w, &h, &n) ||
-      w <= 0 || h <= 0) {
-    *err = what + ": cannot read the header of the " + ext + " image";
+  // The decoder's own header reader: no pixel is decoded here.
+  codec::Header h;
+  std::string reason;
+  const bool ok = std::strcmp(ext, "png") == 0 ? codec::pngHeader(bytes.data(), bytes.size(), &h, &reason)
+                                               : codec::jpegHeader(bytes.data(), bytes.size(), &h, &reason);
+  if (!ok) {
+    *err = what + ": cannot read the header of the " + ext + " image (" + reason + ")";
     return false;
   }
-  out->width = w;
-  out->height = h;
-  out->channels = std::min(n, 4);
-  out->is_float = std::strcmp(ext, "hdr") == 0;
+  out->width = h.width;
+  out->height = h.height;
+  out->channels = h.channels;
+  out->is_float = false;
   return true;
 }
 
@@ -201,18 +177,31 @@ bool readImageFile(const std::string& path, Image* out, std::string* err) {
 bool writeImage(const std::string& path, int width, int height, int channels, const uint8_t* pixels,
                 std::string* err) {
   const std::string ext = lowerExtension(path);
-  int ok = -1;
-  if (ext == ".png" || ext.empty())
-    ok = stbi_write_png(ext.empty() ? (path + ".png").c_str() : path.c_str(), width, height, channels, pixels,
-                        width * channels);
-  else if (ext == ".jpg" || ext == ".jpeg")
-    ok = stbi_write_jpg(path.c_str(), width, height, channels, pixels, 95);
-  if (ok == -1) {
+  const bool png = ext == ".png" || ext.empty();
+  if (!png && ext != ".jpg" && ext != ".jpeg") {
     const OiioApi* api = heavy(path, err);
     return api && api->write(path, width, height, channels, pixels, err);
   }
-  if (!ok) *err = path + ": cannot write the image";
-  return ok != 0;
+  // Exactly the path given (PNG where the extension says nothing).
+  std::FILE* file = std::fopen(path.c_str(), "wb");
+  if (!file) {
+    *err = path + ": cannot write the image (" + std::strerror(errno) + ")";
+    return false;
+  }
+  std::string reason;
+  bool ok = png ? codec::pngEncode(file, width, height, channels, pixels, kPngLevel, &reason)
+                : codec::jpegEncode(file, width, height, channels, pixels, 95, &reason);
+  // Buffered bytes reach the file only here: a full disk shows up at the flush or close.
+  if (ok && std::fflush(file) != 0) {
+    ok = false;
+    reason = std::strerror(errno);
+  }
+  if (std::fclose(file) != 0 && ok) {
+    ok = false;
+    reason = std::strerror(errno);
+  }
+  if (!ok) *err = path + ": cannot write the image (" + reason + ")";
+  return ok;
 }
 
 bool compareImageFiles(const std::string& a, const std::string& b, double fail_threshold,

@@ -1,6 +1,7 @@
-// The project's image module: the only code that includes image-library headers. PNG, JPEG
-// and HDR go through stb (a light path); EXR, other formats and image comparison through
-// OpenImageIO, loaded on first use. Straight (unassociated) alpha on read and write.
+// The project's image module: the only code that includes image-library headers. PNG goes
+// through libpng and JPEG through libjpeg-turbo (a light path, both maintained for hostile
+// input); Radiance HDR, EXR, other formats and image comparison through OpenImageIO, loaded
+// on first use. Straight (unassociated) alpha on read and write.
 #pragma once
 
 #include <cstdint>
@@ -11,10 +12,15 @@
 
 namespace gp {
 
+// Each image's pixel cap unless a caller passes its own (LoadLimits::pixels, --limit pixels=N).
+constexpr uint64_t kDefaultMaxImagePixels = uint64_t(8192) * 8192;
+
 // Decodes encoded bytes (PNG, JPEG; HDR and EXR as linear float) into `out`,
-// top row first. `what` names the source in messages. False + `err` on failure.
+// top row first. `what` names the source in messages. The header's size is checked
+// against `max_pixels` before any pixel buffer is allocated. False + `err` on failure,
+// with `out` untouched.
 bool decodeImage(const std::vector<uint8_t>& bytes, const std::string& what, Image* out,
-                 std::string* err);
+                 std::string* err, uint64_t max_pixels = kDefaultMaxImagePixels);
 
 // The same decode through OpenImageIO, whatever the format (for tests of the two paths).
 bool decodeImageWithOiio(const std::vector<uint8_t>& bytes, const std::string& what, Image* out,
@@ -34,8 +40,9 @@ bool probeImage(const std::vector<uint8_t>& bytes, const std::string& what, Imag
 // Reads and decodes an image file. False + `err` (naming the file) on failure.
 bool readImageFile(const std::string& path, Image* out, std::string* err);
 
-// Writes 8-bit pixels (top row first, `channels` interleaved) to `path`; the
-// format follows the extension (PNG when there is none). False + `err` on failure.
+// Writes 8-bit pixels (top row first, `channels` interleaved) to exactly `path`; the
+// format follows the extension (PNG when there is none). False + `err` (naming the
+// path and the reason: a full disk, a missing folder) on failure.
 bool writeImage(const std::string& path, int width, int height, int channels,
                 const uint8_t* pixels, std::string* err);
 

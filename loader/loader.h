@@ -2,8 +2,11 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <string>
+#include <vector>
 
+#include "image.h"
 #include "scene.h"
 
 namespace gp {
@@ -13,7 +16,7 @@ namespace gp {
 struct LoadLimits {
   uint64_t file_bytes = uint64_t(256) << 20;     // the .gltf / .glb itself
   uint64_t buffer_bytes = uint64_t(256) << 20;   // each buffer and each file a URI names
-  uint64_t pixels = uint64_t(8192) * 8192;       // each image, from its header
+  uint64_t pixels = kDefaultMaxImagePixels;       // each image, from its header
   uint64_t decoded_bytes = uint64_t(1) << 30;    // decoded images plus vertex data, in total
 };
 
@@ -39,6 +42,17 @@ struct LoadError {
 // false and fills `error`; warnings go to `scene->warnings`.
 bool loadScene(const std::string& path, const LoadOptions& options, Scene* scene,
                LoadError* error);
+
+// Files by their path relative to the asset's folder, for loadSceneFromMemory.
+using MemoryFiles = std::map<std::string, std::vector<unsigned char>>;
+
+// loadScene on bytes in memory: `name` stands for the file in messages, and the URIs the
+// file names resolve in `files` (with the same checks and limits) instead of a folder.
+// Nothing is read from or written to disk (the fuzz harness; an --env option still reads
+// its folder or file).
+bool loadSceneFromMemory(const std::string& name, const std::vector<unsigned char>& bytes,
+                         const MemoryFiles& files, const LoadOptions& options, Scene* scene,
+                         LoadError* error);
 
 // Loads six cube faces from a folder (px nx py ny pz nz or posx ... negz; PNG, JPEG,
 // HDR or EXR) as an environment. False + `err` when a face is missing or unreadable.

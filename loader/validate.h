@@ -44,6 +44,10 @@ void checkRequiredExtensions(const unsigned char* json, size_t size);
 // depth. Throws Failure on the first problem.
 void checkGlbContainer(const std::vector<unsigned char>& bytes);
 
+// What loadScene runs on a file's bytes before tinygltf sees them: the GLB container, or
+// the JSON's first byte, depth and required extensions. Throws Failure on the first problem.
+void prescan(const std::vector<unsigned char>& bytes);
+
 // Reads accessors of a validated model as doubles (normalised integers mapped to
 // [0, 1] or [-1, 1], sparse substitution applied). Bounds are re-checked cheaply.
 class AccessorReader {

@@ -143,6 +143,9 @@ const Case kCases[] = {
      "bufferViews[4].byteLength: bufferView (offset 64, length 4000) does not fit in buffers[0] (104 bytes)"},
     {"image_too_many_pixels.gltf", LoadStatus::Input,
      "images[0]: image is 10000x9000 pixels, over the pixels limit of 67108864 (raise it with --limit pixels=N)"},
+    // The malformed JPEG that made stb_image read past its Huffman table (libjpeg-turbo's reason).
+    {"image_jpeg_bad_huffman.glb", LoadStatus::Input,
+     "images[1]: cannot read the header of the jpg image (Bogus Huffman table definition)"},
     // EXT_lights_image_based as conventions.md describes it.
     {"ibl_light_out_of_range.gltf", LoadStatus::Input,
      "scenes[0].extensions.EXT_lights_image_based.light: light index 2 is out of range"},

@@ -190,6 +190,30 @@ def image_view_over(d):
 variant('image_buffer_view_overrun.gltf', textured({'bufferView': 4, 'mimeType': 'image/png'}, image_view_over))
 variant('image_uri_dotdot.gltf', textured({'uri': '../hostile/texture.png'}))
 with open(os.path.join(OUT, 'texture.png'), 'wb') as f: f.write(PNG4)
+# A JPEG whose Huffman table claims more codes than it holds, as the second image of a GLB:
+# stb_image's stbi__build_huffman read past its table on such a file; libjpeg-turbo refuses
+# it in the header read. Cut from the fuzz seed fuzz/seeds/image/baseline444.jpg.
+def bad_huffman_glb():
+    jpg = bytearray(open(os.path.join(os.path.dirname(__file__), '..', '..', 'fuzz', 'seeds', 'image',
+                                      'baseline444.jpg'), 'rb').read())
+    at = jpg.index(b'\xff\xc4')
+    jpg[at + 5:at + 21] = b'\xff' * 16
+    d = base(b'')
+    blob = BIN + PNG4 + b'\0' * (-len(PNG4) % 4)
+    off = len(blob)
+    blob += bytes(jpg) + b'\0' * (-len(jpg) % 4)
+    del d['buffers'][0]['uri']
+    d['buffers'][0]['byteLength'] = len(blob)
+    d['bufferViews'] += [{'buffer': 0, 'byteOffset': len(BIN), 'byteLength': len(PNG4)},
+                         {'buffer': 0, 'byteOffset': off, 'byteLength': len(jpg)}]
+    d['meshes'][0]['primitives'][0]['material'] = 0
+    d['materials'] = [{'pbrMetallicRoughness': {'baseColorTexture': {'index': 1}}}]
+    d['textures'] = [{'source': 0}, {'source': 1}]
+    d['images'] = [{'bufferView': 4, 'mimeType': 'image/png'}, {'bufferView': 5, 'mimeType': 'image/jpeg'}]
+    j = json.dumps(d, separators=(',', ':')).encode()
+    with open(os.path.join(OUT, 'image_jpeg_bad_huffman.glb'), 'wb') as f:
+        f.write(glb(j, blob))
+bad_huffman_glb()
 variant('image_too_many_pixels.gltf', textured({'uri': data_uri(png(10000, 9000), 'image/png')}))
 def unused_broken(d):
     d['images'] = [{'uri': data_uri(b'not an image at all', 'image/png')}]

@@ -1,4 +1,4 @@
-// The two image paths (stb for PNG/JPEG, OpenImageIO for the rest) decode the same files to
+// The two image paths (libpng / libjpeg-turbo for PNG/JPEG, OpenImageIO for the rest) decode the same files to
 // the same pixels (JPEG within 3 levels: decoders differ that much), and a headless PNG/JPEG
 // render loads neither OpenImageIO, nor GLFW, nor X11.
 #include <gtest/gtest.h>

@@ -1,0 +1,35 @@
+// Internal to loader/: the security-maintained decoders and encoders behind image.h.
+// PNG through libpng, JPEG through libjpeg-turbo (TurboJPEG). Each function reports the
+// library's own reason in `reason` (without the image's name: image.cpp builds the line).
+// A header read decodes no pixel; a decode checks `max_pixels` before it allocates and
+// leaves `out` empty on any failure (libpng's longjmp included).
+#pragma once
+
+#include <cstdint>
+#include <cstdio>
+#include <string>
+
+#include "scene.h"
+
+namespace gp::codec {
+
+struct Header {
+  int width = 0, height = 0;
+  int channels = 0;  // after the conversions a decode makes: 1 grey, 2 grey+alpha, 3 RGB, 4 RGBA
+};
+
+bool pngHeader(const uint8_t* data, size_t size, Header* out, std::string* reason);
+bool pngDecode(const uint8_t* data, size_t size, uint64_t max_pixels, Image* out, std::string* reason);
+// `level` is zlib's 0..9; writes to an open file, which the caller closes.
+bool pngEncode(std::FILE* file, int width, int height, int channels, const uint8_t* pixels, int level,
+               std::string* reason);
+
+bool jpegHeader(const uint8_t* data, size_t size, Header* out, std::string* reason);
+bool jpegDecode(const uint8_t* data, size_t size, uint64_t max_pixels, Image* out, std::string* reason);
+bool jpegEncode(std::FILE* file, int width, int height, int channels, const uint8_t* pixels, int quality,
+                std::string* reason);
+
+// "W x H pixels, over the pixels limit of N": the one wording of the limit.
+std::string overPixelsLimit(int width, int height, uint64_t max_pixels);
+
+}  // namespace gp::codec

@@ -1,0 +1,205 @@
+// PNG through libpng. libpng reports errors by longjmp: each setjmp below lives in a
+// function whose own locals are trivial, and every object that owns memory (the libpng
+// structs, the pixel and row buffers) lives in the caller, so a longjmp leaks nothing
+// and the caller clears a half-filled image.
+#include <png.h>
+
+#include <csetjmp>
+#include <cstring>
+#include <vector>
+
+#include "image_codecs.h"
+
+namespace gp::codec {
+namespace {
+
+struct Job {
+  const uint8_t* data = nullptr;
+  size_t size = 0, pos = 0;
+  char message[200] = {};
+  uint64_t max_pixels = 0;
+  bool header_only = false;
+  bool over_limit = false;
+  Header header;
+  std::vector<uint8_t>* pixels = nullptr;
+  std::vector<png_bytep>* rows = nullptr;
+};
+
+void onError(png_structp png, png_const_charp msg) {
+  auto* job = static_cast<Job*>(png_get_error_ptr(png));
+  std::snprintf(job->message, sizeof job->message, "%s", msg ? msg : "libpng error");
+  png_longjmp(png, 1);
+}
+void onWarning(png_structp, png_const_charp) {}
+
+void onRead(png_structp png, png_bytep out, png_size_t n) {
+  auto* job = static_cast<Job*>(png_get_io_ptr(png));
+  if (n > job->size - job->pos) png_error(png, "the data ends early");
+  std::memcpy(out, job->data + job->pos, n);
+  job->pos += n;
+}
+
+// A probe of a file that ends (or breaks) after a valid IHDR still reports the header, so
+// that the limits are checked on the size it claims; the decode then fails on the rest.
+bool headerFromIhdr(png_structp png, png_infop info, Job* job) {
+  if (png_get_image_width(png, info) == 0) return false;  // no IHDR read
+  static const int kChannels[7] = {1, 0, 3, 3, 2, 0, 4};  // by colour type 0..6
+  const int color = png_get_color_type(png, info);
+  if (color < 0 || color > 6 || kChannels[color] == 0) return false;
+  int channels = kChannels[color];
+  if ((channels == 1 || channels == 3) && png_get_valid(png, info, PNG_INFO_tRNS)) ++channels;
+  job->header = {int(png_get_image_width(png, info)), int(png_get_image_height(png, info)), channels};
+  return job->header.width > 0 && job->header.height > 0;
+}
+
+// The conversions stb_image made, so that decoded bytes do not change: palette to RGB,
+// grey below 8 bits to 8, tRNS to an alpha channel, 16 bits to their high byte.
+bool run(png_structp png, png_infop info, Job* job) {
+  if (setjmp(png_jmpbuf(png))) return job->header_only && headerFromIhdr(png, info, job);
+  png_set_read_fn(png, job, onRead);
+  // libpng's own caps (the header's size, the memory one ancillary chunk may take).
+  png_set_user_limits(png, 0x7fffffff, 0x7fffffff);
+  png_set_chunk_malloc_max(png, png_alloc_size_t(8) << 20);
+  png_read_info(png, info);
+  const int color = png_get_color_type(png, info);
+  const int depth = png_get_bit_depth(png, info);
+  if (color == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
+  if (color == PNG_COLOR_TYPE_GRAY && depth < 8) png_set_expand_gray_1_2_4_to_8(png);
+  if (png_get_valid(png, info, PNG_INFO_tRNS)) png_set_tRNS_to_alpha(png);
+  if (depth == 16) png_set_strip_16(png);
+  png_set_interlace_handling(png);
+  png_read_update_info(png, info);
+  job->header.width = int(png_get_image_width(png, info));
+  job->header.height = int(png_get_image_height(png, info));
+  job->header.channels = int(png_get_channels(png, info));
+  if (job->header.width <= 0 || job->header.height <= 0 || job->header.channels < 1 || job->header.channels > 4) {
+    std::snprintf(job->message, sizeof job->message, "the header has no pixels");
+    return false;
+  }
+  if (job->header_only) return true;
+  const uint64_t w = uint64_t(job->header.width), h = uint64_t(job->header.height);
+  if (w * h > job->max_pixels) {
+    job->over_limit = true;
+    return false;
+  }
+  const size_t row = size_t(w) * size_t(job->header.channels);
+  if (png_get_rowbytes(png, info) != row) {
+    std::snprintf(job->message, sizeof job->message, "unexpected row size after conversion");
+    return false;
+  }
+  job->pixels->assign(row * size_t(h), 0);
+  job->rows->resize(size_t(h));
+  for (size_t y = 0; y < size_t(h); ++y) (*job->rows)[y] = job->pixels->data() + y * row;
+  png_read_image(png, job->rows->data());
+  // To IEND: the last IDAT's CRC and the end of the file are checked too.
+  png_read_end(png, nullptr);
+  return true;
+}
+
+bool readPng(const uint8_t* data, size_t size, Job* job, std::string* reason) {
+  if (size < 8 || png_sig_cmp(data, 0, 8) != 0) {
+    *reason = "not a PNG signature";
+    return false;
+  }
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, job, onError, onWarning);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  if (!info) {
+    png_destroy_read_struct(png ? &png : nullptr, nullptr, nullptr);
+    *reason = "libpng could not start";
+    return false;
+  }
+  job->data = data;
+  job->size = size;
+  bool ok = false;
+  try {
+    ok = run(png, info, job);
+  } catch (...) {  // std::bad_alloc from the buffers: not from inside libpng
+    std::snprintf(job->message, sizeof job->message, "out of memory");
+  }
+  png_destroy_read_struct(&png, &info, nullptr);
+  if (!ok) *reason = job->message;
+  return ok;
+}
+
+struct WriteJob {
+  char message[200] = {};
+};
+
+void onWriteError(png_structp png, png_const_charp msg) {
+  auto* job = static_cast<WriteJob*>(png_get_error_ptr(png));
+  std::snprintf(job->message, sizeof job->message, "%s", msg ? msg : "libpng error");
+  png_longjmp(png, 1);
+}
+
+bool runWrite(png_structp png, png_infop info, std::FILE* file, int width, int height, int channels,
+              const uint8_t* pixels, int level) {
+  if (setjmp(png_jmpbuf(png))) return false;
+  static const int kTypes[] = {PNG_COLOR_TYPE_GRAY, PNG_COLOR_TYPE_GRAY_ALPHA, PNG_COLOR_TYPE_RGB,
+                               PNG_COLOR_TYPE_RGB_ALPHA};
+  png_init_io(png, file);
+  png_set_IHDR(png, info, png_uint_32(width), png_uint_32(height), 8, kTypes[channels - 1],
+               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_set_compression_level(png, level);
+  // One filter for every row: Paeth predicts smooth renders best (docs/performance.md).
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_PAETH);
+  png_write_info(png, info);
+  const size_t row = size_t(width) * size_t(channels);
+  for (int y = 0; y < height; ++y) png_write_row(png, pixels + size_t(y) * row);
+  png_write_end(png, nullptr);
+  return true;
+}
+
+}  // namespace
+
+bool pngHeader(const uint8_t* data, size_t size, Header* out, std::string* reason) {
+  Job job;
+  job.header_only = true;
+  if (!readPng(data, size, &job, reason)) return false;
+  *out = job.header;
+  return true;
+}
+
+bool pngDecode(const uint8_t* data, size_t size, uint64_t max_pixels, Image* out, std::string* reason) {
+  std::vector<uint8_t> pixels;
+  std::vector<png_bytep> rows;
+  Job job;
+  job.max_pixels = max_pixels;
+  job.pixels = &pixels;
+  job.rows = &rows;
+  const bool ok = readPng(data, size, &job, reason);
+  if (job.over_limit) *reason = overPixelsLimit(job.header.width, job.header.height, max_pixels);
+  if (!ok) return false;
+  out->width = job.header.width;
+  out->height = job.header.height;
+  out->channels = job.header.channels;
+  out->pixelsf.clear();
+  out->pixels8 = std::move(pixels);
+  return true;
+}
+
+bool pngEncode(std::FILE* file, int width, int height, int channels, const uint8_t* pixels, int level,
+               std::string* reason) {
+  if (width <= 0 || height <= 0 || channels < 1 || channels > 4) {
+    *reason = "nothing to write";
+    return false;
+  }
+  WriteJob job;
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &job, onWriteError, onWarning);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  if (!info) {
+    png_destroy_write_struct(png ? &png : nullptr, nullptr);
+    *reason = "libpng could not start";
+    return false;
+  }
+  const bool ok = runWrite(png, info, file, width, height, channels, pixels, level);
+  png_destroy_write_struct(&png, &info);
+  if (!ok) *reason = job.message;
+  return ok;
+}
+
+std::string overPixelsLimit(int width, int height, uint64_t max_pixels) {
+  return "image is " + std::to_string(width) + "x" + std::to_string(height) + " pixels, over the pixels limit of " +
+         std::to_string(max_pixels) + " (raise it with --limit pixels=N)";
+}
+
+}  // namespace gp::codec

@@ -1,0 +1,172 @@
+// The light image path's decoders (libpng, libjpeg-turbo) on hostile bytes: every failure
+// is one message naming the image and the library's reason, leaves the output untouched
+// (the sanitizer run proves the longjmp paths leak nothing), and the pixels limit holds
+// before any buffer is allocated. The fuzz seeds (fuzz/seeds/image/) decode as
+// OpenImageIO decodes them; the writer writes exactly the path it is given.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "image.h"
+#include "test_files.h"
+
+namespace fs = std::filesystem;
+
+namespace gp {
+namespace {
+
+std::vector<uint8_t> bytesOf(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::vector<uint8_t>((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+const fs::path kSeeds = fs::path(GP_SOURCE_DIR) / "fuzz" / "seeds" / "image";
+
+// A decode that failed must leave the image as it was given: here, with a marker.
+void expectFailsCleanly(const std::vector<uint8_t>& bytes, const std::string& why, const char* reason_part) {
+  Image img;
+  img.width = 7;
+  std::string err;
+  EXPECT_FALSE(decodeImage(bytes, "images[1]", &img, &err)) << why;
+  EXPECT_EQ(err.rfind("images[1]: ", 0), 0u) << why << ": " << err;
+  EXPECT_EQ(err.find('\n'), std::string::npos) << err;
+  if (reason_part) {
+    EXPECT_NE(err.find(reason_part), std::string::npos) << why << ": " << err;
+  }
+  EXPECT_EQ(img.width, 7) << why;
+  EXPECT_TRUE(img.pixels8.empty() && img.pixelsf.empty()) << why;
+}
+
+TEST(ImageDecoders, SeedsDecodeAsOpenImageIoDecodesThem) {
+  int png = 0, jpeg = 0;
+  for (const auto& e : fs::directory_iterator(kSeeds)) {
+    const std::string ext = e.path().extension().string();
+    if ((ext != ".png" && ext != ".jpg") || e.path().filename() == "truncated.jpg") continue;
+    const auto bytes = bytesOf(e.path());
+    Image light, oiio;
+    ImageProbe probe;
+    std::string err;
+    ASSERT_TRUE(probeImage(bytes, e.path().filename().string(), &probe, &err)) << err;
+    ASSERT_TRUE(decodeImage(bytes, e.path().filename().string(), &light, &err)) << err;
+    ASSERT_TRUE(decodeImageWithOiio(bytes, e.path().filename().string(), &oiio, &err)) << err;
+    // The probe says what the decode returns (the limits are checked on it).
+    EXPECT_EQ(probe.width, light.width) << e.path();
+    EXPECT_EQ(probe.height, light.height) << e.path();
+    EXPECT_EQ(probe.channels, light.channels) << e.path();
+    ASSERT_EQ(light.width, oiio.width) << e.path();
+    ASSERT_EQ(light.height, oiio.height) << e.path();
+    ASSERT_EQ(light.channels, oiio.channels) << e.path();
+    ASSERT_EQ(light.pixels8.size(), size_t(light.width) * light.height * light.channels);
+    int worst = 0;
+    for (size_t i = 0; i < light.pixels8.size(); ++i)
+      worst = std::max(worst, std::abs(int(light.pixels8[i]) - int(oiio.pixels8[i])));
+    // 16-bit PNGs: OpenImageIO rounds to 8 bits, libpng (as stb did) keeps the high byte.
+    const bool sixteen = e.path().filename().string().find("16") != std::string::npos;
+    EXPECT_LE(worst, sixteen ? 1 : 0) << e.path();
+    (ext == ".png" ? png : jpeg)++;
+  }
+  EXPECT_GE(png, 20);
+  EXPECT_GE(jpeg, 6);
+}
+
+TEST(ImageDecoders, PaletteTransparencyAndGreyDepthsExpandAsStbDid) {
+  Image img;
+  std::string err;
+  ASSERT_TRUE(decodeImage(bytesOf(kSeeds / "palette8_trns.png"), "p", &img, &err)) << err;
+  EXPECT_EQ(img.channels, 4);  // palette + tRNS: RGBA
+  ASSERT_TRUE(decodeImage(bytesOf(kSeeds / "grey1.png"), "g", &img, &err)) << err;
+  EXPECT_EQ(img.channels, 1);
+  for (uint8_t v : img.pixels8) EXPECT_TRUE(v == 0 || v == 255) << int(v);  // 1 bit scaled to 8
+  ASSERT_TRUE(decodeImage(bytesOf(kSeeds / "rgb8_trns.png"), "t", &img, &err)) << err;
+  EXPECT_EQ(img.channels, 4);
+  // The tRNS colour (0, 5, 13) occurs in no pixel of the seed: every alpha is opaque.
+  for (size_t i = 3; i < img.pixels8.size(); i += 4) EXPECT_EQ(img.pixels8[i], 255);
+}
+
+TEST(ImageDecoders, EveryTruncationOfAPngOrJpegFailsCleanly) {
+  for (const char* name : {"rgba8.png", "rgba8_adam7.png", "palette4.png", "baseline420.jpg", "progressive420.jpg"}) {
+    const auto whole = bytesOf(kSeeds / name);
+    ASSERT_GT(whole.size(), 40u) << name;
+    // From inside the signature to one byte short of the end (a JPEG's EOI is two bytes).
+    for (size_t cut = 4; cut + 2 < whole.size(); cut += std::max<size_t>(1, whole.size() / 60)) {
+      const std::vector<uint8_t> part(whole.begin(), whole.begin() + long(cut));
+      Image img;
+      std::string err;
+      if (decodeImage(part, "images[1]", &img, &err)) {
+        ADD_FAILURE() << name << " cut at " << cut << " of " << whole.size() << " decoded";
+        continue;
+      }
+      expectFailsCleanly(part, std::string(name) + " cut at " + std::to_string(cut), nullptr);
+    }
+  }
+}
+
+TEST(ImageDecoders, CorruptDataIsTheLibrarysReason) {
+  // A PNG whose IDAT CRC is wrong (its data intact): libpng refuses the chunk.
+  auto png = bytesOf(kSeeds / "rgb8.png");
+  const char* tag = "IDAT";
+  const size_t idat = size_t(std::search(png.begin(), png.end(), tag, tag + 4) - png.begin());
+  const size_t length = size_t(png[idat - 4]) << 24 | size_t(png[idat - 3]) << 16 | size_t(png[idat - 2]) << 8 | png[idat - 1];
+  png[idat + 4 + length] ^= 0x55;
+  expectFailsCleanly(png, "IDAT CRC", "CRC error");
+  // Its zlib stream broken instead: zlib's reason, through libpng.
+  png = bytesOf(kSeeds / "rgb8.png");
+  png[idat + 6] ^= 0x55;
+  expectFailsCleanly(png, "IDAT data", "IDAT");
+  // A JPEG whose Huffman table claims more codes than it holds (stb_image's
+  // stbi__build_huffman read past its table on such a file; libjpeg refuses it).
+  auto jpg = bytesOf(kSeeds / "baseline444.jpg");
+  const uint8_t dht[] = {0xff, 0xc4};
+  const auto at = std::search(jpg.begin(), jpg.end(), dht, dht + 2) - jpg.begin();
+  ASSERT_LT(size_t(at), jpg.size());
+  for (int i = 0; i < 16; ++i) jpg[size_t(at) + 5 + size_t(i)] = 0xff;  // BITS[1..16]
+  expectFailsCleanly(jpg, "bad Huffman table", "Huffman");
+}
+
+TEST(ImageDecoders, PixelsLimitHoldsBeforeAnyAllocation) {
+  // A PNG header claiming 60000 x 60000 RGBA (14 GB decoded) with no data behind it: the
+  // decode names the limit; were the buffer allocated first, it would fail for memory.
+  auto png = bytesOf(kSeeds / "rgba8.png");
+  png[16] = 0; png[17] = 0; png[18] = 0xea; png[19] = 0x60;  // width 60000
+  png[20] = 0; png[21] = 0; png[22] = 0xea; png[23] = 0x60;  // height 60000
+  // The IHDR CRC must match, or libpng stops earlier for another reason.
+  uint32_t crc = 0xffffffffu;
+  for (size_t i = 12; i < 29; ++i) {
+    crc ^= png[i];
+    for (int k = 0; k < 8; ++k) crc = (crc >> 1) ^ (0xedb88320u & (0u - (crc & 1u)));
+  }
+  crc ^= 0xffffffffu;
+  for (int k = 0; k < 4; ++k) png[29 + size_t(k)] = uint8_t(crc >> (24 - 8 * k));
+  ImageProbe probe;
+  std::string err;
+  ASSERT_TRUE(probeImage(png, "images[1]", &probe, &err)) << err;
+  EXPECT_EQ(probe.width, 60000);
+  expectFailsCleanly(png, "60000 x 60000", "over the pixels limit");
+  // And a JPEG over a caller's own limit.
+  Image img;
+  EXPECT_FALSE(decodeImage(bytesOf(kSeeds / "baseline444.jpg"), "images[2]", &img, &err, 100));
+  EXPECT_NE(err.find("16x16 pixels, over the pixels limit of 100"), std::string::npos) << err;
+  EXPECT_TRUE(img.pixels8.empty());
+}
+
+TEST(ImageDecoders, WritesExactlyThePathGivenAndReportsAFullDisk) {
+  const fs::path dir = test::scratchDir("image-decoders", "write");
+  const uint8_t px[12] = {255, 0, 0, 0, 255, 0, 0, 0, 255, 9, 9, 9};
+  std::string err;
+  ASSERT_TRUE(writeImage((dir / "noext").string(), 2, 2, 3, px, &err)) << err;
+  EXPECT_TRUE(fs::exists(dir / "noext"));
+  EXPECT_FALSE(fs::exists(dir / "noext.png"));
+  Image back;
+  ASSERT_TRUE(readImageFile((dir / "noext").string(), &back, &err)) << err;
+  ASSERT_EQ(back.pixels8.size(), 12u);
+  EXPECT_EQ(std::memcmp(back.pixels8.data(), px, 12), 0);
+  EXPECT_FALSE(writeImage("/dev/full", 2, 2, 3, px, &err));
+  EXPECT_NE(err.find("/dev/full: cannot write the image (No space left on device)"), std::string::npos) << err;
+  EXPECT_FALSE(writeImage((dir / "no-such-folder" / "a.png").string(), 2, 2, 3, px, &err));
+  EXPECT_NE(err.find("No such file or directory"), std::string::npos) << err;
+}
+
+}  // namespace
+}  // namespace gp
