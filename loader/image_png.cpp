@@ -4,6 +4,7 @@
 // and the caller clears a half-filled image.
 #include <png.h>
 
+#include <cerrno>
 #include <csetjmp>
 #include <cstring>
 #include <vector>
@@ -122,8 +123,16 @@ bool readPng(const uint8_t* data, size_t size, Job* job, std::string* reason) {
 }
 
 struct WriteJob {
+  std::FILE* file = nullptr;
   char message[200] = {};
 };
+
+// fwrite, with the system's reason (a full disk) when it writes short.
+void onWrite(png_structp png, png_bytep data, png_size_t n) {
+  auto* job = static_cast<WriteJob*>(png_get_io_ptr(png));
+  if (std::fwrite(data, 1, n, job->file) != n) png_error(png, std::strerror(errno));
+}
+void onFlush(png_structp) {}
 
 void onWriteError(png_structp png, png_const_charp msg) {
   auto* job = static_cast<WriteJob*>(png_get_error_ptr(png));
@@ -131,12 +140,12 @@ void onWriteError(png_structp png, png_const_charp msg) {
   png_longjmp(png, 1);
 }
 
-bool runWrite(png_structp png, png_infop info, std::FILE* file, int width, int height, int channels,
+bool runWrite(png_structp png, png_infop info, WriteJob* job, int width, int height, int channels,
               const uint8_t* pixels, int level) {
   if (setjmp(png_jmpbuf(png))) return false;
   static const int kTypes[] = {PNG_COLOR_TYPE_GRAY, PNG_COLOR_TYPE_GRAY_ALPHA, PNG_COLOR_TYPE_RGB,
                                PNG_COLOR_TYPE_RGB_ALPHA};
-  png_init_io(png, file);
+  png_set_write_fn(png, job, onWrite, onFlush);
   png_set_IHDR(png, info, png_uint_32(width), png_uint_32(height), 8, kTypes[channels - 1],
                PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_set_compression_level(png, level);
@@ -191,7 +200,8 @@ bool pngEncode(std::FILE* file, int width, int height, int channels, const uint8
     *reason = "libpng could not start";
     return false;
   }
-  const bool ok = runWrite(png, info, file, width, height, channels, pixels, level);
+  job.file = file;
+  const bool ok = runWrite(png, info, &job, width, height, channels, pixels, level);
   png_destroy_write_struct(&png, &info);
   if (!ok) *reason = job.message;
   return ok;
