@@ -26,6 +26,8 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 # pkg-config, not OpenImageIOConfig.cmake: Debian's config names /usr/include/opencv4,
 # which exists only with libopencv-dev installed.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+# The worker's seccomp filter (viewer/app/sandbox.cpp).
+pkg_check_modules(SECCOMP REQUIRED IMPORTED_TARGET libseccomp)
 find_program(GLAD_EXECUTABLE glad REQUIRED)
 
 add_subdirectory(loader)

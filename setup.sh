@@ -11,7 +11,8 @@ build="${GP_BUILD_DIR:-build}"
 jobs="${GP_JOBS:-$(nproc)}"
 
 packages=(build-essential cmake pkg-config libtinygltf-dev libopenimageio-dev libglm-dev
-          libosmesa6-dev libglfw3-dev libstb-dev nlohmann-json3-dev python3-glad libgtest-dev)
+          libosmesa6-dev libglfw3-dev libstb-dev nlohmann-json3-dev python3-glad libgtest-dev
+          libseccomp-dev)
 if [[ "$mode" == test ]]; then
   # The window tests (Xvfb), the glTF validator (node), the assimp corpus, the sanitizer build
   # (clang, its runtimes, and llvm-14 for llvm-symbolizer) and the fuzz harness.

@@ -30,9 +30,11 @@ gtest_discover_tests(gp_gl_tests TEST_PREFIX "gl." DISCOVERY_TIMEOUT 60)
 set(GP_RENDER_OUT ${CMAKE_BINARY_DIR}/render-out)
 set(GP_BASELINES ${CMAKE_CURRENT_SOURCE_DIR}/baselines)
 add_custom_target(update-baselines COMMENT "Rewriting tests/baselines/ (look at every changed image)")
+# These run with --sandbox on: each render parses in a worker under Landlock and seccomp
+# (docs/limits.md), which must not change a pixel. The EGL ones run in one process.
 function(gp_render_test name scene)
   add_test(NAME render.${name}
-    COMMAND gltf-preview render ${CMAKE_SOURCE_DIR}/${scene} ${ARGN}
+    COMMAND gltf-preview render ${CMAKE_SOURCE_DIR}/${scene} ${ARGN} --sandbox on
             -o ${GP_RENDER_OUT}/${name}.png --reference ${GP_BASELINES}/${name}.png
     WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   add_custom_command(TARGET update-baselines POST_BUILD

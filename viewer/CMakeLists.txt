@@ -30,14 +30,28 @@ find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(gp_app PUBLIC gp_render PRIVATE nlohmann_json::nlohmann_json)
 
 find_package(nlohmann_json 3 REQUIRED)
-add_executable(gltf-preview app/main.cpp app/info_command.cpp)
+set(GP_CLI_SOURCES app/main.cpp app/info_command.cpp app/sandbox.cpp)
+add_executable(gltf-preview ${GP_CLI_SOURCES})
 target_compile_options(gltf-preview PRIVATE ${GP_WARNINGS})
 target_compile_definitions(gltf-preview PRIVATE GP_VERSION="${PROJECT_VERSION}")
-target_link_libraries(gltf-preview PRIVATE gp_app gp_osmesa nlohmann_json::nlohmann_json)
+target_link_libraries(gltf-preview PRIVATE gp_app gp_osmesa nlohmann_json::nlohmann_json PkgConfig::SECCOMP)
+if(GP_SANITIZE)
+  # LeakSanitizer stops the threads with ptrace at exit (viewer/app/sandbox.cpp).
+  set_source_files_properties(app/sandbox.cpp PROPERTIES COMPILE_DEFINITIONS GP_SANITIZE_BUILD=1)
+endif()
 install(TARGETS gltf-preview RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The CPU reference renderer, linked into gltf-preview for --renderer cpu.
 add_subdirectory(reference)
+
+# The test build of gltf-preview: the same program with the sandbox's escape attempts
+# (GP_TEST_SANDBOX_ESCAPE, tests/sandbox/). Never installed; the shipped binary has no hook.
+if(GP_BUILD_TESTS)
+  add_executable(gltf-preview-sandbox-test ${GP_CLI_SOURCES})
+  target_compile_options(gltf-preview-sandbox-test PRIVATE ${GP_WARNINGS})
+  target_compile_definitions(gltf-preview-sandbox-test PRIVATE GP_VERSION="${PROJECT_VERSION}" GP_SANDBOX_TEST_HOOKS=1)
+  target_link_libraries(gltf-preview-sandbox-test PRIVATE $<TARGET_PROPERTY:gltf-preview,LINK_LIBRARIES>)
+endif()
 
 # The window app's CPU-only parts (orbit camera, drop handling, file watching): no GLFW, so
 # the unit tests link them too.

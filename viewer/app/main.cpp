@@ -22,6 +22,7 @@
 #include "metrics.h"
 #include "options.h"
 #include "batch.h"
+#include "sandbox.h"
 #include "supervisor.h"
 #include "platform/headless_context.h"
 #include "prefilter.h"
@@ -53,6 +54,10 @@ int severity(int code) {
   }
 }
 int worse(int a, int b) { return severity(b) > severity(a) ? b : a; }
+
+// The deadline of `thumbnail` without --timeout: under the 8 s after which file managers'
+// thumbnailer hosts give up, so that the tool stops its worker and exits 6 first.
+constexpr double kThumbnailTimeoutS = 5.0;
 
 const char* kHelp = R"(gltf-preview: glTF material preview with the environment- and bump-mapping worksheet path
 
@@ -195,6 +200,7 @@ class Headless {
       return kInput;
     }
     if (batch) assignOutputs(inputs);
+    if (supervised() && !prepareSandbox(inputs.front())) return kGl;
     const bool progress = o_.verbosity >= 1 && batch && isatty(2);
     size_t finished = 0;
     auto renderIndex = [&](size_t i) {
@@ -203,7 +209,7 @@ class Headless {
       r.input = inputs[i];
       r.output = outputPath(inputs[i]);
       const auto t = Clock::now();
-      r.exit_code = o_.timeout_s > 0.0 ? renderSupervised(inputs[i]) : renderOne(inputs[i]);
+      r.exit_code = supervised() ? renderSupervised(inputs[i]) : renderOne(inputs[i]);
       r.ms = msSince(t);
       return r;
     };
@@ -267,19 +273,102 @@ class Headless {
     return true;
   }
 
-  // --timeout: each input in a fresh worker process, so that a stuck or crashing
-  // render costs only its own file; this process never makes a GL context then.
+  // --timeout, thumbnail and --sandbox on: each input in a fresh worker process, so that a
+  // stuck or crashing render costs only its own file; this process never makes a GL context.
+  bool supervised() const { return o_.timeout_s > 0.0 || o_.sandbox == "on"; }
+
+  // Before the first worker: what the kernel offers the sandbox. --sandbox on refuses to go
+  // on without all of it (exit 3); auto says once what is missing and uses the rest.
+  bool prepareSandbox(const std::string& first_input) {
+    if (o_.sandbox == "off") return true;
+    sandbox_ = probeSandbox();
+    if (o_.camera == "all" && sandbox_.landlock_abi > 0) {
+      // Landlock names each file a worker may write before the scene is read.
+      if (o_.sandbox == "on") {
+        std::cerr << first_input << ": --sandbox on: --camera all writes a file per camera, which the sandbox "
+                     "cannot name before the scene is read (use --sandbox auto or off)\n";
+        return false;
+      }
+      sandbox_.landlock_abi = 0;
+      sandbox_.landlock_reason = "--camera all names its outputs after the scene is read";
+    }
+    if (sandbox_.complete()) return true;
+    if (o_.sandbox == "on") {
+      std::cerr << first_input << ": --sandbox on: " << sandbox_.missing() << "\n";
+      return false;
+    }
+    if (o_.verbosity >= 1)
+      std::cerr << "warning: the sandbox is incomplete here: " << sandbox_.missing()
+                << "; workers run with what is left (--sandbox off to silence)\n";
+    return true;
+  }
+
+  // The files a worker for `input` writes: its output, and on a --reference mismatch the
+  // actual and difference images.
+  std::vector<std::string> workerOutputs(const std::string& input) const {
+    if (o_.camera == "all") return {};
+    const std::string out = outputPath(input);
+    std::vector<std::string> files = {out};
+    if (!o_.reference.empty()) {
+      files.push_back(stemPath(out) + ".actual.png");
+      files.push_back(stemPath(out) + ".diff.png");
+    }
+    return files;
+  }
+
+  // In the worker, before the glTF file is opened (viewer/app/sandbox.h): Landlock's start
+  // stage while the worker has one thread, the GL context (Mesa reads its driver files and
+  // starts its threads), then the worker's own Landlock stage and the seccomp filter.
+  int enterSandbox(const std::string& input) {
+    SandboxPlan plan;
+    std::error_code ec;
+    const fs::path in = fs::absolute(input, ec);
+    plan.read = {in.string(), fs::weakly_canonical(in, ec).parent_path().string()};
+    if (!o_.env.empty() && o_.env != "none") plan.read.push_back(o_.env);
+    if (!o_.reference.empty()) plan.read.push_back(o_.reference);
+    if (!o_.no_cache && o_.roughness) plan.read.push_back(defaultCacheDir());
+    for (const std::string& p : sandboxSystemReadPaths()) plan.read.push_back(p);
+    plan.write = workerOutputs(input);
+    plan.input = input;
+    // --sandbox off: sandbox_ offers nothing, and nothing is applied.
+    std::string err;
+    if (sandbox_.landlock_abi > 0 && !applyStartSandbox(sandboxStartPlan(plan), sandbox_, &err)) {
+      std::cerr << input << ": cannot enter the sandbox: " << err << "\n";
+      return kGl;
+    }
+    if (o_.sandbox != "off" && o_.renderer != "cpu" && !ensureContext(&err)) {
+      std::cerr << input << ": " << err << "\n";
+      return kGl;
+    }
+    if (!applySandbox(plan, sandbox_, supervisorReportFd(), &err)) {
+      std::cerr << input << ": cannot enter the sandbox: " << err << "\n";
+      return kGl;
+    }
+    return kOk;
+  }
+
   int renderSupervised(const std::string& input) {
+    // Outputs the worker creates before its sandbox and leaves empty are removed after it.
+    std::vector<std::string> created;
+    for (const std::string& f : workerOutputs(input)) {
+      std::error_code ec;
+      if (!fs::exists(fs::symlink_status(f, ec))) created.push_back(f);
+    }
     std::string message;
     const int code = runSupervised(
         [&] {
           applyTestHooks(input);
-          const int c = renderOne(input);
+          int c = enterSandbox(input);
+          if (c == kOk) c = renderOne(input);
           if (o_.timings) std::cerr << timings_.json() << "\n";
           return c;
         },
         o_.timeout_s, &message);
     if (!message.empty()) std::cerr << input << ": " << message << "\n";
+    for (const std::string& f : created) {
+      std::error_code ec;
+      if (fs::is_regular_file(fs::symlink_status(f, ec)) && fs::file_size(f, ec) == 0 && !ec) fs::remove(f, ec);
+    }
     return code;
   }
 
@@ -508,6 +597,7 @@ class Headless {
   std::unique_ptr<HeadlessContext> context_;
   Renderer renderer_;
   Timings timings_;
+  SandboxSupport sandbox_;  // what the kernel offers each worker's sandbox
   std::map<std::string, std::string> outputs_;  // a batch's output path of each input
 };
 
@@ -624,6 +714,12 @@ int main(int argc, char** argv) {
     }
     o.output = o.inputs[1];
     o.inputs.pop_back();
+    // The desktop runs thumbnailers unattended: always a sandboxed worker with a deadline.
+    if (!o.sandbox.empty()) {
+      std::cerr << "gltf-preview: thumbnail always sandboxes where the kernel can (--sandbox is for render)\n";
+      return kUsage;
+    }
+    if (o.timeout_s <= 0.0) o.timeout_s = kThumbnailTimeoutS;
     // Supersampling 4x4 suits small pictures; large ones are capped at a 2048-pixel render.
     if (o.ssaa < 0) o.ssaa = std::clamp(2048 / std::max(o.width, o.height), 1, 4);
   }

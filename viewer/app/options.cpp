@@ -167,6 +167,9 @@ std::string parseOptions(const std::vector<std::string>& args, Options* o, bool 
     } else if (a == "--timeout") {
       if (!value(&v) || !toDouble(v, &o->timeout_s) || !(o->timeout_s > 0.0) || o->timeout_s > 86400.0)
         return "--timeout needs SECONDS, more than 0 and at most 86400";
+    } else if (a == "--sandbox") {
+      if (!value(&v) || (v != "auto" && v != "on" && v != "off")) return "--sandbox needs auto, on or off";
+      o->sandbox = v;
     } else if (a == "--renderer") {
       if (!value(&v) || (v != "gl" && v != "cpu")) return "--renderer needs gl or cpu";
       o->renderer = v;

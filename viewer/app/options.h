@@ -31,6 +31,9 @@ struct Options {
   // render, run in a supervised worker process (viewer/app/supervisor.h); 0 = none.
   LoadLimits limits;
   double timeout_s = 0.0;
+  // --sandbox auto|on|off: Landlock + seccomp in each worker (viewer/app/sandbox.h); "" = not
+  // given (auto). `on` also parses every file in a worker when there is no --timeout.
+  std::string sandbox;
   std::string backend = "auto";  // headless context: auto, osmesa or egl
   int jobs = 1;                  // -j N: worker processes for a batch
   std::string report;            // --report FILE: per-file JSON report

@@ -14,10 +14,16 @@ constexpr int kSupervisorCrash = 3;    // the worker died from a signal
 constexpr int kSupervisorTimeout = 6;  // the worker ran past the deadline (killed)
 
 // Forks a worker that runs `work` and exits with its result; waits at most
-// `timeout_s` seconds, then SIGKILLs it. Returns the worker's exit code, or
-// kSupervisorTimeout / kSupervisorCrash with `message` saying what happened ("" on a
-// normal exit). No GL context may be current or exist in the calling process.
+// `timeout_s` seconds (no deadline when 0), then SIGKILLs it. Returns the worker's exit
+// code, or kSupervisorTimeout / kSupervisorCrash with `message` saying what happened ("" on
+// a normal exit). A worker that wrote to its report pipe (supervisorReportFd) broke its
+// sandbox: kSupervisorCrash with "sandbox violation: <what it wrote>". No GL context may be
+// current or exist in the calling process.
 int runSupervised(const std::function<int()>& work, double timeout_s, std::string* message);
+
+// In a worker of runSupervised: the write end of its report pipe (viewer/app/sandbox.h
+// writes the name of a denied call there); -1 elsewhere.
+int supervisorReportFd();
 
 // Test-only hooks honoured by a worker for `input`: GP_TEST_STALL_MS (milliseconds
 // to sleep before the work) and GP_TEST_CRASH (raise SIGABRT), each limited to inputs
