@@ -119,6 +119,14 @@ Options:
   *.list: one path per line); a batch prints a progress line on a terminal and a summary.
   --timeout SECONDS       render each SCENE in a worker process and stop it after SECONDS:
                           exit 6; a worker that crashes exits 3; the batch goes on either way
+                          (thumbnail: always a worker, default 5)
+  --sandbox auto|on|off   confine each worker with Landlock (reads the asset's folder, --env,
+                          --reference and the caches; writes its outputs) and seccomp (no
+                          network socket, execve, ptrace, process_vm_*, io_uring); a denied call
+                          exits 3 "sandbox violation: CALL". auto (default): in every worker
+                          (--timeout, thumbnail), with one warning for what the kernel lacks;
+                          on: a worker per file even without --timeout, exit 3 where the kernel
+                          lacks Landlock or seccomp; off: none. thumbnail is always auto
   --limit file=MB,buffer=MB,pixels=N,decoded=MB
                           raise the input limits (defaults file=256, buffer=256,
                           pixels=67108864, decoded=1024; see docs/limits.md): over one, exit 2
@@ -133,7 +141,8 @@ Options:
   --version               the version
 
 Exit codes: 0 success, 1 usage, 2 input (unreadable, invalid, over a limit), 3 GL or context
-failure, 4 reference or compare mismatch, 5 unsupported feature, 6 timeout, 7 output not written.
+failure, a crashed worker or a sandbox violation, 4 reference or compare mismatch, 5 unsupported
+feature, 6 timeout, 7 output not written.
 )";
 
 using Clock = std::chrono::steady_clock;
@@ -149,8 +158,8 @@ struct Timings {
     std::ostringstream s;
     s << "{\"backend\": \"" << backend << "\"";
     bool first = false;
-    for (const char* k : {"parse", "image_decode", "prefilter", "gl_context", "shader_compile", "upload", "render",
-                          "readback", "encode", "total"}) {
+    for (const char* k : {"parse", "image_decode", "prefilter", "gl_context", "sandbox", "shader_compile", "upload",
+                          "render", "readback", "encode", "total"}) {
       auto it = ms.find(k);
       s << (first ? "" : ", ") << "\"" << k << "\": " << (it == ms.end() ? 0.0 : it->second);
       first = false;
@@ -332,18 +341,22 @@ class Headless {
     plan.input = input;
     // --sandbox off: sandbox_ offers nothing, and nothing is applied.
     std::string err;
+    auto t = Clock::now();
     if (sandbox_.landlock_abi > 0 && !applyStartSandbox(sandboxStartPlan(plan), sandbox_, &err)) {
       std::cerr << input << ": cannot enter the sandbox: " << err << "\n";
       return kGl;
     }
+    double ms = msSince(t);
     if (o_.sandbox != "off" && o_.renderer != "cpu" && !ensureContext(&err)) {
       std::cerr << input << ": " << err << "\n";
       return kGl;
     }
+    t = Clock::now();
     if (!applySandbox(plan, sandbox_, supervisorReportFd(), &err)) {
       std::cerr << input << ": cannot enter the sandbox: " << err << "\n";
       return kGl;
     }
+    timings_.add("sandbox", ms + msSince(t));
     return kOk;
   }
 
