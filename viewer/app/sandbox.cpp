@@ -191,6 +191,24 @@ bool addPathRule(int ruleset, const std::string& path, uint64_t file_access, uin
   return true;
 }
 
+// A sanitizer build writes its reports to the folder of log_path in ASAN_OPTIONS and
+// UBSAN_OPTIONS (tests/run_sanitized.sh): its workers may write there too.
+std::vector<std::string> sanitizerLogDirs() {
+  std::vector<std::string> dirs;
+#ifdef GP_SANITIZE_BUILD
+  for (const char* var : {"ASAN_OPTIONS", "UBSAN_OPTIONS", "LSAN_OPTIONS"}) {
+    const char* v = std::getenv(var);
+    if (!v) continue;
+    const std::string opts = v;
+    const auto at = opts.find("log_path=");
+    if (at == std::string::npos) continue;
+    const std::string path = opts.substr(at + 9, opts.find(':', at) - at - 9);
+    if (!path.empty() && path[0] == '/') dirs.push_back(fs::path(path).parent_path().string());
+  }
+#endif
+  return dirs;
+}
+
 bool applyLandlock(const SandboxPlan& plan, int abi, std::string* err) {
   const uint64_t handled = handledAccess(abi);
   constexpr uint64_t kReadFile = LANDLOCK_ACCESS_FS_READ_FILE;
@@ -219,6 +237,7 @@ bool applyLandlock(const SandboxPlan& plan, int abi, std::string* err) {
   for (const std::string& r : plan.read) ok = ok && addPathRule(ruleset, r, kReadFile, kReadDir, handled, err);
   for (const std::string& w : plan.write) ok = ok && addPathRule(ruleset, w, kWriteFile, 0, handled, err);
   for (const std::string& w : plan.write_dirs) ok = ok && addPathRule(ruleset, w, kWriteFile, kWriteDir, handled, err);
+  for (const std::string& w : sanitizerLogDirs()) ok = ok && addPathRule(ruleset, w, kWriteFile, kWriteDir, handled, err);
   if (ok && syscall(SYS_landlock_restrict_self, ruleset, 0) != 0) {
     *err = errnoText("landlock_restrict_self");
     ok = false;
