@@ -402,25 +402,19 @@ class Headless {
   }
 
   int renderCamera(const std::string& input, const NamedPose& np, const std::string& out) {
-    // Defaults from docs/error-vs-time.md: supersampling 2 x 2 cuts the error by 20-57 % for
-    // 0-33 % more end-to-end time at 512 px; multisampling does not reduce it measurably here.
-    const int ssaa = o_.ssaa > 0 ? o_.ssaa : 2;
-    const int msaa = o_.msaa >= 0 ? o_.msaa : 0;
-    const int w = o_.width * ssaa, h = o_.height * ssaa;
+    // The sampling defaults (glSsaa, glMsaa) and the supersampled path are the window's too.
     std::string err;
-    OffscreenTarget target;
-    if (!target.create(w, h, msaa, &err)) {
+    SupersampledTarget target;
+    if (!target.create(o_.width, o_.height, glSsaa(o_), glMsaa(o_), &err)) {
       std::cerr << input << ": " << err << "\n";
       return kGl;
     }
     auto t = Clock::now();
-    // M_tex and the projection follow the camera and the viewport of this image.
-    const CameraMatrices cam = cameraMatrices(np.pose, w, h, renderer_.reversedZ());
-    renderer_.draw(cam, target.drawFramebuffer(), w, h);
+    target.draw(renderer_, np.pose);
     glFinish();
     timings_.add("render", msSince(t));
     t = Clock::now();
-    std::vector<uint8_t> px = downsampleRgba(target.readRgba(), w, h, ssaa);
+    std::vector<uint8_t> px = target.read();
     timings_.add("readback", msSince(t));
     if (GLenum e = glGetError(); e != GL_NO_ERROR) {
       std::cerr << input << ": GL error " << e << " while rendering " << np.label << "\n";

@@ -62,6 +62,11 @@ std::string parseLimits(const std::string& spec, LoadLimits* limits) {
 
 double failThreshold(double level) { return (level + 0.5) / 255.0; }
 
+// docs/error-vs-time.md: supersampling 2 x 2 cuts the error by 20-57 % for 0-33 % more
+// end-to-end time at 512 px; multisampling does not reduce it measurably there.
+int glSsaa(const Options& o) { return o.ssaa > 0 ? o.ssaa : 2; }
+int glMsaa(const Options& o) { return o.msaa >= 0 ? o.msaa : 0; }
+
 Background resolvedBackground(const Options& o) {
   if (o.background) return *o.background;
   Background b;

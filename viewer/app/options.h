@@ -56,6 +56,11 @@ std::string parseOptions(const std::vector<std::string>& args, Options* options,
 // The background actually used for a part: --background, else the part's default.
 Background resolvedBackground(const Options& options);
 
+// The sampling of a GL picture (`render`, and the window at rest): --ssaa, else 2 x 2
+// supersampling, and --msaa, else none (the defaults of docs/error-vs-time.md).
+int glSsaa(const Options& options);
+int glMsaa(const Options& options);
+
 // The failing threshold of --tolerance in float: more than L + 0.5 levels out of 255, so
 // that an exact step of L passes.
 double failThreshold(double level);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "renderer.h"
 #include "srgb.h"
 
 namespace gp {
@@ -98,6 +99,25 @@ std::vector<uint8_t> OffscreenTarget::readRgba() {
     for (size_t c = 0; c < 3; ++c) out[i + c] = uint8_t(std::min(255u, (out[i + c] * 255u + a / 2) / a));
   }
   return out;
+}
+
+bool SupersampledTarget::create(int width, int height, int ssaa, int msaa, std::string* err) {
+  width_ = width;
+  height_ = height;
+  ssaa_ = std::max(ssaa, 1);
+  msaa_ = std::max(msaa, 0);
+  return target_.create(width * ssaa_, height * ssaa_, msaa_, err);
+}
+
+void SupersampledTarget::draw(Renderer& renderer, const CameraPose& pose) {
+  const int w = target_.width(), h = target_.height();
+  // M_tex and the projection follow the camera and the viewport actually drawn.
+  const CameraMatrices cam = cameraMatrices(pose, w, h, renderer.reversedZ());
+  renderer.draw(cam, target_.drawFramebuffer(), w, h);
+}
+
+std::vector<uint8_t> SupersampledTarget::read() {
+  return downsampleRgba(target_.readRgba(), target_.width(), target_.height(), ssaa_);
 }
 
 std::vector<uint8_t> downsampleRgba(const std::vector<uint8_t>& px, int width, int height, int f) {

@@ -10,6 +10,9 @@
 
 namespace gp {
 
+class Renderer;
+struct CameraPose;
+
 class OffscreenTarget {
  public:
   // Needs a current context. samples <= 1: no multisampling. False + `err` on failure.
@@ -30,6 +33,27 @@ class OffscreenTarget {
   int width_ = 0, height_ = 0, samples_ = 0;
   gl::Framebuffer fbo_, ms_fbo_;
   gl::Renderbuffer color_, depth_, ms_color_, ms_depth_;
+};
+
+// The GL picture of `gltf-preview render` and of the window at rest: drawn at ssaa x ssaa
+// times the picture's size (each sample multisampled `msaa` times), resolved, read back and
+// averaged in linear light (downsampleRgba). One code path, so the two are byte-identical.
+class SupersampledTarget {
+ public:
+  // Needs a current context. False + `err` on failure (e.g. beyond the renderbuffer limit).
+  bool create(int width, int height, int ssaa, int msaa, std::string* err);
+  // Draws the renderer's scene through `pose` at the supersampled size.
+  void draw(Renderer& renderer, const CameraPose& pose);
+  // The picture: straight-alpha RGBA8 at width x height, top row first.
+  std::vector<uint8_t> read();
+  int width() const { return width_; }
+  int height() const { return height_; }
+  int ssaa() const { return ssaa_; }
+  int msaa() const { return msaa_; }
+
+ private:
+  OffscreenTarget target_;
+  int width_ = 0, height_ = 0, ssaa_ = 1, msaa_ = 0;
 };
 
 }  // namespace gp
