@@ -35,13 +35,22 @@ if(NOT GP_BUILD_VIEWER)
 elseif(NOT GP_XVFB_RUN)
   message(STATUS "window tests: skipped, xvfb-run not found (install the xvfb package)")
 else()
-  # Each test renders the sample headless and in the window (same camera, size and options),
-  # then compares them at the tolerance of conventions.md (compare exits 4 on a mismatch).
+  # Each test renders the sample headless and in the window (same camera, size and options,
+  # the sampling defaults of `render`), then requires the window's picture at rest to be
+  # byte-identical (compare --tolerance 0,0 exits 4 on any difference).
   set(GP_WINDOW_OUT ${CMAKE_BINARY_DIR}/window-out)
   function(gp_window_test name scene)
     # ARGS go to both; VIEW_ARGS only to the window (scripted keys, drops); HEADLESS_ARGS only
-    # to the headless render (the options those keys and drops stand for).
-    cmake_parse_arguments(W "" "SIZE;RESIZE_FROM" "ARGS;VIEW_ARGS;HEADLESS_ARGS" ${ARGN})
+    # to the headless render (the options those keys and drops stand for). ALSO_SSAA1 adds
+    # window.${name}_ssaa1, the same with --ssaa 1 on both sides.
+    cmake_parse_arguments(W "ALSO_SSAA1" "SIZE;RESIZE_FROM" "ARGS;VIEW_ARGS;HEADLESS_ARGS" ${ARGN})
+    if(W_ALSO_SSAA1)
+      set(pass ARGS ${W_ARGS} --ssaa 1 VIEW_ARGS ${W_VIEW_ARGS} HEADLESS_ARGS ${W_HEADLESS_ARGS} SIZE ${W_SIZE})
+      if(W_RESIZE_FROM)
+        list(APPEND pass RESIZE_FROM ${W_RESIZE_FROM})
+      endif()
+      gp_window_test(${name}_ssaa1 ${scene} ${pass})
+    endif()
     set(view_size ${W_SIZE})
     set(resize "")
     if(W_RESIZE_FROM)
@@ -60,8 +69,8 @@ else()
     set_tests_properties(window.${name} PROPERTIES LABELS window TIMEOUT 180 RESOURCE_LOCK xvfb)
   endfunction()
 
-  gp_window_test(worksheet_parity samples/worksheet/worksheet.gltf SIZE 512x512)
-  gp_window_test(nissibeach_parity samples/nissibeach/nissibeach.gltf SIZE 512x512)
+  gp_window_test(worksheet_parity samples/worksheet/worksheet.gltf SIZE 512x512 ALSO_SSAA1)
+  gp_window_test(nissibeach_parity samples/nissibeach/nissibeach.gltf SIZE 512x512 ALSO_SSAA1)
   gp_window_test(worksheet_auto_part2 samples/worksheet/worksheet.gltf SIZE 400x300
                  ARGS --camera auto --part 2)
   # The window opens at another size and is resized before the screenshot: the projection
@@ -76,8 +85,10 @@ else()
             $<TARGET_FILE:gltf-preview-view> $<TARGET_FILE:gltf-preview> ${CMAKE_SOURCE_DIR}
             ${GP_WINDOW_OUT}/reload)
   set_tests_properties(window.reload_keeps_camera PROPERTIES LABELS window TIMEOUT 400 RESOURCE_LOCK xvfb)
-  # Multisampled: the window's blit resolves the samples as the headless readback does.
-  gp_window_test(nissibeach_msaa4 samples/nissibeach/nissibeach.gltf SIZE 300x300 ARGS --msaa 4)
+  # Multisampled: the window at rest resolves the samples as the headless readback does.
+  gp_window_test(nissibeach_msaa4 samples/nissibeach/nissibeach.gltf SIZE 300x300 ARGS --msaa 4 ALSO_SSAA1)
+  # The bump-mapped sphere at 320 x 320, where one sample per pixel is visibly not `render`.
+  gp_window_test(worksheet_bump_320 samples/worksheet/worksheet.gltf SIZE 320x320 ALSO_SSAA1)
   # Keys and drops through the window's own handlers, against the options they stand for.
   gp_window_test(keys_part2 samples/worksheet/worksheet.gltf SIZE 320x320
                  VIEW_ARGS --keys 2 HEADLESS_ARGS --part 2)

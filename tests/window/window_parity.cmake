@@ -1,4 +1,6 @@
 # One window parity test (cmake -P): headless render, window screenshot under Xvfb, compare.
+# The window's screenshot is its picture at rest, drawn by the headless path's supersampled
+# target with the same --ssaa / --msaa defaults: it must be byte-identical to `render`.
 # Inputs: CLI, VIEW, XVFB_RUN, SCENE, OUT (path without extension), SIZE, VIEW_SIZE, RESIZE,
 # ARGS (extra options for both), VIEW_ARGS (window only), HEADLESS_ARGS (headless only).
 get_filename_component(out_dir ${OUT} DIRECTORY)
@@ -9,9 +11,7 @@ set(resize ${RESIZE})
 set(view_extra ${VIEW_ARGS})
 set(headless_extra ${HEADLESS_ARGS})
 
-# --ssaa 1: the window draws one sample per pixel (it does not supersample), so the headless
-# render is asked for the same sampling rather than its default.
-execute_process(COMMAND ${CLI} render ${SCENE} --size ${SIZE} --ssaa 1 ${extra} ${headless_extra} -o ${OUT}.headless.png
+execute_process(COMMAND ${CLI} render ${SCENE} --size ${SIZE} ${extra} ${headless_extra} -o ${OUT}.headless.png
                 RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "headless render failed (exit ${rc})")
@@ -33,8 +33,10 @@ if(NOT rc EQUAL 0)
   message(FATAL_ERROR "window screenshot failed (exit ${rc}): ${err}")
 endif()
 
-execute_process(COMMAND ${CLI} compare ${OUT}.window.png ${OUT}.headless.png RESULT_VARIABLE rc)
+# --tolerance 0,0: no pixel may differ by more than half a level, i.e. byte-identical.
+execute_process(COMMAND ${CLI} compare ${OUT}.window.png ${OUT}.headless.png --tolerance 0,0
+                RESULT_VARIABLE rc OUTPUT_VARIABLE metrics)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "the window's screenshot ${OUT}.window.png differs from the headless render "
-                      "${OUT}.headless.png (compare exit ${rc})")
+                      "${OUT}.headless.png (compare exit ${rc}): ${metrics}")
 endif()

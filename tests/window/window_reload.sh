@@ -41,8 +41,8 @@ kill -0 "$pid" 2>/dev/null && fail "the viewer did not finish after the reload"
 wait "$pid" || fail "the viewer exited with $?"
 grep -q "reloaded" "$out/view.err" || fail "no reload reported"
 
-"$cli" render "$scene" "${opts[@]}" --ssaa 1 --camera auto -o "$out/headless.png" || fail "headless render failed"
-"$cli" render "$src/samples/worksheet/worksheet.gltf" "${opts[@]}" --ssaa 1 --camera auto -o "$out/before.png" || fail "headless render failed"
+"$cli" render "$scene" "${opts[@]}" --camera auto -o "$out/headless.png" || fail "headless render failed"
+"$cli" render "$src/samples/worksheet/worksheet.gltf" "${opts[@]}" --camera auto -o "$out/before.png" || fail "headless render failed"
 "$cli" compare "$out/window.png" "$out/headless.png" > /dev/null ||
   fail "the reloaded window $out/window.png differs from $out/headless.png"
 # The edit must show: the old file's picture is not a match.

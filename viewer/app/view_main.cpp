@@ -1,6 +1,9 @@
-// gltf-preview-view: the window. Renders the scene every frame with the headless path's
-// renderer into an OffscreenTarget, blits it to the window, and reads screenshots back from
-// the window's front buffer after the swap, so a screenshot is what the person sees.
+// gltf-preview-view: the window. While the picture changes it renders every frame with the
+// headless path's renderer into a one-sample OffscreenTarget and blits it to the window; once
+// the picture has been still for kSettle it renders the full-quality frame once, through the
+// SupersampledTarget of `gltf-preview render` (so the two are byte-identical), and keeps
+// presenting it. Screenshots are read back from the window after the swap (or before it,
+// where the front buffer cannot be read), so a screenshot is what the person sees.
 #include <algorithm>
 #include <cctype>
 #include <chrono>
@@ -40,13 +43,18 @@ Usage:
   gltf-preview view SCENE [options] [--screenshot FILE --frames N] [--resize WxH]
 
 Takes the shared options of `gltf-preview render` (--size, --scene, --camera, --part,
---tangent-frame, --env, --background, --msaa, --timings, -q, -v); --ssaa is not applied.
+--tangent-frame, --env, --background, --ssaa, --msaa, --timings, -q, -v), with its defaults.
+While the camera moves (or the scene reloads, or a key changes the picture) the window draws
+one sample per pixel; once the picture has been still for 150 ms it draws the --ssaa / --msaa
+frame of `render` once and keeps showing it. The title says which.
   --screenshot FILE   with --frames: write the window's picture after the last frame, then exit;
-                      alone: the file the S key writes
-  --frames N          render N frames (vsync off), then exit (after the screenshot, if any)
+                      alone: the file the S key writes (screenshots wait for the picture at rest)
+  --frames N          render N frames (vsync off), the last one at rest (full quality), then
+                      exit (after the screenshot, if any)
   --resize WxH        scripted: resize the window to WxH after the first frame; the last frame
                       and the screenshot come after the new framebuffer size is in effect
-  --timings           on exit, frame times (median, min, max in ms) as JSON on stderr
+  --timings           on exit, the one-sample frame times (median, min, max in ms) and the
+                      full-quality frame's time as JSON on stderr
   --drop PATH         scripted: drop PATH onto the window before the first frame (repeatable)
   --keys KEYS         scripted: press KEYS (e.g. 3TB) in order before the first frame
   --until-reloads K   scripted: run until the scene has reloaded K times (file changes or
@@ -64,7 +72,8 @@ const char* kKeysText = R"(Keys and mouse:
   B                   background on / off (environment or the background colour)
   N                   bump mapping on / off (Part 4 <-> Part 3)
   T                   tangent frame: auto -> worksheet -> uv -> gltf
-  S                   screenshot (PNG of the window; --screenshot FILE, else SCENE-view-K.png)
+  S                   screenshot (PNG of the window at rest; --screenshot FILE, else
+                      SCENE-view-K.png)
   H                   print this list
   Esc, Q              quit
 Drop a .gltf / .glb onto the window to open it, or a folder of six faces (px nx py ny pz nz)
@@ -72,6 +81,9 @@ to use it as the environment. The scene reloads when its file or an image it use
 )";
 
 using Clock = std::chrono::steady_clock;
+
+// How long the picture must be still before the full-quality frame is drawn.
+constexpr std::chrono::milliseconds kSettle{150};
 
 const char* tangentName(TangentFrameRequest t) {
   switch (t) {
@@ -136,7 +148,10 @@ class Viewer {
   void updateSettings();
   bool commitScene(bool first);
   void reloadFromDisk();
-  void drawFrame(int w, int h);
+  void pictureChanged();
+  void drawMoving(int w, int h);
+  bool drawStill(int w, int h);
+  void present(int w, int h);
   std::vector<uint8_t> readWindow(GLenum buffer, int w, int h);
   bool writeShot(const std::string& path, const std::vector<uint8_t>& px, int w, int h);
   bool probeFrontBuffer();
@@ -151,7 +166,14 @@ class Viewer {
   int resize_w_, resize_h_;
   GlfwWindow window_;
   Renderer renderer_;
-  OffscreenTarget target_;
+  OffscreenTarget target_;   // the picture while it changes: one sample per pixel
+  SupersampledTarget full_;  // the picture at rest: --ssaa / --msaa, as `render` draws it
+  gl::Texture still_tex_;    // full_'s picture, presented until the picture changes
+  gl::Framebuffer still_fbo_;
+  bool still_ = false;       // still_fbo_ holds the picture at rest and is what is presented
+  int still_failed_w_ = 0, still_failed_h_ = 0;  // the size whose full-quality frame failed
+  double still_ms_ = 0;      // the last full-quality frame: draw, read back, upload
+  Clock::time_point changed_at_ = Clock::now();
   ViewDocument doc_;
   ViewCamera camera_;
   FileWatcher watcher_;
@@ -178,7 +200,17 @@ class Viewer {
   std::string error_;  // the last error, shown in the title
 };
 
+// Anything that changes the picture: back to one sample per pixel until it is still again.
+void Viewer::pictureChanged() {
+  changed_at_ = Clock::now();
+  if (still_) {
+    still_ = false;
+    updateTitle();
+  }
+}
+
 void Viewer::updateSettings() {
+  pictureChanged();
   Options tmp;
   tmp.part = settings_.part;
   tmp.background = bg_;
@@ -193,6 +225,7 @@ void Viewer::updateSettings() {
 // Hands the document's new scene to the renderer and the camera; on a renderer failure puts
 // the last good scene back, so the window keeps showing something.
 bool Viewer::commitScene(bool first) {
+  pictureChanged();
   for (const auto& w : doc_.scene().warnings)
     if (o_.verbosity >= 1) std::cerr << "warning: " << doc_.path() << ": " << w << "\n";
   std::string err;
@@ -256,9 +289,13 @@ void Viewer::updateTitle() {
   t << "gltf-preview - " << (doc_.path().empty() ? "(no scene)" : fs::path(doc_.path()).filename().string())
     << " - part " << settings_.part << " - " << camera_.label() << " - tangents "
     << tangentName(settings_.tangent_frame);
-  char ms[32];
-  std::snprintf(ms, sizeof ms, " - %.1f ms", title_ms_);
-  t << ms;
+  // Which picture is shown, and the time of the last frame of that kind.
+  char q[96];
+  if (still_)
+    std::snprintf(q, sizeof q, " - at rest: ssaa %d, msaa %d - %.1f ms", full_.ssaa(), full_.msaa(), still_ms_);
+  else
+    std::snprintf(q, sizeof q, " - moving: 1 sample per pixel - %.1f ms", title_ms_);
+  t << q;
   if (!error_.empty()) t << " - error: " << error_.substr(0, 200);
   window_.setTitle(t.str());
 }
@@ -324,12 +361,19 @@ bool Viewer::probeFrontBuffer() {
   return std::abs(int(px[0]) - 51) <= 1 && std::abs(int(px[1]) - 51) <= 1 && std::abs(int(px[2]) - 51) <= 1;
 }
 
-// One pixel path: the renderer draws into its framebuffer object, which is blitted to the
-// window's back buffer, then presented.
-void Viewer::drawFrame(int w, int h) {
+// Without a scene the window is grey, at either quality.
+void clearNoScene(unsigned fbo) {
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+  glClearColor(0.2f, 0.2f, 0.2f, 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT);
+}
+
+// While the picture changes: the renderer draws one sample per pixel into its framebuffer
+// object, which present() blits to the window's back buffer.
+void Viewer::drawMoving(int w, int h) {
   if (target_.width() != w || target_.height() != h || !target_.drawFramebuffer()) {
     std::string err;
-    if (!target_.create(w, h, o_.msaa > 0 ? o_.msaa : 0, &err)) {
+    if (!target_.create(w, h, 0, &err)) {
       showError(err);
       return;
     }
@@ -339,11 +383,70 @@ void Viewer::drawFrame(int w, int h) {
     const CameraMatrices m = cameraMatrices(camera_.pose(w, h), w, h, renderer_.reversedZ());
     renderer_.draw(m, target_.drawFramebuffer(), w, h);
   } else {
-    glBindFramebuffer(GL_FRAMEBUFFER, target_.drawFramebuffer());
-    glClearColor(0.2f, 0.2f, 0.2f, 1.0f);
-    glClear(GL_COLOR_BUFFER_BIT);
+    clearNoScene(target_.drawFramebuffer());
   }
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, target_.drawFramebuffer());
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
+// At rest: the picture of `gltf-preview render` (--ssaa, --msaa and their defaults), drawn and
+// read back by the same SupersampledTarget, uploaded once into still_fbo_ for present().
+// False (the one-sample picture stays) where the supersampled target cannot be made.
+bool Viewer::drawStill(int w, int h) {
+  if (w == still_failed_w_ && h == still_failed_h_) return false;
+  const Clock::time_point t0 = Clock::now();
+  if (full_.width() != w || full_.height() != h) {
+    std::string err;
+    if (!full_.create(w, h, glSsaa(o_), glMsaa(o_), &err)) {
+      still_failed_w_ = w;
+      still_failed_h_ = h;
+      full_ = SupersampledTarget();
+      showError("the full-quality frame (--ssaa " + std::to_string(glSsaa(o_)) + "): " + err);
+      return false;
+    }
+  }
+  const bool scene = doc_.hasScene() && renderer_has_scene_;
+  std::vector<uint8_t> bottom_up;
+  if (scene) {
+    full_.draw(renderer_, camera_.pose(w, h));
+    const std::vector<uint8_t> px = full_.read();
+    // The picture is top row first; textures are bottom row first.
+    bottom_up.resize(px.size());
+    const size_t row = size_t(w) * 4;
+    for (int y = 0; y < h; ++y)
+      std::memcpy(bottom_up.data() + size_t(y) * row, px.data() + size_t(h - 1 - y) * row, row);
+  }
+  if (!still_tex_) {
+    still_tex_ = gl::makeTexture();
+    still_fbo_ = gl::makeFramebuffer();
+  }
+  glBindTexture(GL_TEXTURE_2D, still_tex_.id());
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);  // RGBA rows are whole multiples of 4 bytes
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+               scene ? bottom_up.data() : nullptr);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glBindTexture(GL_TEXTURE_2D, 0);
+  glBindFramebuffer(GL_FRAMEBUFFER, still_fbo_.id());
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, still_tex_.id(), 0);
+  const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  if (status != GL_FRAMEBUFFER_COMPLETE) {
+    still_failed_w_ = w;
+    still_failed_h_ = h;
+    showError("the full-quality frame's framebuffer is incomplete (status " + std::to_string(status) + ")");
+    return false;
+  }
+  if (!scene) clearNoScene(still_fbo_.id());
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  still_ms_ = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  still_ = true;
+  updateTitle();
+  return true;
+}
+
+// Blits the picture at rest, or else the last one-sample picture, to the window's back buffer.
+void Viewer::present(int w, int h) {
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, still_ ? still_fbo_.id() : target_.drawFramebuffer());
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
   glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
@@ -377,9 +480,9 @@ void Viewer::onKey(int key) {
       settings_.tangent_frame = nextTangentFrame(settings_.tangent_frame);
       updateSettings();
       break;
-    case GLFW_KEY_F: camera_.frame(w, h); updateTitle(); break;
-    case GLFW_KEY_R: camera_.reset(); updateTitle(); break;
-    case GLFW_KEY_C: camera_.cycle(); updateTitle(); break;
+    case GLFW_KEY_F: camera_.frame(w, h); pictureChanged(); updateTitle(); break;
+    case GLFW_KEY_R: camera_.reset(); pictureChanged(); updateTitle(); break;
+    case GLFW_KEY_C: camera_.cycle(); pictureChanged(); updateTitle(); break;
     case GLFW_KEY_S: screenshot_requested_ = true; break;
     case GLFW_KEY_H: std::cout << kKeysText << std::flush; break;
     case GLFW_KEY_ESCAPE: case GLFW_KEY_Q: glfwSetWindowShouldClose(window_.handle(), GLFW_TRUE); break;
@@ -409,6 +512,7 @@ void Viewer::installCallbacks() {
     v->last_x_ = x;
     v->last_y_ = y;
     if (v->drag_button_ < 0 || !v->doc_.hasScene()) return;
+    v->pictureChanged();
     int ww = 1, wh = 1;
     glfwGetWindowSize(w, &ww, &wh);
     if (v->drag_button_ == GLFW_MOUSE_BUTTON_LEFT) {
@@ -424,7 +528,9 @@ void Viewer::installCallbacks() {
   });
   glfwSetScrollCallback(win, [](GLFWwindow* w, double, double yoffset) {
     auto* v = static_cast<Viewer*>(glfwGetWindowUserPointer(w));
-    if (v->doc_.hasScene()) v->camera_.dolly(yoffset, v->fb_w_, v->fb_h_);
+    if (!v->doc_.hasScene()) return;
+    v->camera_.dolly(yoffset, v->fb_w_, v->fb_h_);
+    v->pictureChanged();
   });
   glfwSetDropCallback(win, [](GLFWwindow* w, int count, const char** paths) {
     auto* v = static_cast<Viewer*>(glfwGetWindowUserPointer(w));
@@ -475,9 +581,13 @@ int Viewer::run() {
   enum class Resize { None, Pending, Waiting, Done } resize = resize_w_ > 0 ? Resize::Pending : Resize::None;
   int frames_at_final_size = 0;
   int frame = 0;
+  int shown_w = 0, shown_h = 0;  // the framebuffer size of the last frame
+  bool last_moving = false;      // the last frame drew one sample per pixel
   Clock::time_point last_swap = Clock::now();
   while (!window_.shouldClose()) {
-    glfwPollEvents();
+    // At rest nothing is drawn until an event (or a file change, polled) changes the picture.
+    if (still_ && !scripted()) glfwWaitEventsTimeout(0.1);
+    else glfwPollEvents();
     if (watcher_.changed()) reload_at_ = Clock::now() + std::chrono::milliseconds(150);
     // Debounced: a save often arrives as several events (write, rename, attributes).
     if (reload_at_ && Clock::now() >= *reload_at_) {
@@ -499,13 +609,25 @@ int Viewer::run() {
       glfwWaitEventsTimeout(0.1);
       continue;
     }
+    if (fb_w_ != shown_w || fb_h_ != shown_h) {  // a resize changes the picture too
+      pictureChanged();
+      shown_w = fb_w_;
+      shown_h = fb_h_;
+    }
     const bool last = scripted() && frame + 1 >= o_.frames &&
                       doc_.loads() - 1 >= script_.until_reloads &&
                       (resize == Resize::None || (resize == Resize::Done && frames_at_final_size >= 1));
-    const bool capture = screenshot_requested_ || (last && !o_.screenshot.empty());
-    const std::string shot_path = capture ? (last ? o_.screenshot : nextScreenshotPath()) : "";
-    screenshot_requested_ = false;
-    drawFrame(fb_w_, fb_h_);
+    // A scripted run's frames stand for a moving picture until its last, which is at rest.
+    const bool rest = scripted() ? last : Clock::now() - changed_at_ >= kSettle;
+    const bool moving = !rest || (!still_ && !drawStill(fb_w_, fb_h_));
+    if (moving) drawMoving(fb_w_, fb_h_);
+    if (last && !still_) return kGl;  // the error is on stderr already
+    present(fb_w_, fb_h_);
+    // Screenshots are of the picture at rest: S waits for it.
+    const bool capture = rest && (screenshot_requested_ || (last && !o_.screenshot.empty()));
+    const std::string shot_path =
+        !capture ? "" : last && !o_.screenshot.empty() ? o_.screenshot : nextScreenshotPath();
+    if (capture) screenshot_requested_ = false;
     std::vector<uint8_t> shot;
     if (capture && !front_readable_) shot = readWindow(GL_BACK, fb_w_, fb_h_);
     window_.swapBuffers();
@@ -514,11 +636,13 @@ int Viewer::run() {
     const Clock::time_point now = Clock::now();
     const double ms = std::chrono::duration<double, std::milli>(now - last_swap).count();
     last_swap = now;
-    if (frame > 1) {
+    // Frame times are those of one-sample frames, one after the other.
+    if (frame > 1 && moving && last_moving) {
       frame_ms_.push_back(ms);
       title_ms_sum_ += ms;
       ++title_frames_;
     }
+    last_moving = moving;
     if (now - title_updated_ > std::chrono::milliseconds(500) && title_frames_ > 0) {
       title_ms_ = title_ms_sum_ / title_frames_;
       title_ms_sum_ = 0;
@@ -544,8 +668,9 @@ int Viewer::run() {
     const TimingSummary s = summarizeTimings(std::vector<double>(frame_ms_.begin() + long(warmup), frame_ms_.end()));
     std::fprintf(stderr,
                  "{\"frames\": %d, \"measured_frames\": %zu, \"width\": %d, \"height\": %d, "
-                 "\"frame_ms_median\": %.3f, \"frame_ms_min\": %.3f, \"frame_ms_max\": %.3f}\n",
-                 frame, s.count, fb_w_, fb_h_, s.median, s.min, s.max);
+                 "\"frame_ms_median\": %.3f, \"frame_ms_min\": %.3f, \"frame_ms_max\": %.3f, "
+                 "\"ssaa\": %d, \"msaa\": %d, \"still_frame_ms\": %.3f}\n",
+                 frame, s.count, fb_w_, fb_h_, s.median, s.min, s.max, glSsaa(o_), glMsaa(o_), still_ms_);
   }
   return exit_code_;
 }
@@ -601,7 +726,6 @@ int main(int argc, char** argv) {
     std::cerr << "gltf-preview-view: " << e << " (see --help)\n";
     return kUsage;
   }
-  if (o.ssaa > 1) std::cerr << "gltf-preview-view: --ssaa is not applied in the window (it renders at --ssaa 1)\n";
   if (o.camera == "all") std::cerr << "gltf-preview-view: --camera all: starting with the first camera (C cycles)\n";
   return Viewer(o, script).run();
 }
