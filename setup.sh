@@ -13,9 +13,10 @@ jobs="${GP_JOBS:-$(nproc)}"
 packages=(build-essential cmake pkg-config libtinygltf-dev libopenimageio-dev libglm-dev
           libosmesa6-dev libglfw3-dev libstb-dev nlohmann-json3-dev python3-glad libgtest-dev)
 if [[ "$mode" == test ]]; then
-  # The window tests (Xvfb), the glTF validator (node), the assimp corpus, the sanitizer build
-  # (clang, its runtimes, and llvm-14 for llvm-symbolizer) and the fuzz harness.
-  packages+=(xvfb xauth assimp-testmodels clang libclang-rt-14-dev llvm-14)
+  # The window tests (Xvfb, and xdotool for real input events), the glTF validator (node), the
+  # assimp corpus, the sanitizer build (clang, its runtimes, and llvm-14 for llvm-symbolizer)
+  # and the fuzz harness.
+  packages+=(xvfb xauth xdotool assimp-testmodels clang libclang-rt-14-dev llvm-14)
   # node and npm for the glTF validator: Debian's packages unless another install provides them.
   command -v node >/dev/null && command -v npm >/dev/null || packages+=(nodejs npm)
 fi

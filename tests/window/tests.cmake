@@ -85,6 +85,14 @@ else()
             $<TARGET_FILE:gltf-preview-view> $<TARGET_FILE:gltf-preview> ${CMAKE_SOURCE_DIR}
             ${GP_WINDOW_OUT}/reload)
   set_tests_properties(window.reload_keeps_camera PROPERTIES LABELS window TIMEOUT 400 RESOURCE_LOCK xvfb)
+  # Real X input (xdotool): a quick drag whose press, motion and release are handled in one
+  # poll orbits as far as the same drag spread out; S at rest is the default render exactly.
+  # (xdotool is a test package of setup.sh; without it the test fails and says so.)
+  add_test(NAME window.quick_drag_orbits
+    COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/window_drag.sh ${GP_XVFB_RUN}
+            $<TARGET_FILE:gltf-preview-view> $<TARGET_FILE:gltf-preview> ${CMAKE_SOURCE_DIR}
+            ${GP_WINDOW_OUT}/drag)
+  set_tests_properties(window.quick_drag_orbits PROPERTIES LABELS window TIMEOUT 400 RESOURCE_LOCK xvfb)
   # Multisampled: the window at rest resolves the samples as the headless readback does.
   gp_window_test(nissibeach_msaa4 samples/nissibeach/nissibeach.gltf SIZE 300x300 ARGS --msaa 4 ALSO_SSAA1)
   # The bump-mapped sphere at 320 x 320, where one sample per pixel is visibly not `render`.

@@ -182,8 +182,10 @@ class Viewer {
   bool renderer_has_scene_ = false;
   bool camera_selected_ = false;
 
-  // Input state, in window coordinates.
+  // Input state, in window coordinates. The cursor position is the one the events carry (the
+  // cursor-position callbacks, in order), not the pointer's position when they are handled.
   int drag_button_ = -1;
+  bool cursor_known_ = false;
   double last_x_ = 0, last_y_ = 0;
   int fb_w_ = 0, fb_h_ = 0;
 
@@ -501,7 +503,14 @@ void Viewer::installCallbacks() {
     auto* v = static_cast<Viewer*>(glfwGetWindowUserPointer(w));
     if (action == GLFW_PRESS && v->drag_button_ < 0) {
       v->drag_button_ = button;
-      glfwGetCursorPos(w, &v->last_x_, &v->last_y_);
+      // The drag starts where the last cursor-position event put the cursor. Asking the X
+      // server (glfwGetCursorPos) gives where the pointer is now: after a quick flick, press,
+      // motion and release handled in one poll, that is already the end, and the drag would
+      // add up to nothing. Only before any cursor event is the server's answer the best one.
+      if (!v->cursor_known_) {
+        glfwGetCursorPos(w, &v->last_x_, &v->last_y_);
+        v->cursor_known_ = true;
+      }
     } else if (action == GLFW_RELEASE && button == v->drag_button_) {
       v->drag_button_ = -1;
     }
@@ -511,6 +520,7 @@ void Viewer::installCallbacks() {
     const double dx = x - v->last_x_, dy = y - v->last_y_;
     v->last_x_ = x;
     v->last_y_ = y;
+    v->cursor_known_ = true;
     if (v->drag_button_ < 0 || !v->doc_.hasScene()) return;
     v->pictureChanged();
     int ww = 1, wh = 1;
