@@ -14,9 +14,10 @@ packages=(build-essential cmake pkg-config libtinygltf-dev libopenimageio-dev li
           libosmesa6-dev libglfw3-dev libstb-dev nlohmann-json3-dev python3-glad libgtest-dev
           libpng-dev libturbojpeg0-dev libseccomp-dev)
 if [[ "$mode" == test ]]; then
-  # The window tests (Xvfb), the glTF validator (node), the assimp corpus, the sanitizer build
-  # (clang, its runtimes, and llvm-14 for llvm-symbolizer) and the fuzz harness.
-  packages+=(xvfb xauth assimp-testmodels clang libclang-rt-14-dev llvm-14)
+  # The window tests (Xvfb, and xdotool for real input events), the glTF validator (node), the
+  # assimp corpus, the sanitizer build (clang, its runtimes, and llvm-14 for llvm-symbolizer)
+  # and the fuzz harness.
+  packages+=(xvfb xauth xdotool assimp-testmodels clang libclang-rt-14-dev llvm-14)
   # node and npm for the glTF validator: Debian's packages unless another install provides them.
   command -v node >/dev/null && command -v npm >/dev/null || packages+=(nodejs npm)
 fi
