@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -12,6 +13,7 @@
 #include "reference/cpu_renderer.h"
 #include "orientation_cases.h"
 #include "run_cli.h"
+#include "test_files.h"
 
 namespace gp {
 namespace {
@@ -85,6 +87,23 @@ Scene oneMesh(std::vector<glm::vec3> positions, std::vector<glm::vec3> normals, 
   return scene;
 }
 
+constexpr double kPiD = 3.14159265358979323846;
+
+// The 12 triangles of the box whose corner i is (x, y, z) = (bit 0, bit 1, bit 2) of i,
+// counter-clockwise seen from outside.
+std::vector<uint32_t> closedBox() {
+  std::vector<uint32_t> idx;
+  for (int axis = 0; axis < 3; ++axis)
+    for (int side = 0; side < 2; ++side) {
+      const uint32_t a = 1u << ((axis + 1) % 3), b = 1u << ((axis + 2) % 3), o = side ? 1u << axis : 0u;
+      const uint32_t q[4] = {o, o | a, o | a | b, o | b};
+      // (a, b, axis) is a right-handed triple: q runs counter-clockwise seen from +axis.
+      if (side) idx.insert(idx.end(), {q[0], q[1], q[2], q[0], q[2], q[3]});
+      else idx.insert(idx.end(), {q[0], q[2], q[1], q[0], q[3], q[2]});
+    }
+  return idx;
+}
+
 TEST(ReferenceRenderer, RefusesAGeometryThatIsNotASphere) {
   // An octahedron stretched along x: its vertices are at 2 and 1 from the centroid.
   const std::vector<glm::vec3> p = {{2, 0, 0}, {-2, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
@@ -99,7 +118,7 @@ TEST(ReferenceRenderer, RefusesAGeometryThatIsNotASphere) {
     corners.push_back(glm::vec3(i & 1 ? 2.0f : -2.0f, i & 2 ? 1.0f : -1.0f, i & 4 ? 1.0f : -1.0f));
     flat.push_back(glm::vec3(i & 1 ? 1.0f : -1.0f, 0.0f, 0.0f));
   }
-  const std::vector<uint32_t> box = {0, 2, 6, 0, 6, 4, 1, 5, 7, 1, 7, 3};
+  const std::vector<uint32_t> box = closedBox();
   err.clear();
   EXPECT_FALSE(fitSphere(oneMesh(corners, flat, box), 1e-3, &fit, &err));
   EXPECT_NE(err.find("normals"), std::string::npos) << err;
@@ -110,7 +129,126 @@ TEST(ReferenceRenderer, RefusesAGeometryThatIsNotASphere) {
   EXPECT_NEAR(fit.radius, std::sqrt(6.0), 1e-6);
 }
 
-// The background at the image centre is the texel in the camera's forward direction: aim
+// A UV sphere as third-party generators write it (three.js SphereGeometry, and others
+// alike): rings 0..rings of segments + 1 vertices each (the seam repeated), each pole vertex
+// repeated once per segment, positions computed in double and stored as float, so that the
+// south pole's copies differ in their last bits (sin(pi) is 1.2e-16, not 0) while the north
+// pole's are equal. `theta_end` below pi leaves the sphere open (a cap, a hemisphere).
+Scene thirdPartyUvSphere(int segments, int rings, double theta_end = kPiD) {
+  std::vector<glm::vec3> p, n;
+  std::vector<uint32_t> idx;
+  for (int iy = 0; iy <= rings; ++iy)
+    for (int ix = 0; ix <= segments; ++ix) {
+      const double u = double(ix) / segments, theta = theta_end * iy / rings;
+      const glm::dvec3 d(-std::cos(u * 2.0 * kPiD) * std::sin(theta), std::cos(theta),
+                         std::sin(u * 2.0 * kPiD) * std::sin(theta));
+      p.push_back(glm::vec3(d));
+      n.push_back(glm::vec3(glm::normalize(d)));
+    }
+  const bool closed = theta_end >= kPiD;
+  for (int iy = 0; iy < rings; ++iy)
+    for (int ix = 0; ix < segments; ++ix) {
+      const uint32_t row = uint32_t(segments + 1);
+      const uint32_t a = uint32_t(iy) * row + uint32_t(ix) + 1, b = uint32_t(iy) * row + uint32_t(ix);
+      const uint32_t c = uint32_t(iy + 1) * row + uint32_t(ix), d = uint32_t(iy + 1) * row + uint32_t(ix) + 1;
+      if (iy != 0) idx.insert(idx.end(), {a, b, d});
+      if (iy != rings - 1 || !closed) idx.insert(idx.end(), {b, c, d});
+    }
+  return oneMesh(p, n, idx);
+}
+
+TEST(ReferenceRenderer, FitsAUvSphereWithRepeatedPoles) {
+  const Scene scene = thirdPartyUvSphere(128, 64);
+  ASSERT_EQ(scene.meshes[0].primitives[0].positions.size(), 8385u);
+  SphereFit fit;
+  std::string err;
+  ASSERT_TRUE(fitSphere(scene, 1e-3, &fit, &err)) << err;
+  EXPECT_NEAR(glm::length(fit.center), 0.0, 1e-6);
+  EXPECT_NEAR(fit.radius, 1.0, 1e-6);
+  EXPECT_LT(fit.max_deviation, 1e-6);
+}
+
+TEST(ReferenceRenderer, FitsASphereUnderATransformedNode) {
+  Scene scene = thirdPartyUvSphere(64, 32);
+  const glm::dvec3 t(3.0, -2.0, 5.0);
+  scene.instances[0].world = glm::translate(glm::dmat4(1.0), t) *
+                             glm::rotate(glm::dmat4(1.0), 0.7, glm::normalize(glm::dvec3(1, 2, 3))) *
+                             glm::scale(glm::dmat4(1.0), glm::dvec3(2.5));
+  SphereFit fit;
+  std::string err;
+  ASSERT_TRUE(fitSphere(scene, 1e-3, &fit, &err)) << err;
+  EXPECT_NEAR(glm::distance(fit.center, t), 0.0, 1e-5);
+  EXPECT_NEAR(fit.radius, 2.5, 1e-5);
+}
+
+TEST(ReferenceRenderer, FitsASubdividedTetrahedron) {
+  // A regular tetrahedron, each face split into 4 three times, every vertex pushed out to
+  // the unit sphere: 256 triangles, vertices unevenly spread (crowded near the corners).
+  std::vector<glm::vec3> tri;
+  const glm::vec3 v[4] = {glm::normalize(glm::vec3(1, 1, 1)), glm::normalize(glm::vec3(1, -1, -1)),
+                          glm::normalize(glm::vec3(-1, 1, -1)), glm::normalize(glm::vec3(-1, -1, 1))};
+  for (const auto& f : {glm::ivec3(0, 1, 2), glm::ivec3(0, 3, 1), glm::ivec3(0, 2, 3), glm::ivec3(1, 3, 2)})
+    tri.insert(tri.end(), {v[f.x], v[f.y], v[f.z]});
+  for (int level = 0; level < 3; ++level) {
+    std::vector<glm::vec3> next;
+    for (size_t t = 0; t < tri.size(); t += 3) {
+      const glm::vec3 a = tri[t], b = tri[t + 1], c = tri[t + 2];
+      const glm::vec3 ab = glm::normalize(a + b), bc = glm::normalize(b + c), ca = glm::normalize(c + a);
+      next.insert(next.end(), {a, ab, ca, ab, b, bc, ca, bc, c, ab, bc, ca});
+    }
+    tri = std::move(next);
+  }
+  std::vector<uint32_t> idx(tri.size());
+  for (size_t i = 0; i < idx.size(); ++i) idx[i] = uint32_t(i);
+  Scene scene = oneMesh(tri, tri, idx);
+  scene.instances[0].world = glm::translate(glm::dmat4(1.0), glm::dvec3(0.5, 0.25, -1.0));
+  SphereFit fit;
+  std::string err;
+  ASSERT_TRUE(fitSphere(scene, 1e-3, &fit, &err)) << err;
+  EXPECT_NEAR(glm::distance(fit.center, glm::dvec3(0.5, 0.25, -1.0)), 0.0, 1e-6);
+  EXPECT_NEAR(fit.radius, 1.0, 1e-6);
+}
+
+TEST(ReferenceRenderer, RefusesACubeAnEllipsoidAndAHemisphere) {
+  SphereFit fit;
+  std::string err;
+  // A unit cube as exporters write it: 24 vertices, flat normals. Its corners lie on a sphere.
+  std::vector<glm::vec3> p, n;
+  std::vector<uint32_t> idx;
+  for (int axis = 0; axis < 3; ++axis)
+    for (float sign : {-1.0f, 1.0f}) {
+      glm::vec3 normal(0.0f), u(0.0f), w(0.0f);
+      normal[axis] = sign;
+      u[(axis + 1) % 3] = 1.0f;
+      w[(axis + 2) % 3] = 1.0f;
+      const uint32_t base = uint32_t(p.size());
+      for (const auto& c : {-u - w, u - w, u + w, -u + w}) {
+        p.push_back(normal + c);
+        n.push_back(normal);
+      }
+      // Counter-clockwise seen from outside.
+      if (sign > 0) idx.insert(idx.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+      else idx.insert(idx.end(), {base, base + 2, base + 1, base, base + 3, base + 2});
+    }
+  EXPECT_FALSE(fitSphere(oneMesh(p, n, idx), 1e-3, &fit, &err));
+  EXPECT_NE(err.find("shape.gltf: meshes[0].primitives[0]: the geometry is not a sphere"), std::string::npos) << err;
+
+  // A sphere scaled 1.05 along x by its node: an ellipsoid.
+  Scene ellipsoid = thirdPartyUvSphere(64, 32);
+  ellipsoid.instances[0].world = glm::scale(glm::dmat4(1.0), glm::dvec3(1.05, 1.0, 1.0));
+  err.clear();
+  EXPECT_FALSE(fitSphere(ellipsoid, 1e-3, &fit, &err));
+  EXPECT_NE(err.find("a vertex is off by"), std::string::npos) << err;
+
+  // The upper half of a sphere, open at the equator: every vertex on the unit sphere,
+  // radial normals, but half the sphere is not there.
+  err.clear();
+  EXPECT_FALSE(fitSphere(thirdPartyUvSphere(64, 16, kPiD / 2.0), 1e-3, &fit, &err));
+  EXPECT_NE(err.find("the geometry is not a sphere"), std::string::npos) << err;
+  EXPECT_NE(err.find("50.0 % of the sphere"), std::string::npos) << err;
+}
+
+// The background at the image centre// The background at the image centre is the texel in the camera's forward direction: aim
 // at the centre of texel (col, row) of the px face of the worksheet map and expect it exactly.
 TEST(ReferenceRenderer, BackgroundCentreIsTheForwardTexel) {
   const Scene scene = load("samples/worksheet/worksheet.gltf");
@@ -228,6 +366,42 @@ TEST(ReferenceRenderer, TransparentBackgroundHasCoverageAlpha) {
   // Sphere of angular radius asin(1/5) in a 30-degree field: ~pi (64 * tan(asin 0.2) / (2 tan 15))^2.
   const double r_px = 32.0 * std::tan(std::asin(0.2)) / std::tan(glm::radians(15.0));
   EXPECT_NEAR(full + 0.5 * partial, 3.14159 * r_px * r_px, 0.03 * 3.14159 * r_px * r_px);
+}
+
+// The command line on such a sphere, as a file: the whole path of the report (exit 0, not 5).
+TEST(ReferenceRenderer, CommandLineRendersAThirdPartyUvSphere) {
+  const Primitive prim = thirdPartyUvSphere(128, 64).meshes[0].primitives[0];
+  const std::filesystem::path dir = test::scratchDir("reference", "uv_sphere");
+  std::ofstream bin(dir / "sphere.bin", std::ios::binary);
+  const size_t vbytes = prim.positions.size() * sizeof(glm::vec3), ibytes = prim.indices.size() * 4;
+  bin.write(reinterpret_cast<const char*>(prim.positions.data()), std::streamsize(vbytes));
+  bin.write(reinterpret_cast<const char*>(prim.normals.data()), std::streamsize(vbytes));
+  bin.write(reinterpret_cast<const char*>(prim.indices.data()), std::streamsize(ibytes));
+  bin.close();
+  glm::vec3 lo(1e30f), hi(-1e30f);
+  for (const auto& q : prim.positions) {
+    lo = glm::min(lo, q);
+    hi = glm::max(hi, q);
+  }
+  char bounds[160];
+  std::snprintf(bounds, sizeof bounds, "\"min\": [%.9g, %.9g, %.9g], \"max\": [%.9g, %.9g, %.9g]", lo.x, lo.y,
+                lo.z, hi.x, hi.y, hi.z);
+  const std::string n = std::to_string(prim.positions.size()), v = std::to_string(vbytes);
+  std::ofstream(dir / "sphere.gltf")
+      << R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+  "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1}, "indices": 2}]}],
+  "accessors": [{"bufferView": 0, "componentType": 5126, "count": )" << n << R"(, "type": "VEC3", )" << bounds << R"(},
+                {"bufferView": 1, "componentType": 5126, "count": )" << n << R"(, "type": "VEC3"},
+                {"bufferView": 2, "componentType": 5125, "count": )" << prim.indices.size() << R"(, "type": "SCALAR"}],
+  "bufferViews": [{"buffer": 0, "byteLength": )" << v << R"(}, {"buffer": 0, "byteOffset": )" << v
+      << R"(, "byteLength": )" << v << R"(}, {"buffer": 0, "byteOffset": )" << 2 * vbytes << R"(, "byteLength": )"
+      << ibytes << R"(}],
+  "buffers": [{"byteLength": )" << 2 * vbytes + ibytes << R"(, "uri": "sphere.bin"}]})";
+  const std::string out = (dir / "sphere.png").string();
+  const test::CliResult r =
+      test::runCli("render " + (dir / "sphere.gltf").string() + " --renderer cpu --size 32 --ssaa 1 -o " + out);
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(out));
 }
 
 // --renderer cpu creates no GL context and refuses a triangle with exit 5.

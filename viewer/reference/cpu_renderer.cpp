@@ -223,8 +223,44 @@ glm::dvec3 environmentReference(const Scene& scene, const glm::dvec3& d, const g
   return background_linear;
 }
 
+namespace {
+
+// Solves the 4 x 4 system m x = b by Gaussian elimination with partial pivoting. False when
+// a pivot is below `tiny` (the points do not fix a sphere: coplanar, collinear, too few).
+bool solve4(std::array<std::array<double, 5>, 4> m, double tiny, std::array<double, 4>* x) {
+  for (int c = 0; c < 4; ++c) {
+    int best = c;
+    for (int r = c + 1; r < 4; ++r)
+      if (std::abs(m[size_t(r)][size_t(c)]) > std::abs(m[size_t(best)][size_t(c)])) best = r;
+    if (!(std::abs(m[size_t(best)][size_t(c)]) > tiny)) return false;
+    std::swap(m[size_t(c)], m[size_t(best)]);
+    for (int r = c + 1; r < 4; ++r) {
+      const double f = m[size_t(r)][size_t(c)] / m[size_t(c)][size_t(c)];
+      for (int k = c; k < 5; ++k) m[size_t(r)][size_t(k)] -= f * m[size_t(c)][size_t(k)];
+    }
+  }
+  for (int r = 3; r >= 0; --r) {
+    double v = m[size_t(r)][4];
+    for (int k = r + 1; k < 4; ++k) v -= m[size_t(r)][size_t(k)] * (*x)[size_t(k)];
+    (*x)[size_t(r)] = v / m[size_t(r)][size_t(r)];
+  }
+  return true;
+}
+
+// The solid angle of triangle (a, b, c) seen from the origin, signed by its winding
+// (Van Oosterom and Strackee, 1983).
+double solidAngle(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) {
+  const double la = glm::length(a), lb = glm::length(b), lc = glm::length(c);
+  const double num = glm::dot(a, glm::cross(b, c));
+  const double den = la * lb * lc + glm::dot(a, b) * lc + glm::dot(a, c) * lb + glm::dot(b, c) * la;
+  return 2.0 * std::atan2(num, den);
+}
+
+}  // namespace
+
 bool fitSphere(const Scene& scene, double tolerance, SphereFit* out, std::string* err) {
   std::vector<std::array<double, 3>> points;
+  std::vector<glm::dvec3> corners;  // every triangle's world-space corners, three by three
   const Primitive* first = nullptr;
   SphereFit fit;
   for (size_t i = 0; i < scene.instances.size(); ++i) {
@@ -246,6 +282,7 @@ bool fitSphere(const Scene& scene, double tolerance, SphereFit* out, std::string
       for (uint32_t idx : prim.indices) {
         const glm::dvec3 w(inst.world * glm::dvec4(glm::dvec3(prim.positions[idx]), 1.0));
         points.push_back({w.x, w.y, w.z});
+        corners.push_back(w);
       }
     }
   }
@@ -253,24 +290,64 @@ bool fitSphere(const Scene& scene, double tolerance, SphereFit* out, std::string
     *err = scene.file + ": the scene has no triangles, so no sphere for the reference renderer";
     return false;
   }
-  // Distinct positions only: duplicated seam and pole vertices would pull the centroid.
+  auto notASphere = [&](const std::string& why) {
+    *err = scene.file + ": " + first->path + ": the geometry is not a sphere (" + why +
+           "); the reference renderer draws spheres only";
+    return false;
+  };
   std::sort(points.begin(), points.end());
   points.erase(std::unique(points.begin(), points.end()), points.end());
-  glm::dvec3 sum(0.0);
-  for (const auto& p : points) sum += glm::dvec3(p[0], p[1], p[2]);
-  fit.center = sum / double(points.size());
+  // The centre: a least-squares sphere through the distinct positions, |p|^2 = 2 c.p + e with
+  // e = r^2 - |c|^2, not their centroid: a generator that repeats each pole vertex once per
+  // segment (each with its own float rounding) or crowds vertices anywhere moves a centroid,
+  // not a fitted sphere. Solved about the bounding-box centre in units of its half extent.
+  glm::dvec3 lo(points[0][0], points[0][1], points[0][2]), hi = lo;
+  for (const auto& p : points) {
+    lo = glm::min(lo, glm::dvec3(p[0], p[1], p[2]));
+    hi = glm::max(hi, glm::dvec3(p[0], p[1], p[2]));
+  }
+  const glm::dvec3 origin = 0.5 * (lo + hi);
+  const double half = 0.5 * std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
+  std::array<std::array<double, 5>, 4> normal{};
+  for (const auto& p : points) {
+    const glm::dvec3 q = (glm::dvec3(p[0], p[1], p[2]) - origin) / std::max(half, 1e-300);
+    const std::array<double, 4> row = {2.0 * q.x, 2.0 * q.y, 2.0 * q.z, 1.0};
+    const double rhs = glm::dot(q, q);
+    for (size_t r = 0; r < 4; ++r) {
+      for (size_t c = 0; c < 4; ++c) normal[r][c] += row[r] * row[c];
+      normal[r][4] += row[r] * rhs;
+    }
+  }
+  std::array<double, 4> x{};
+  if (points.size() < 4 || !(half > 0.0) || !solve4(normal, 1e-9 * double(points.size()), &x))
+    return notASphere("its vertices do not span a sphere");
+  fit.center = origin + half * glm::dvec3(x[0], x[1], x[2]);
   double mean = 0.0;
   for (const auto& p : points) mean += glm::distance(glm::dvec3(p[0], p[1], p[2]), fit.center);
   fit.radius = mean / double(points.size());
   for (const auto& p : points)
     fit.max_deviation = std::max(fit.max_deviation,
                                  std::abs(glm::distance(glm::dvec3(p[0], p[1], p[2]), fit.center) - fit.radius));
-  if (points.size() < 4 || !(fit.radius > 0.0) || fit.max_deviation > tolerance * fit.radius) {
+  if (!(fit.radius > 0.0) || !(fit.max_deviation <= tolerance * fit.radius)) {
     char buf[160];
     std::snprintf(buf, sizeof buf, "%.3g", fit.max_deviation / std::max(fit.radius, 1e-300));
-    *err = scene.file + ": " + first->path + ": the geometry is not a sphere (a vertex is off by " + buf +
-           " of the radius from the centroid); the reference renderer draws spheres only";
-    return false;
+    return notASphere(std::string("a vertex is off by ") + buf + " of the radius from the fitted sphere");
+  }
+  // The whole sphere: seen from the centre, the triangles cover every direction once. A
+  // closed surface around the centre sums to 4 pi whatever its tessellation; a hemisphere or
+  // a cap, whose vertices lie on a sphere too, covers less.
+  double signed_sum = 0.0, unsigned_sum = 0.0;
+  for (size_t t = 0; t + 2 < corners.size(); t += 3) {
+    const double a = solidAngle(corners[t] - fit.center, corners[t + 1] - fit.center, corners[t + 2] - fit.center);
+    signed_sum += a;
+    unsigned_sum += std::abs(a);
+  }
+  const double full = 4.0 * kPi;
+  if (std::abs(unsigned_sum - full) > 1e-3 * full || std::abs(std::abs(signed_sum) - full) > 1e-3 * full) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%.1f %%", 100.0 * std::abs(signed_sum) / full);
+    return notASphere(std::string("its triangles close ") + buf +
+                      " of the sphere around the fitted centre, not all of it once");
   }
   // Radial normals too: a box's corners are equidistant from its centre, its normals are not.
   for (const MeshInstance& inst : scene.instances) {

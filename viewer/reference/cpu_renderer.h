@@ -23,11 +23,13 @@ struct SphereFit {
   int primitive = -1;          // its primitive (the material comes from it)
 };
 
-// Fits a sphere to the world-space vertices of every drawn primitive: centre = centroid of
-// the distinct positions, radius = their mean distance. False + `err` (a sentence naming
-// the file) when a vertex is off by more than `tolerance` * radius, when a vertex normal is
-// more than 8 degrees off the radial direction, when there is no geometry, or when
-// primitives use different materials or transforms.
+// Fits a sphere to the world-space vertices of every drawn primitive: centre = the
+// least-squares sphere through the distinct positions (repeated or crowded vertices do not
+// move it), radius = their mean distance from it. False + `err` (a sentence naming the file)
+// when a vertex is off by more than `tolerance` * radius, when the triangles do not close the
+// sphere around that centre (a hemisphere, a cap, a hole), when a vertex normal is more than
+// 8 degrees off the radial direction, when there is no geometry, or when primitives use
+// different materials or transforms.
 bool fitSphere(const Scene& scene, double tolerance, SphereFit* out, std::string* err);
 
 struct ReferenceImage {
