@@ -165,8 +165,9 @@ TEST(AssetsRender, SamplerStateAndMipmapsOnTheTexture) {
 TEST(AssetsRender, DoubleSidedDrawsBackFacesWithTheNormalTowardTheEye) {
   // Part 1 shows the environment in the normal's direction: (0, 0.6, 0.8) is sky, the
   // unflipped (0, -0.6, -0.8) would be ground.
-  const test::Pixels back = draw(load("double_sided.gltf", 0), settings(1));
-  const test::Pixels front = draw(load("double_sided.gltf", 1), settings(1));
+  // Over Part 1's default background, #000000 (an env background is drawn in Part 1 too).
+  const test::Pixels back = draw(load("double_sided.gltf", 0), settings(1, BackgroundMode::Color));
+  const test::Pixels front = draw(load("double_sided.gltf", 1), settings(1, BackgroundMode::Color));
   const int y = kSize / 2, left = kSize / 2 - 12, right = kSize / 2 + 12;
   EXPECT_TRUE(near(back, left, y, {0, 0, 0}, 0)) << "the single-sided back face is culled";
   const uint8_t* p = back.at(right, y);

@@ -32,6 +32,40 @@ fs::path makeBatchFolder(const std::string& name) {
   return d;
 }
 
+// The --timings object of a run's output.
+nlohmann::json timingsOf(const std::string& out) {
+  const size_t at = out.rfind("{\"backend\"");
+  if (at == std::string::npos) return nlohmann::json::object();
+  return nlohmann::json::parse(out.substr(at, out.find('\n', at) - at));
+}
+
+// A batch in one process makes one GL context and compiles each shader variant once: two
+// copies of the worksheet and the built-in sphere compile what the worksheet and the sphere
+// compile alone (counted by --timings, not timed).
+TEST(Batch, ReusesTheContextAndCompiledVariants) {
+  const fs::path d = makeBatchFolder("reuse");
+  fs::remove(d / "in" / "b_broken.gltf");
+  fs::copy(GP_SOURCE_DIR "/samples/worksheet", d / "in" / "sub" / "d_worksheet");
+  std::string out;
+  ASSERT_EQ(run("render " + (d / "in/a_worksheet/worksheet.gltf").string() + " --size 32 --timings -o " +
+                    (d / "w.png").string(), &out), 0) << out;
+  const nlohmann::json one = timingsOf(out);
+  ASSERT_EQ(run("render " + (d / "in/sub/c_builtin/sphere.gltf").string() + " --size 32 --timings -o " +
+                    (d / "s.png").string(), &out), 0) << out;
+  const nlohmann::json other = timingsOf(out);
+  EXPECT_EQ(one["gl_contexts"], 1);
+  EXPECT_EQ(one["images_decoded"], 7);  // the normal map and six faces
+  EXPECT_EQ(one["shader_variants"], 2);  // the bump-mapped mirror and the background
+  EXPECT_EQ(other["images_decoded"], 0);
+  ASSERT_EQ(run("render " + (d / "in").string() + " --size 32 --timings --out-dir " + (d / "o").string(), &out), 0)
+      << out;
+  const nlohmann::json batch = timingsOf(out);
+  EXPECT_NE(out.find("3 files, 0 failed"), std::string::npos) << out;
+  EXPECT_EQ(batch["gl_contexts"], 1) << out;
+  EXPECT_EQ(batch["shader_variants"], one["shader_variants"].get<int>() + other["shader_variants"].get<int>()) << out;
+  EXPECT_EQ(batch["images_decoded"], 2 * one["images_decoded"].get<int>()) << out;
+}
+
 TEST(Batch, FolderKeepsGoingPastABrokenFileAndReports) {
   const fs::path d = makeBatchFolder("folder");
   std::string out;

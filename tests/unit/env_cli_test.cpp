@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iterator>
 
+#include "image.h"
 #include "run_cli.h"
 #include "test_files.h"
 
@@ -56,12 +57,28 @@ TEST(EnvCli, PanoramaInputErrors) {
   EXPECT_NE(r.output.find("neither a folder of six cube faces nor a panorama"), std::string::npos) << r.output;
 }
 
+// --env-size sets the cube faces a panorama is resampled to (-v names them); without it a
+// face is the panorama's width / 4.
 TEST(EnvCli, PanoramaFaceSize) {
   const fs::path d = scratch("env_size");
-  const Result r = run("render " + gp::test::sourcePath("samples/hdr/hdr.gltf") + " --env " + gp::test::sourcePath("samples/hdr/sky.hdr") +
-                       " --env-size 32 --size 64 -o " + (d / "a.png").string());
+  const std::string sky = gp::test::sourcePath("samples/hdr/sky.hdr");
+  const std::string args = "render " + gp::test::sourcePath("samples/hdr/hdr.gltf") + " --env " + sky + " --size 64 -v -o ";
+  Result r = run(args + (d / "a.png").string() + " --env-size 32");
   EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("environment " + sky + ": cube faces 32x32\n"), std::string::npos) << r.output;
   EXPECT_TRUE(fs::exists(d / "a.png"));
+  r = run(args + (d / "b.png").string() + " --env-size 48");
+  EXPECT_NE(r.output.find("environment " + sky + ": cube faces 48x48\n"), std::string::npos) << r.output;
+  EXPECT_NE(gp::test::fileBytes(d / "a.png"), gp::test::fileBytes(d / "b.png"));
+  gp::ImageProbe probe;
+  std::string err;
+  const std::string bytes = gp::test::fileBytes(sky);
+  ASSERT_TRUE(gp::probeImage(std::vector<uint8_t>(bytes.begin(), bytes.end()), sky, &probe, &err)) << err;
+  r = run(args + (d / "c.png").string());
+  EXPECT_NE(r.output.find("environment " + sky + ": cube faces " + std::to_string(probe.width / 4) + "x" +
+                          std::to_string(probe.width / 4) + "\n"),
+            std::string::npos)
+      << r.output;
 }
 
 // --timings has a "prefilter" stage; the second run reads the cache (-v says so) and

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <map>
 #include <optional>
 #include <sstream>
@@ -96,18 +97,24 @@ Options:
                           ($XDG_CACHE_HOME/gltf-preview, else ~/.cache/gltf-preview)
   --background env|none|#rrggbb
                           behind the scene: the environment, transparent, or a colour
-                          (default: Part 1 #000000, Parts 2-4 env)
+                          (default: Part 1 #000000, Parts 2-4 env; an explicit env is drawn
+                          in Part 1 too)
   --msaa N                multisample count (default 0: docs/error-vs-time.md)
   --ssaa N                supersampling factor per axis, averaged in linear light (default 2:
                           docs/error-vs-time.md; thumbnail 4; --renderer cpu: 4 x 4 rays)
+                          Both are lowered, with a warning, to what the GL context allows
+                          (its largest framebuffer and sample count); a --size over that
+                          largest framebuffer exits 1
   --reference FILE        compare with an expected image; on a mismatch write {out}.actual.png
-                          and {out}.diff.png beside the output and exit 4
+                          and {out}.diff.png beside the output and exit 4 (an image of another
+                          size is a mismatch too: exit 4, both sizes named)
   --tolerance L,P         fail when more than P % of pixels differ by more than L/255 in some
                           RGB channel (default 5,0.1)
   --backend auto|osmesa|egl
                           headless context (default auto: OSMesa, else EGL); a backend asked for
                           by name that cannot start exits 3
-  --timings               stage timings as one JSON object on stderr (with the backend used)
+  --timings               stage timings as one JSON object on stderr (with the backend used, and
+                          the counts of GL contexts made, shader variants compiled, images decoded)
   -j N                    a batch over N worker processes, each with its own context (default 1)
   --report FILE           per-file status and timings of a batch as JSON
   SCENE may be a folder (its .gltf/.glb files, recursively) or a list file (@FILE, *.txt,
@@ -139,6 +146,9 @@ double msSince(Clock::time_point t) {
 struct Timings {
   std::map<std::string, double> ms;
   std::string backend;  // the headless context that rendered, "" when none was made
+  // Counts over the whole run: GL contexts made, shader variants compiled, images decoded.
+  // A batch in one process makes one context and compiles each variant once.
+  int gl_contexts = 0, shader_variants = 0, images_decoded = 0;
   void add(const std::string& k, double v) { ms[k] += v; }
   std::string json() const {
     std::ostringstream s;
@@ -150,7 +160,8 @@ struct Timings {
       s << (first ? "" : ", ") << "\"" << k << "\": " << (it == ms.end() ? 0.0 : it->second);
       first = false;
     }
-    s << "}";
+    s << ", \"gl_contexts\": " << gl_contexts << ", \"shader_variants\": " << shader_variants
+      << ", \"images_decoded\": " << images_decoded << "}";
     return s.str();
   }
 };
@@ -262,6 +273,7 @@ class Headless {
       return false;
     }
     timings_.add("gl_context", msSince(t));
+    ++timings_.gl_contexts;
     timings_.backend = context_->backend();
     if (o_.verbosity >= 2) std::cerr << "gltf-preview: " << context_->description() << "\n";
     return true;
@@ -299,12 +311,16 @@ class Headless {
     // The loader times its image decoding; parse is the rest of the load.
     timings_.add("parse", msSince(t) - scene.decode_ms);
     timings_.add("image_decode", scene.decode_ms);
+    timings_.images_decoded += scene.decoded_images;
     if (!loaded) {
       std::cerr << le.message << "\n";
       return le.status == LoadStatus::Unsupported ? kUnsupported : kInput;
     }
     if (o_.verbosity >= 1)
       for (const auto& w : scene.warnings) std::cerr << "warning: " << input << ": " << w << "\n";
+    if (o_.verbosity >= 2 && scene.env_kind == EnvKind::Cube && scene.environment)
+      std::cerr << "gltf-preview: environment " << scene.environment->source << ": cube faces "
+                << scene.environment->faces[0].width << "x" << scene.environment->faces[0].height << "\n";
     // The CPU reference never creates a GL context.
     if (o_.renderer == "cpu") return renderCpu(input, scene);
     if (o_.roughness) prefilter(input, &scene);
@@ -329,6 +345,7 @@ class Headless {
     // setScene compiles the shader variants it needs; upload is the rest.
     timings_.add("upload", msSince(t) - renderer_.shaderCompileMs());
     timings_.add("shader_compile", renderer_.shaderCompileMs());
+    timings_.shader_variants = renderer_.compiledVariants();
     std::vector<NamedPose> poses;
     if (int c = cameraPoses(scene, input, &poses); c != kOk) return c;
     int code = kOk;
@@ -404,8 +421,8 @@ class Headless {
   int renderCamera(const std::string& input, const NamedPose& np, const std::string& out) {
     // Defaults from docs/error-vs-time.md: supersampling 2 x 2 cuts the error by 20-57 % for
     // 0-33 % more end-to-end time at 512 px; multisampling does not reduce it measurably here.
-    const int ssaa = o_.ssaa > 0 ? o_.ssaa : 2;
-    const int msaa = o_.msaa >= 0 ? o_.msaa : 0;
+    int ssaa = 0, msaa = 0;
+    if (int c = sampling(input, &ssaa, &msaa); c != kOk) return c;
     const int w = o_.width * ssaa, h = o_.height * ssaa;
     std::string err;
     OffscreenTarget target;
@@ -427,6 +444,36 @@ class Headless {
       return kGl;
     }
     return writeOutput(input, out, std::move(px));
+  }
+
+  // The supersampling factor and sample count of this render: --ssaa / --msaa (defaults 2 and
+  // 0), lowered to what the context allows (GL_MAX_RENDERBUFFER_SIZE, GL_MAX_TEXTURE_SIZE and
+  // GL_MAX_VIEWPORT_DIMS for width x ssaa and height x ssaa, GL_MAX_SAMPLES for msaa) with
+  // one warning line naming what is used. Exit 1 when even one sample per pixel does not fit.
+  int sampling(const std::string& input, int* ssaa, int* msaa) {
+    const int want_ssaa = o_.ssaa > 0 ? o_.ssaa : 2;
+    const int want_msaa = o_.msaa >= 0 ? o_.msaa : 0;
+    GLint rb = 0, tex = 0, samples = 0, vp[2] = {0, 0};
+    glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &rb);
+    glGetIntegerv(GL_MAX_TEXTURE_SIZE, &tex);
+    glGetIntegerv(GL_MAX_VIEWPORT_DIMS, vp);
+    glGetIntegerv(GL_MAX_SAMPLES, &samples);
+    const int max_w = std::min({rb, tex, vp[0]}), max_h = std::min({rb, tex, vp[1]});
+    if (o_.width > max_w || o_.height > max_h) {
+      std::cerr << "gltf-preview: " << input << ": --size " << o_.width << "x" << o_.height
+                << " is over this context's largest render of " << max_w << "x" << max_h
+                << " pixels (see --help)\n";
+      return kUsage;
+    }
+    *ssaa = std::max(1, std::min({want_ssaa, max_w / o_.width, max_h / o_.height}));
+    *msaa = want_msaa > 1 ? std::min(want_msaa, std::max(samples, 1)) : want_msaa;
+    if ((*ssaa != want_ssaa || *msaa != want_msaa) && !sampling_warned_ && o_.verbosity >= 1) {
+      sampling_warned_ = true;
+      std::cerr << "warning: " << input << ": this context renders at most " << max_w << "x" << max_h
+                << " pixels with " << samples << " samples; using --ssaa " << *ssaa << " --msaa " << *msaa
+                << " (asked for --ssaa " << want_ssaa << " --msaa " << want_msaa << ")\n";
+    }
+    return kOk;
   }
 
   // The CPU reference path of --renderer cpu: the same cameras, size, part and background.
@@ -487,6 +534,18 @@ class Headless {
     CompareStats st;
     std::string err;
     const std::string diff = stemPath(out) + ".diff.png";
+    // A reference of another size is a mismatch (exit 4); one that cannot be read is left to
+    // the comparison, which names what is wrong with it (exit 2).
+    std::ifstream ref_file(o_.reference, std::ios::binary);
+    const std::vector<uint8_t> ref_bytes((std::istreambuf_iterator<char>(ref_file)), std::istreambuf_iterator<char>());
+    ImageProbe probe;
+    std::string probe_err;
+    if (ref_file.is_open() && probeImage(ref_bytes, o_.reference, &probe, &probe_err) &&
+        (probe.width != o_.width || probe.height != o_.height)) {
+      std::fprintf(stderr, "%s: the render's size %dx%d differs from %s (%dx%d)\n", input.c_str(), o_.width,
+                   o_.height, o_.reference.c_str(), probe.width, probe.height);
+      return kMismatch;
+    }
     if (!compareImageFiles(out, o_.reference, failThreshold(o_.tolerance_level), "", &st, &err)) {
       std::cerr << input << ": " << err << "\n";
       return kInput;
@@ -509,6 +568,7 @@ class Headless {
   Renderer renderer_;
   Timings timings_;
   std::map<std::string, std::string> outputs_;  // a batch's output path of each input
+  bool sampling_warned_ = false;                 // the lowered --ssaa / --msaa warning is given once
 };
 
 int compareCommand(const Options& o) {
@@ -528,6 +588,12 @@ int compareCommand(const Options& o) {
       std::cerr << err << "\n";
       return kInput;
     }
+  if (a.width != b.width || a.height != b.height) {
+    // Images of two sizes do not match: a mismatch (exit 4), not an input error.
+    std::fprintf(stderr, "%s: size %dx%d differs from %s (%dx%d)\n", o.inputs[0].c_str(), a.width, a.height,
+                 o.inputs[1].c_str(), b.width, b.height);
+    return kMismatch;
+  }
   std::vector<uint8_t> mask;
   if (spec.kind != MaskKind::None) {
     // The coverage comes from a --background none render: A's alpha, else B's.

@@ -379,7 +379,7 @@ bool renderReference(const Scene& scene, const SphereFit& sphere, const RenderSe
   sh.transparent = bg.mode == BackgroundMode::Transparent;
   const glm::dvec3 clear = bg.mode == BackgroundMode::Color ? glm::dvec3(bg.color) : glm::dvec3(0.0);
   sh.background_linear = glm::dvec3(srgbToLinear(clear.x), srgbToLinear(clear.y), srgbToLinear(clear.z));
-  sh.env_background = settings.part >= 2 && bg.mode == BackgroundMode::Env && scene.env_kind != EnvKind::None;
+  sh.env_background = bg.mode == BackgroundMode::Env && scene.env_kind != EnvKind::None;
   if (scene.env_kind == EnvKind::Cube && scene.environment) {
     for (size_t f = 0; f < 6; ++f) {
       const Image& face = scene.environment->faces[f];

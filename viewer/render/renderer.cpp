@@ -404,8 +404,8 @@ bool Renderer::setScene(const Scene& scene, const RenderSettings& settings, std:
     }
     meshes_.push_back(std::move(gm));
   }
-  const bool background_pass = settings.part >= 2 && settings.background.mode == BackgroundMode::Env &&
-                               scene.env_kind != EnvKind::None;
+  // Part 1's default background is a colour (options.cpp); an explicit env is drawn in any part.
+  const bool background_pass = settings.background.mode == BackgroundMode::Env && scene.env_kind != EnvKind::None;
   if (background_pass && !program(auditedKey(backgroundKey(scene.env_kind), settings), err)) return false;
   const GLenum e = glGetError();
   if (e != GL_NO_ERROR) {
@@ -517,8 +517,7 @@ void Renderer::draw(const CameraMatrices& camera, unsigned fbo, int width, int h
   glCullFace(GL_BACK);
   glFrontFace(GL_CCW);
 
-  const bool background_pass = settings_.part >= 2 && bg.mode == BackgroundMode::Env &&
-                               scene_->env_kind != EnvKind::None;
+  const bool background_pass = bg.mode == BackgroundMode::Env && scene_->env_kind != EnvKind::None;
   if (env_cube_) {
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_CUBE_MAP, env_cube_.id());
