@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -65,9 +66,8 @@ Audit renderAudit(const Scene& scene, RenderSettings settings, const CameraPose&
   return a;
 }
 
-// The Khronos sample lives in the shared assets folder beside the checkout, not in the repo.
-constexpr const char* kNtm = "../shared/assets/NormalTangentMirrorTest/NormalTangentMirrorTest.glb";
-bool haveNtm() { return std::filesystem::exists(std::string(GP_SOURCE_DIR) + "/" + kNtm); }
+// The Khronos sample, copied into the repo with its licence (CC BY 4.0).
+constexpr const char* kNtm = "tests/data/NormalTangentMirrorTest/NormalTangentMirrorTest.glb";
 
 RenderSettings mirrorSettings(TangentFrameRequest frame = TangentFrameRequest::Auto) {
   RenderSettings s;
@@ -224,7 +224,6 @@ TEST(NumericsTangentFrame, GltfFrameReadsTangent) {
   EXPECT_EQ(tangentFrameFor(wp, &ws.materials[size_t(wp.material)], TangentFrameRequest::Auto), TangentFrame::Worksheet);
   EXPECT_EQ(wp.uv_tangents.size(), wp.positions.size()) << "the loader fills the uv frame's tangents";
   // Through the loader: a file with TANGENT picks the gltf frame under auto and reads it.
-  if (!haveNtm()) GTEST_SKIP() << kNtm << " is not there";
   Scene ntm = test::loadSource(kNtm);
   ASSERT_FALSE(ntm.meshes.empty());
   const Primitive& prim = ntm.meshes[0].primitives[0];
@@ -247,13 +246,12 @@ glm::dvec3 bumpedNormal(const Audit& a, int x, int y) {
 }
 
 // NormalTangentMirrorTest (Khronos sample, CC BY 4.0, Analytical Graphics, Inc., Ed Mackey;
-// /work/shared/assets/NormalTangentMirrorTest/SOURCE.md): tiles of hemispherical bumps, one
+// tests/data/NormalTangentMirrorTest/LICENSE.md): tiles of hemispherical bumps, one
 // column of real geometry and three normal-mapped columns with plain, v-mirrored and
 // u-mirrored UVs. Correct: every bump is raised, i.e. its normals lean away from the bump's
 // centre, on every tile. Checked per bump: the mean of dot(in-plane normal, outward unit
 // vector) over the bump's pixels is positive for every bump.
 TEST(NumericsTangentFrame, NormalTangentMirrorTest) {
-  if (!haveNtm()) GTEST_SKIP() << kNtm << " is not there";
   Scene scene = test::loadSource(kNtm);
   ASSERT_FALSE(scene.meshes.empty());
   CameraPose pose;
@@ -772,7 +770,6 @@ TEST(NumericsNanAudit, SamplesAndExtremesHaveNoNanOrInf) {
                  {kNtm, ""}};
   int renders = 0;
   for (const Sample& smp : samples) {
-    if (std::string(smp.file) == kNtm && !haveNtm()) continue;
     Scene scene = test::loadSource(smp.file, smp.env);
     std::vector<NamedPose> poses;
     std::string err;
@@ -839,24 +836,46 @@ namespace gp {
 namespace {
 
 // Every other scene the project ships (samples/*, tests/data/assets, builtin, the zero-length
-// normal file) in Parts 2 and 4 through both audits; files the loader refuses are skipped (the
-// loader tests own them).
+// normal file) in Parts 2 and 4 through both audits. Each file is named below, as one that
+// must load and draw or one the loader refuses (the loader tests own those), so that a scene
+// that stops loading fails here instead of being skipped.
 TEST(NumericsNanAudit, EveryLoadableTestSceneHasNoNanOrInf) {
   namespace fs = std::filesystem;
+  const std::set<std::string> drawn = {
+      "samples/hdr/hdr.gltf", "samples/nissibeach/nissibeach.gltf", "samples/rough/rough.gltf",
+      "samples/worksheet/worksheet.gltf", "tests/data/assets/alpha.gltf", "tests/data/assets/double_sided.gltf",
+      "tests/data/assets/mirrored.gltf", "tests/data/assets/no_scenes.gltf", "tests/data/assets/ortho_camera.gltf",
+      "tests/data/assets/points_lines.gltf", "tests/data/assets/quad_modes.gltf",
+      "tests/data/assets/quantized.gltf", "tests/data/assets/samplers.gltf", "tests/data/assets/scaled_camera.gltf",
+      "tests/data/assets/skin_morph.gltf", "tests/data/assets/sparse.gltf", "tests/data/assets/texcoord1.gltf",
+      "tests/data/assets/texture_transform.gltf", "tests/data/assets/unlit.gltf", "tests/data/assets/used_unknown.gltf",
+      "tests/data/builtin/sphere.gltf", "tests/data/hostile/normal_zero_length.gltf"};
+  // Refused: a required extension the tool does not support (exit 5).
+  const std::set<std::string> refused = {"tests/data/assets/required_unknown.gltf"};
   std::vector<std::string> files;
   for (const char* dir : {"samples", "tests/data/assets", "tests/data/builtin"})
     for (const auto& e : fs::recursive_directory_iterator(std::string(GP_SOURCE_DIR) + "/" + dir))
-      if (e.path().extension() == ".gltf" || e.path().extension() == ".glb") files.push_back(e.path().string());
-  files.push_back(std::string(GP_SOURCE_DIR) + "/tests/data/hostile/normal_zero_length.gltf");
+      if (e.path().extension() == ".gltf" || e.path().extension() == ".glb")
+        files.push_back(fs::relative(e.path(), GP_SOURCE_DIR).string());
+  files.push_back("tests/data/hostile/normal_zero_length.gltf");
   std::sort(files.begin(), files.end());
   int renders = 0, scenes = 0;
   for (const std::string& file : files) {
+    SCOPED_TRACE(file);
+    ASSERT_EQ(int(drawn.count(file)) + int(refused.count(file)), 1)
+        << "a scene this test does not name: add it to one of its lists";
     Scene scene;
     LoadError e;
-    if (!loadScene(file, LoadOptions{}, &scene, &e)) continue;
+    const bool loaded = loadScene(std::string(GP_SOURCE_DIR) + "/" + file, LoadOptions{}, &scene, &e);
+    if (refused.count(file)) {
+      EXPECT_FALSE(loaded);
+      continue;
+    }
+    ASSERT_TRUE(loaded) << e.message;
     std::vector<NamedPose> poses;
     std::string err;
-    if (scene.instances.empty() || !selectCameras(scene, "", 1.0, &poses, &err)) continue;
+    ASSERT_FALSE(scene.instances.empty());
+    ASSERT_TRUE(selectCameras(scene, "", 1.0, &poses, &err)) << err;
     ++scenes;
     for (int part : {2, 4})
       for (AuditOutput out : {AuditOutput::LinearColor, AuditOutput::Reflection}) {
@@ -868,7 +887,7 @@ TEST(NumericsNanAudit, EveryLoadableTestSceneHasNoNanOrInf) {
       }
   }
   std::printf("[numerics] NaN audit over %d further scenes: %d audit renders, no NaN or Inf pixel\n", scenes, renders);
-  EXPECT_GE(scenes, 5);
+  EXPECT_EQ(scenes, int(drawn.size()));
 }
 
 }  // namespace
