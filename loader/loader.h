@@ -27,7 +27,7 @@ struct LoadOptions {
   bool decode_base_color = true;
 };
 
-// Exit codes of the command line (../shared/spec/cli.md) that a load can end in.
+// Exit codes of the command line (cli.md) that a load can end in.
 enum class LoadStatus { Ok = 0, Input = 2, Unsupported = 5 };
 
 struct LoadError {

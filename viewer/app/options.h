@@ -1,4 +1,4 @@
-// Command-line options shared by gltf-preview and gltf-preview-view (../shared/spec/cli.md).
+// Command-line options shared by gltf-preview and gltf-preview-view (cli.md).
 #pragma once
 
 #include <optional>
