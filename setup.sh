@@ -38,7 +38,13 @@ if (( ${#missing[@]} )); then
 fi
 
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
-cmake --build "$build" -j "$jobs"
+if [[ "$mode" == render ]]; then
+  # Only what the render runs: the command-line tool and the OpenImageIO module it opens
+  # (the test suite, the window and the benchmarks wait for ./setup.sh test).
+  cmake --build "$build" -j "$jobs" --target gltf-preview gltf-preview-oiio
+else
+  cmake --build "$build" -j "$jobs"
+fi
 
 case "$mode" in
   render)
