@@ -28,26 +28,29 @@ bool oiioDecode(const std::vector<uint8_t>& bytes, const char* ext, const std::s
     *err = what + ": the image has no pixels";
     return false;
   }
+  // Into a local image, handed over only when the whole read succeeded: a file that breaks
+  // half-way leaves `out` as it was (a fuzz finding, docs/fuzzing.md).
+  Image img;
   const int channels = std::min(spec.nchannels, 4);
-  out->width = spec.width;
-  out->height = spec.height;
-  out->channels = channels;
+  img.width = spec.width;
+  img.height = spec.height;
+  img.channels = channels;
   const size_t count = size_t(spec.width) * size_t(spec.height) * size_t(channels);
   const bool hdr = std::strcmp(ext, "hdr") == 0 || std::strcmp(ext, "exr") == 0;
   bool ok;
   if (hdr) {
-    out->pixels8.clear();
-    out->pixelsf.assign(count, 0.0f);
-    ok = input->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, out->pixelsf.data());
+    img.pixelsf.assign(count, 0.0f);
+    ok = input->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, img.pixelsf.data());
   } else {
-    out->pixelsf.clear();
-    out->pixels8.assign(count, 0);
-    ok = input->read_image(0, 0, 0, channels, OIIO::TypeDesc::UINT8, out->pixels8.data());
+    img.pixels8.assign(count, 0);
+    ok = input->read_image(0, 0, 0, channels, OIIO::TypeDesc::UINT8, img.pixels8.data());
   }
   if (!ok) {
     *err = what + ": cannot decode the " + ext + " image (" + input->geterror() + ")";
     return false;
   }
+  img.srgb = out->srgb;
+  *out = std::move(img);
   return true;
 }
 

@@ -125,6 +125,17 @@ TEST(ImageDecoders, CorruptDataIsTheLibrarysReason) {
   expectFailsCleanly(jpg, "bad Huffman table", "Huffman");
 }
 
+// Found by fuzz_image: a run-length HDR whose second scanline breaks off. OpenImageIO
+// fails on it after the first; the decode must still leave the image as it was.
+TEST(ImageDecoders, HdrThatBreaksHalfWayLeavesNoImage) {
+  const auto bytes = bytesOf(fs::path(GP_SOURCE_DIR) / "tests/data/hostile/fuzz_hdr_short_scanline.hdr");
+  ImageProbe probe;
+  std::string err;
+  ASSERT_TRUE(probeImage(bytes, "images[1]", &probe, &err)) << err;
+  EXPECT_TRUE(probe.is_float);
+  expectFailsCleanly(bytes, "short HDR scanline", "cannot decode the hdr image");
+}
+
 TEST(ImageDecoders, PixelsLimitHoldsBeforeAnyAllocation) {
   // A PNG header claiming 60000 x 60000 RGBA (14 GB decoded) with no data behind it: the
   // decode names the limit; were the buffer allocated first, it would fail for memory.
