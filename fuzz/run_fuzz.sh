@@ -1,30 +1,55 @@
 #!/usr/bin/env bash
-# Builds the loader's libFuzzer harness with clang (its own build folder) and runs it for a
-# bounded time, seeded with the samples, the test data, the hostile corpus and, when
-# installed, assimp-testmodels' glTF 2 files. Crashes land in $out/crashes/; turn each
-# into a tests/data/hostile/ file and a fix (docs/fuzzing.md).
-#   fuzz/run_fuzz.sh [SECONDS]        (default 600)
+# Builds the libFuzzer harnesses with clang (their own build folder) and runs each for a
+# bounded time over its committed seeds (fuzz/seeds/HARNESS/) plus, for the container and
+# loader harnesses, the small .gltf/.glb files of tests/data and, when installed,
+# assimp-testmodels (those under 20 KB), with the harness's dictionary (fuzz/dict/).
+# Crashes land in $out/HARNESS/crashes/; turn each into a tests/data/hostile/ file, a fix
+# and a test (docs/fuzzing.md). Any crash, leak or sanitizer report fails the script.
+#   fuzz/run_fuzz.sh [SECONDS] [HARNESS...]     (default 600 s each; container loader image)
+# CI runs `fuzz/run_fuzz.sh 60` (a regression run over the committed corpus).
 set -euo pipefail
 src=$(cd "$(dirname "$0")/.." && pwd)
 seconds=${1:-600}
+shift || true
+harnesses=("$@")
+(( ${#harnesses[@]} )) || harnesses=(container loader image)
 build=${GP_FUZZ_BUILD:-$src/build-hostile/clang-fuzz}
+mkdir -p "$(dirname "$build")"
 out=${GP_FUZZ_OUT:-$build/run}
 jobs=${GP_JOBS:-2}
 
 CC=clang CXX=clang++ cmake -S "$src" -B "$build" -DGP_FUZZ=ON -DGP_BUILD_TESTS=OFF -DGP_BUILD_VIEWER=OFF \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo > "$build.configure.log" 2>&1 || { cat "$build.configure.log"; exit 1; }
-cmake --build "$build" --target gp_fuzz_loader -j "$jobs"
+targets=()
+for h in "${harnesses[@]}"; do targets+=(--target "gp_fuzz_$h"); done
+cmake --build "$build" "${targets[@]}" --target gltf-preview-oiio -j "$jobs"
 
-mkdir -p "$out/corpus" "$out/crashes" "$out/seeds"
-find "$src/samples" "$src/tests/data" /usr/share/assimp/models/glTF2 -type f \( -name '*.gltf' -o -name '*.glb' \) \
-  2>/dev/null | while read -r f; do cp "$f" "$out/seeds/$(echo "$f" | md5sum | cut -c1-12)$(basename "$f")"; done
-largest=$(find "$out/seeds" -type f -printf '%s\n' | sort -n | tail -1)
-max_len=$((largest + 4096))
-echo "run_fuzz.sh: $(ls "$out/seeds" | wc -l) seeds, largest $largest bytes, -max_len=$max_len, $seconds s"
-export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1"
+# HDR and EXR decode through the OpenImageIO module, as in the product.
+export GP_OIIO_MODULE=$build/viewer/gltf-preview-oiio.so
+export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:allocator_may_return_null=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+export OPENIMAGEIO_THREADS=1
 status=0
-"$build/fuzz/gp_fuzz_loader" "$out/corpus" "$out/seeds" -max_len="$max_len" -max_total_time="$seconds" \
-  -timeout=20 -rss_limit_mb=4096 -artifact_prefix="$out/crashes/" -print_final_stats=1 || status=$?
-echo "run_fuzz.sh: exit $status; crashes: $(ls "$out/crashes" | wc -l) in $out/crashes"
+for h in "${harnesses[@]}"; do
+  dir=$out/$h
+  mkdir -p "$dir/corpus" "$dir/crashes" "$dir/extra"
+  case "$h" in
+    image) dict=$src/fuzz/dict/image.dict ;;
+    *) dict=$src/fuzz/dict/gltf.dict
+       find "$src/tests/data" /usr/share/assimp/models/glTF2 -type f -size -20k \( -name '*.gltf' -o -name '*.glb' \) \
+         2>/dev/null | while read -r f; do cp "$f" "$dir/extra/$(echo "$f" | md5sum | cut -c1-8)-$(basename "$f")"; done ;;
+  esac
+  echo "run_fuzz.sh: $h: $(ls "$src/fuzz/seeds/$h" | wc -l) committed seeds, $(ls "$dir/extra" | wc -l) extra, $seconds s"
+  rc=0
+  "$build/fuzz/gp_fuzz_$h" "$dir/corpus" "$src/fuzz/seeds/$h" "$dir/extra" -dict="$dict" -max_len=20480 \
+    -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -artifact_prefix="$dir/crashes/" \
+    -print_final_stats=1 > "$dir/log.txt" 2>&1 || rc=$?
+  grep -E "^#[0-9]+ +(DONE|INITED)|stat::number_of_executed_units|stat::peak_rss|cov:" "$dir/log.txt" | tail -3 || true
+  if (( rc != 0 )); then
+    echo "run_fuzz.sh: $h FAILED (exit $rc); the report:" >&2
+    grep -A30 -E "ERROR|runtime error|deadly signal|Timeout|out-of-memory" "$dir/log.txt" | head -60 >&2 || tail -40 "$dir/log.txt" >&2
+    ls "$dir/crashes" >&2
+    status=1
+  fi
+done
 exit $status
