@@ -19,14 +19,22 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(gltf-preview-gen-samples PRIVATE -Wall -Wextra)
 endif()
 
-set(GLTF_PREVIEW_ASSETS_DIR "${CMAKE_SOURCE_DIR}/../shared/assets" CACHE PATH
-    "Shared assets folder (holds humus-nissibeach2/nb2_*.jpg)")
+# The source cube map (humus-nissibeach2/nb2_*.jpg, CC BY 3.0) is not in the repository:
+# pass its folder to regenerate the samples, e.g. -DGLTF_PREVIEW_ASSETS_DIR=/path/to/assets.
+set(GLTF_PREVIEW_ASSETS_DIR "" CACHE PATH "Assets folder (holds humus-nissibeach2/nb2_*.jpg)")
 
-add_custom_target(regenerate-samples
-  COMMAND gltf-preview-gen-samples
-          "${CMAKE_CURRENT_SOURCE_DIR}"
-          "${GLTF_PREVIEW_ASSETS_DIR}"
-          "${CMAKE_SOURCE_DIR}/tests/data"
-  WORKING_DIRECTORY "${CMAKE_SOURCE_DIR}"
-  COMMENT "Regenerating samples/ and tests/data/orientation/"
-  VERBATIM)
+if(GLTF_PREVIEW_ASSETS_DIR)
+  add_custom_target(regenerate-samples
+    COMMAND gltf-preview-gen-samples
+            "${CMAKE_CURRENT_SOURCE_DIR}"
+            "${GLTF_PREVIEW_ASSETS_DIR}"
+            "${CMAKE_SOURCE_DIR}/tests/data"
+    WORKING_DIRECTORY "${CMAKE_SOURCE_DIR}"
+    COMMENT "Regenerating samples/ and tests/data/orientation/"
+    VERBATIM)
+else()
+  add_custom_target(regenerate-samples
+    COMMAND ${CMAKE_COMMAND} -E echo "regenerate-samples: configure with -DGLTF_PREVIEW_ASSETS_DIR=DIR (the folder holding humus-nissibeach2/)"
+    COMMAND ${CMAKE_COMMAND} -E false
+    VERBATIM)
+endif()
