@@ -29,3 +29,10 @@ add_dependencies(gp_sweep gltf-preview)
 add_executable(equirect_export equirect_export.cpp)
 target_compile_options(equirect_export PRIVATE ${GP_WARNINGS})
 target_link_libraries(equirect_export PRIVATE gp_loader)
+
+# PNG encoding, size against time (docs/performance.md): libpng's zlib levels against the
+# stb_image_write encoder the product used before (stb is in the benchmark only).
+add_executable(png_encode_bench png_encode_bench.cpp)
+target_compile_options(png_encode_bench PRIVATE ${GP_WARNINGS})
+target_include_directories(png_encode_bench SYSTEM PRIVATE /usr/include/stb)
+target_link_libraries(png_encode_bench PRIVATE gp_loader)
