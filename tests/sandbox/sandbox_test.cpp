@@ -254,12 +254,12 @@ TEST(Sandbox, WithoutSeccomp) {
   }
 }
 
-// thumbnail without --timeout has a deadline of its own (5 s); --timeout changes it.
+// thumbnail without --timeout has a deadline of its own (7 s); --timeout changes it.
 TEST(Sandbox, ThumbnailHasADefaultDeadline) {
   const fs::path d = scratchDir("sandbox", "deadline");
   auto r = runCli("thumbnail -s 16 " + kSphere + " " + (d / "t.png").string(), "GP_TEST_STALL_MS=600000");
   EXPECT_EQ(r.code, 6) << r.output;
-  EXPECT_EQ(r.output, kSphere + ": the render took longer than --timeout 5 s and was stopped\n");
+  EXPECT_EQ(r.output, kSphere + ": the render took longer than --timeout 7 s and was stopped\n");
   r = runCli("thumbnail -s 16 --timeout 0.5 " + kSphere + " " + (d / "t.png").string(), "GP_TEST_STALL_MS=600000");
   EXPECT_EQ(r.code, 6) << r.output;
   EXPECT_EQ(r.output, kSphere + ": the render took longer than --timeout 0.5 s and was stopped\n");

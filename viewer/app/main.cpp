@@ -58,7 +58,7 @@ int worse(int a, int b) { return severity(b) > severity(a) ? b : a; }
 
 // The deadline of `thumbnail` without --timeout: under the 8 s after which file managers'
 // thumbnailer hosts give up, so that the tool stops its worker and exits 6 first.
-constexpr double kThumbnailTimeoutS = 5.0;
+constexpr double kThumbnailTimeoutS = 7.0;
 
 const char* kHelp = R"(gltf-preview: glTF material preview with the environment- and bump-mapping worksheet path
 
@@ -126,7 +126,7 @@ Options:
   *.list: one path per line); a batch prints a progress line on a terminal and a summary.
   --timeout SECONDS       render each SCENE in a worker process and stop it after SECONDS:
                           exit 6; a worker that crashes exits 3; the batch goes on either way
-                          (thumbnail: always a worker, default 5)
+                          (thumbnail: always a worker, default 7)
   --sandbox auto|on|off   confine each worker with Landlock (reads the asset's folder, --env,
                           --reference and the caches; writes its outputs) and seccomp (no
                           network socket, execve, ptrace, process_vm_*, io_uring); a denied call
