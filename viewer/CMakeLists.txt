@@ -23,7 +23,8 @@ target_include_directories(gp_osmesa PRIVATE ${OSMESA_INCLUDE_DIRS})
 target_compile_options(gp_osmesa PRIVATE ${GP_WARNINGS})
 target_link_libraries(gp_osmesa PUBLIC gp_glad PRIVATE ${CMAKE_DL_LIBS})
 
-add_library(gp_app STATIC app/options.cpp app/supervisor.cpp app/batch.cpp)
+add_library(gp_app STATIC app/options.cpp app/supervisor.cpp app/batch.cpp app/shard.cpp app/atomic_write.cpp
+  app/manifest.cpp app/report_merge.cpp)
 target_include_directories(gp_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/app)
 target_compile_options(gp_app PRIVATE ${GP_WARNINGS})
 find_package(nlohmann_json 3 REQUIRED)
@@ -45,11 +46,13 @@ install(TARGETS gltf-preview RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 add_subdirectory(reference)
 
 # The test build of gltf-preview: the same program with the sandbox's escape attempts
-# (GP_TEST_SANDBOX_ESCAPE, tests/sandbox/). Never installed; the shipped binary has no hook.
+# (GP_TEST_SANDBOX_ESCAPE, tests/sandbox/) and the kill during an image's encode
+# (GP_TEST_KILL_IN_ENCODE, tests/scale/). Never installed; the shipped binary has no hook.
 if(GP_BUILD_TESTS)
   add_executable(gltf-preview-sandbox-test ${GP_CLI_SOURCES})
   target_compile_options(gltf-preview-sandbox-test PRIVATE ${GP_WARNINGS})
-  target_compile_definitions(gltf-preview-sandbox-test PRIVATE GP_VERSION="${PROJECT_VERSION}" GP_SANDBOX_TEST_HOOKS=1)
+  target_compile_definitions(gltf-preview-sandbox-test PRIVATE GP_VERSION="${PROJECT_VERSION}" GP_SANDBOX_TEST_HOOKS=1
+                             GP_OUTPUT_TEST_HOOKS=1)
   target_link_libraries(gltf-preview-sandbox-test PRIVATE $<TARGET_PROPERTY:gltf-preview,LINK_LIBRARIES>)
 endif()
 

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -32,7 +33,10 @@ bool listFile(const std::string& s) {
 
 }  // namespace
 
-bool expandInputs(const std::vector<std::string>& inputs, std::vector<std::string>* out, std::string* err) {
+bool expandInputs(const std::vector<std::string>& inputs, std::vector<std::string>* out, std::string* err,
+                  std::vector<std::string>* keys) {
+  std::vector<std::string> own_keys;
+  if (!keys) keys = &own_keys;
   for (const std::string& in : inputs) {
     std::error_code ec;
     if (listFile(in)) {
@@ -48,6 +52,7 @@ bool expandInputs(const std::vector<std::string>& inputs, std::vector<std::strin
         while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
         if (line.empty() || line[0] == '#') continue;
         out->push_back(fs::path(line).is_absolute() ? line : (base / line).string());
+        keys->push_back(fs::path(line).lexically_normal().generic_string());
       }
     } else if (fs::is_directory(in, ec)) {
       std::vector<std::string> found;
@@ -60,8 +65,10 @@ bool expandInputs(const std::vector<std::string>& inputs, std::vector<std::strin
       }
       std::sort(found.begin(), found.end());
       out->insert(out->end(), found.begin(), found.end());
+      for (const std::string& f : found) keys->push_back(fs::path(f).lexically_relative(in).generic_string());
     } else {
       out->push_back(in);
+      keys->push_back(fs::path(in).lexically_normal().generic_string());
     }
   }
   return true;
@@ -70,7 +77,10 @@ bool expandInputs(const std::vector<std::string>& inputs, std::vector<std::strin
 namespace {
 
 std::string recordLine(const FileRecord& r) {
-  return nlohmann::json{{"index", r.index}, {"code", r.exit_code}, {"ms", r.ms}, {"output", r.output}}.dump() + "\n";
+  nlohmann::json j = {{"index", r.index}, {"code", r.exit_code}, {"ms", r.ms}, {"output", r.output}};
+  if (r.skipped) j["skipped"] = true;
+  if (!r.manifest.empty()) j["manifest"] = r.manifest;
+  return j.dump() + "\n";
 }
 
 }  // namespace
@@ -95,8 +105,16 @@ std::vector<FileRecord> runWorkers(int jobs, size_t count, const std::function<F
       for (size_t i = size_t(k); i < count; i += size_t(jobs)) {
         FileRecord r = work(i);
         const std::string line = recordLine(r);
-        // A short write to a pipe below PIPE_BUF is atomic; records are far smaller.
-        if (write(fds[1], line.data(), line.size()) < 0) break;
+        // Each worker has a pipe of its own: a record longer than PIPE_BUF (a manifest entry
+        // of a scene with many files) arrives in pieces that the reader joins.
+        size_t sent = 0;
+        while (sent < line.size()) {
+          const ssize_t n = write(fds[1], line.data() + sent, line.size() - sent);
+          if (n < 0 && errno == EINTR) continue;
+          if (n <= 0) break;
+          sent += size_t(n);
+        }
+        if (sent < line.size()) break;
       }
       std::fflush(nullptr);
       _exit(0);
@@ -139,6 +157,8 @@ std::vector<FileRecord> runWorkers(int jobs, size_t count, const std::function<F
         r.exit_code = j.value("code", 3);
         r.ms = j.value("ms", 0.0);
         r.output = j.value("output", "");
+        r.skipped = j.value("skipped", false);
+        r.manifest = j.value("manifest", "");
         r.worker = int(k) + 1;
         have[i] = true;
         done(r);
@@ -156,18 +176,24 @@ std::vector<FileRecord> runWorkers(int jobs, size_t count, const std::function<F
   return records;
 }
 
-std::string reportJson(const std::vector<FileRecord>& records, double total_ms, int jobs, int exit_code) {
+std::string reportJson(const std::vector<FileRecord>& records, double total_ms, int jobs, int exit_code,
+                       const std::string& shard) {
   nlohmann::json files = nlohmann::json::array();
-  int failed = 0;
+  int failed = 0, skipped = 0;
   for (const auto& r : records) {
     if (r.exit_code != 0) ++failed;
-    files.push_back({{"input", r.input}, {"output", r.output}, {"status", r.exit_code == 0 ? "ok" : "failed"},
+    else if (r.skipped) ++skipped;
+    const char* status = r.exit_code != 0 ? "failed" : r.skipped ? "skipped" : "ok";
+    files.push_back({{"input", r.input}, {"output", r.output}, {"status", status},
                      {"exit_code", r.exit_code}, {"ms", r.ms}, {"worker", r.worker}});
   }
   nlohmann::json doc = {{"files", files},
                         {"summary",
                          {{"files", records.size()},
+                          {"rendered", int(records.size()) - failed - skipped},
+                          {"skipped", skipped},
                           {"failed", failed},
+                          {"shard", shard},
                           {"jobs", jobs},
                           {"total_ms", total_ms},
                           {"files_per_second", total_ms > 0 ? 1000.0 * double(records.size()) / total_ms : 0.0},

@@ -1,5 +1,7 @@
 // gltf-preview: the headless tool (render, thumbnail, compare, info, view).
 // It never links GLFW; `view` execs gltf-preview-view from beside this executable.
+#include <sys/resource.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -7,6 +9,7 @@
 #include <cmath>
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -22,7 +25,10 @@
 #include "loader.h"
 #include "metrics.h"
 #include "options.h"
+#include "atomic_write.h"
 #include "batch.h"
+#include "manifest.h"
+#include "report_merge.h"
 #include "sandbox.h"
 #include "supervisor.h"
 #include "platform/headless_context.h"
@@ -70,6 +76,10 @@ Usage:
   gltf-preview info SCENE [--scene N] [--part 1..4] [--tangent-frame F] [--env DIR|none]
                           counts, image sizes, extensions, world bounds, each primitive's
                           tangent frame and shader variant, and the warnings, as JSON on stdout
+  gltf-preview report merge A.json B.json ... -o ALL.json
+                          one --report from a batch's shards: every file, the totals and the
+                          most severe exit code; a shard report that is missing or unreadable
+                          is named and the merge exits 2
   gltf-preview --help | --version
 
 Options:
@@ -122,6 +132,14 @@ Options:
                           the counts of GL contexts made, shader variants compiled, images decoded)
   -j N                    a batch over N worker processes, each with its own context (default 1)
   --report FILE           per-file status and timings of a batch as JSON
+  --shard K/N             render only this task's share of the inputs (0 <= K < N): those whose
+                          path relative to its folder or list hashes to K; N tasks together
+                          render each input of the batch once, under the same names
+  --skip-unchanged        skip an input whose output is as the last run left it and whose scene,
+                          referenced files, --env and pixel options are unchanged (hashes in
+                          DIR/.gltf-preview-manifest.json; .shard-K-of-N.json with --shard)
+  Images, reports and manifests are written to a temporary file beside them and renamed into
+  place: a reader sees the old file or the new one, never a partial one.
   SCENE may be a folder (its .gltf/.glb files, recursively) or a list file (@FILE, *.txt,
   *.list: one path per line); a batch prints a progress line on a terminal and a summary.
   --timeout SECONDS       render each SCENE in a worker process and stop it after SECONDS:
@@ -204,9 +222,9 @@ class Headless {
   int run() {
     const auto t0 = Clock::now();
     if (o_.inputs.empty()) return usage("render needs at least one SCENE");
-    std::vector<std::string> inputs;
+    std::vector<std::string> inputs, keys;
     std::string err;
-    if (!expandInputs(o_.inputs, &inputs, &err)) {
+    if (!expandInputs(o_.inputs, &inputs, &err, &keys)) {
       std::cerr << err << "\n";
       return kInput;
     }
@@ -219,8 +237,28 @@ class Headless {
       std::cerr << o_.inputs.front() << ": no .gltf or .glb scene found\n";
       return kInput;
     }
+    if (o_.skip_unchanged && !o_.reference.empty())
+      return usage("--skip-unchanged does not go with --reference (a skipped file is not compared)");
+    if (o_.skip_unchanged && o_.camera == "all")
+      return usage("--skip-unchanged does not go with --camera all (its outputs are named after the scene is read)");
+    // Names come from the whole batch, so that a shard writes what one batch would.
     if (batch) assignOutputs(inputs);
-    if (supervised() && !prepareSandbox(inputs.front())) return kGl;
+    if (o_.shard.active()) {
+      std::vector<std::string> share;
+      for (size_t i : shardIndices(keys, o_.shard)) share.push_back(inputs[i]);
+      inputs.swap(share);
+    }
+    // What a killed run of ours left behind in the output and report folders.
+    for (const std::string& dir : {outputDir(), o_.report.empty() ? outputDir() : parentOf(o_.report)})
+      for (const std::string& f : removeStaleTemporaries(dir))
+        if (o_.verbosity >= 2) std::cerr << "gltf-preview: removed " << f << ", left by a run that was stopped\n";
+    if (o_.skip_unchanged) {
+      std::vector<std::string> errors;
+      manifest_.load(outputDir(), manifestFileName(o_.shard), &errors);
+      for (const std::string& e : errors) std::cerr << "gltf-preview: " << e << "\n";
+      options_hash_ = pixelOptionsHash(o_, GP_VERSION);
+    }
+    if (supervised() && !inputs.empty() && !prepareSandbox(inputs.front())) return kGl;
     const bool progress = o_.verbosity >= 1 && batch && isatty(2);
     size_t finished = 0;
     auto renderIndex = [&](size_t i) {
@@ -229,7 +267,19 @@ class Headless {
       r.input = inputs[i];
       r.output = outputPath(inputs[i]);
       const auto t = Clock::now();
+      nlohmann::json files;
+      if (o_.skip_unchanged) {
+        files = inputFiles(inputs[i], o_.env);
+        if (const nlohmann::json* e = manifest_.find(manifestName(r.output), files, options_hash_, r.output)) {
+          r.skipped = true;
+          r.manifest = e->dump();
+          r.ms = msSince(t);
+          return r;
+        }
+      }
       r.exit_code = supervised() ? renderSupervised(inputs[i]) : renderOne(inputs[i]);
+      if (o_.skip_unchanged && r.exit_code == kOk)
+        r.manifest = Manifest::entry(inputs[i], files, options_hash_, r.output).dump();
       r.ms = msSince(t);
       return r;
     };
@@ -249,23 +299,26 @@ class Headless {
       }
     }
     if (progress) std::fprintf(stderr, "\r\033[K");
-    int code = kOk, failed = 0;
+    int code = kOk, failed = 0, skipped = 0;
     for (auto& r : records) {
       r.input = inputs[r.index];
       if (r.output.empty()) r.output = outputPath(r.input);
       if (r.exit_code != kOk) ++failed;
+      if (r.skipped) ++skipped;
       code = worse(code, r.exit_code);
     }
+    if (o_.skip_unchanged) code = worse(code, writeManifest(records));
     timings_.add("total", msSince(t0));
     if (batch && o_.verbosity >= 1)
-      std::fprintf(stderr, "gltf-preview: %zu files, %d failed, %.2f s (%.1f files/s, -j %d)\n", records.size(),
-                   failed, timings_.ms["total"] / 1000.0, 1000.0 * double(records.size()) / timings_.ms["total"],
-                   o_.jobs);
+      std::fprintf(stderr, "gltf-preview: %zu files, %d failed, %d rendered, %d skipped%s%s, %.2f s (%.1f files/s, -j %d)\n",
+                   records.size(), failed, int(records.size()) - failed - skipped, skipped,
+                   o_.shard.active() ? ", shard " : "", o_.shard.text().c_str(), timings_.ms["total"] / 1000.0,
+                   1000.0 * double(records.size()) / timings_.ms["total"], o_.jobs);
     if (!o_.report.empty()) {
-      std::ofstream f(o_.report);
-      f << reportJson(records, timings_.ms["total"], o_.jobs, code);
-      if (!f) {
-        std::cerr << o_.report << ": cannot write the report\n";
+      std::string werr;
+      if (!writeFileAtomic(o_.report, reportJson(records, timings_.ms["total"], o_.jobs, code, o_.shard.text()),
+                           &werr)) {
+        std::cerr << o_.report << ": cannot write the report (" << werr << ")\n";
         code = worse(code, kWrite);
       }
     }
@@ -277,6 +330,38 @@ class Headless {
   int usage(const std::string& m) {
     std::cerr << "gltf-preview: " << m << " (see --help)\n";
     return kUsage;
+  }
+
+  static std::string parentOf(const std::string& path) {
+    const std::string p = fs::path(path).parent_path().string();
+    return p.empty() ? "." : p;
+  }
+
+  // The folder of the outputs: --out-dir, else the folder of -o.
+  std::string outputDir() const { return o_.out_dir.empty() ? parentOf(o_.output) : o_.out_dir; }
+
+  // An output's name in the manifest: its path below the output folder.
+  std::string manifestName(const std::string& output) const {
+    return fs::path(output).lexically_relative(outputDir()).generic_string();
+  }
+
+  // --skip-unchanged: this task's manifest file, with the entries of its files rendered or
+  // skipped now and those its last run left for files not in this run. Exit 7 when it
+  // cannot be written.
+  int writeManifest(const std::vector<FileRecord>& records) {
+    std::map<std::string, nlohmann::json> entries = manifest_.ownEntries();
+    for (const auto& r : records) {
+      const std::string name = manifestName(r.output);
+      entries.erase(name);
+      if (r.exit_code != kOk || r.manifest.empty()) continue;
+      const auto j = nlohmann::json::parse(r.manifest, nullptr, false);
+      if (j.is_object()) entries[name] = j;
+    }
+    const std::string path = (fs::path(outputDir()) / manifestFileName(o_.shard)).string();
+    std::string err;
+    if (writeFileAtomic(path, manifestJson(entries, GP_VERSION), &err)) return kOk;
+    std::cerr << path << ": cannot write the manifest (" << err << ")\n";
+    return kWrite;
   }
 
   bool ensureContext(std::string* err) {
@@ -325,15 +410,22 @@ class Headless {
   }
 
   // The files a worker for `input` writes: its output, and on a --reference mismatch the
-  // actual and difference images.
-  std::vector<std::string> workerOutputs(const std::string& input) const {
+  // actual and difference images, each through its temporary file (atomic_write.h), which
+  // this process renames into place after the worker (Landlock lets the worker write the
+  // temporary files it names, not rename them).
+  std::vector<AtomicTarget> workerTargets(const std::string& input) const {
     if (o_.camera == "all") return {};
     const std::string out = outputPath(input);
-    std::vector<std::string> files = {out};
+    std::vector<AtomicTarget> files = {atomicTarget(out, owner_pid_)};
     if (!o_.reference.empty()) {
-      files.push_back(stemPath(out) + ".actual.png");
-      files.push_back(stemPath(out) + ".diff.png");
+      files.push_back(atomicTarget(stemPath(out) + ".actual.png", owner_pid_));
+      files.push_back(atomicTarget(stemPath(out) + ".diff.png", owner_pid_));
     }
+    return files;
+  }
+  std::vector<std::string> workerOutputs(const std::string& input) const {
+    std::vector<std::string> files;
+    for (const AtomicTarget& t : workerTargets(input)) files.push_back(t.write);
     return files;
   }
 
@@ -373,15 +465,20 @@ class Headless {
   }
 
   int renderSupervised(const std::string& input) {
-    // Outputs the worker creates before its sandbox and leaves empty are removed after it.
+    // The worker writes temporary files named after this process, which renames them.
+    owner_pid_ = int(getpid());
+    const std::vector<AtomicTarget> targets = workerTargets(input);
+    // Direct outputs (a device) the worker creates before its sandbox and leaves empty are
+    // removed after it.
     std::vector<std::string> created;
-    for (const std::string& f : workerOutputs(input)) {
+    for (const AtomicTarget& t : targets) {
       std::error_code ec;
-      if (!fs::exists(fs::symlink_status(f, ec))) created.push_back(f);
+      if (t.direct() && !fs::exists(fs::symlink_status(t.write, ec))) created.push_back(t.write);
     }
     std::string message;
-    const int code = runSupervised(
+    int code = runSupervised(
         [&] {
+          defer_commit_ = !targets.empty();
           applyTestHooks(input);
           int c = enterSandbox(input);
           if (c == kOk) c = renderOne(input);
@@ -390,6 +487,23 @@ class Headless {
         },
         o_.timeout_s, &message);
     if (!message.empty()) std::cerr << input << ": " << message << "\n";
+    // A worker that ended by itself left complete temporary files or empty ones (those it
+    // did not write, or truncated after a failed write); one that was killed or broke its
+    // sandbox may have left a partial one: removed, the old output stays.
+    for (const AtomicTarget& t : targets) {
+      if (t.direct()) continue;
+      std::error_code ec;
+      const bool written = fs::is_regular_file(fs::symlink_status(t.write, ec)) && fs::file_size(t.write, ec) > 0 && !ec;
+      std::string err;
+      if (message.empty() && written) {
+        if (!commitAtomic(t, &err)) {
+          std::cerr << input << ": " << err << "\n";
+          code = worse(code, kWrite);
+        }
+      } else {
+        abandonAtomic(t);
+      }
+    }
     for (const std::string& f : created) {
       std::error_code ec;
       if (fs::is_regular_file(fs::symlink_status(f, ec)) && fs::file_size(f, ec) == 0 && !ec) fs::remove(f, ec);
@@ -620,16 +734,63 @@ class Headless {
         for (int c = 0; c < 3; ++c) px[j + size_t(c)] = px[i + size_t(c)];
       channels = 3;
     }
-    if (!writeImage(out, o_.width, o_.height, channels, px.data(), &err)) {
-      std::cerr << input << ": " << err << "\n";
+    // The image goes to a temporary file beside `out` and is renamed into place: here, or
+    // by the supervisor after a sandboxed worker (defer_commit_).
+    const AtomicTarget target = atomicTarget(out, owner_pid_);
+#ifdef GP_OUTPUT_TEST_HOOKS
+    killDuringEncode(input);
+#endif
+    if (!writeImage(target.write, o_.width, o_.height, channels, px.data(), &err)) {
+      discard(target);
+      std::cerr << input << ": " << named(err, target, out) << "\n";
       return kWrite;
     }
     timings_.add("encode", msSince(t));
-    if (o_.reference.empty()) return kOk;
-    return compareWithReference(input, out);
+    int code = kOk;
+    if (!o_.reference.empty()) code = compareWithReference(input, out, target.write);
+    if (!defer_commit_ && !commitAtomic(target, &err)) {
+      std::cerr << input << ": " << err << "\n";
+      return kWrite;
+    }
+    return code;
   }
 
-  int compareWithReference(const std::string& input, const std::string& out) {
+  // An error message about a temporary file names the output instead.
+  static std::string named(std::string err, const AtomicTarget& t, const std::string& out) {
+    for (size_t at; !t.direct() && (at = err.find(t.write)) != std::string::npos;) err.replace(at, t.write.size(), out);
+    return err;
+  }
+
+  // A failed write: the temporary file is removed, or, in a sandboxed worker, which may not
+  // remove files, emptied for the supervisor to remove.
+  void discard(const AtomicTarget& t) const {
+    if (t.direct()) return;
+    if (!defer_commit_) {
+      abandonAtomic(t);
+    } else if (truncate(t.write.c_str(), 0) != 0) {
+      // Nothing more to do: the supervisor removes what it did not get complete.
+    }
+  }
+
+#ifdef GP_OUTPUT_TEST_HOOKS
+  // Test build only (tests/scale/): GP_TEST_KILL_IN_ENCODE=BYTES lets the encoder write
+  // BYTES of the image, then ends the process with SIGKILL in the middle of its next write
+  // (RLIMIT_FSIZE raises SIGXFSZ there), for inputs containing GP_TEST_MATCH when it is set.
+  static void onFileSizeExceeded(int) { kill(getpid(), SIGKILL); }
+  static void killDuringEncode(const std::string& input) {
+    const char* bytes = std::getenv("GP_TEST_KILL_IN_ENCODE");
+    const char* match = std::getenv("GP_TEST_MATCH");
+    if (!bytes || (match && *match && input.find(match) == std::string::npos)) return;
+    signal(SIGXFSZ, onFileSizeExceeded);
+    const rlim_t n = rlim_t(std::strtoul(bytes, nullptr, 10));
+    const rlimit lim = {n, n};
+    setrlimit(RLIMIT_FSIZE, &lim);
+  }
+#endif
+
+  // Compares the image written to `written` (out's temporary file) with --reference; on a
+  // mismatch writes {out}.actual.png and {out}.diff.png, each through its temporary file.
+  int compareWithReference(const std::string& input, const std::string& out, const std::string& written) {
     CompareStats st;
     std::string err;
     const std::string diff = stemPath(out) + ".diff.png";
@@ -645,15 +806,24 @@ class Headless {
                    o_.height, o_.reference.c_str(), probe.width, probe.height);
       return kMismatch;
     }
-    if (!compareImageFiles(out, o_.reference, failThreshold(o_.tolerance_level), "", &st, &err)) {
+    if (!compareImageFiles(written, o_.reference, failThreshold(o_.tolerance_level), "", &st, &err)) {
       std::cerr << input << ": " << err << "\n";
       return kInput;
     }
     if (st.failing_percent <= o_.tolerance_percent) return kOk;
     const std::string actual = stemPath(out) + ".actual.png";
+    const AtomicTarget actual_t = atomicTarget(actual, owner_pid_), diff_t = atomicTarget(diff, owner_pid_);
     std::error_code ec;
-    fs::copy_file(out, actual, fs::copy_options::overwrite_existing, ec);
-    compareImageFiles(out, o_.reference, failThreshold(o_.tolerance_level), diff, &st, &err);
+    // Landlock named the temporary files: copied into, not replaced.
+    {
+      std::ifstream from(written, std::ios::binary);
+      std::ofstream to(actual_t.write, std::ios::binary | std::ios::trunc);
+      to << from.rdbuf();
+    }
+    compareImageFiles(written, o_.reference, failThreshold(o_.tolerance_level), diff_t.write, &st, &err);
+    if (!defer_commit_) {
+      if (!commitAtomic(actual_t, &err) || !commitAtomic(diff_t, &err)) std::cerr << input << ": " << err << "\n";
+    }
     std::fprintf(stderr,
                  "%s: image differs from %s: %.3f %% of pixels over %g/255 (allowed %g %%), max "
                  "error %.1f/255; actual %s, difference %s\n",
@@ -669,6 +839,10 @@ class Headless {
   SandboxSupport sandbox_;  // what the kernel offers each worker's sandbox
   std::map<std::string, std::string> outputs_;  // a batch's output path of each input
   bool sampling_warned_ = false;                 // the lowered --ssaa / --msaa warning is given once
+  int owner_pid_ = 0;        // the process that renames temporary outputs (0: the writer)
+  bool defer_commit_ = false;  // in a sandboxed worker: the supervisor renames them
+  Manifest manifest_;        // --skip-unchanged: what the output folder's manifests say
+  std::string options_hash_;  // --skip-unchanged: pixelOptionsHash of this run
 };
 
 int compareCommand(const Options& o) {
@@ -766,6 +940,7 @@ int main(int argc, char** argv) {
       std::cout << kHelp;
       return kOk;
     }
+  if (cmd == "report") return reportCommand(args);
   Options o;
   if (cmd == "thumbnail") {
     // The freedesktop thumbnailer form: thumbnail -s SIZE INPUT OUTPUT.

@@ -160,6 +160,11 @@ std::string parseOptions(const std::vector<std::string>& args, Options* o, bool 
       if (!value(&v) || !toInt(v, &o->jobs) || o->jobs < 1 || o->jobs > 64) return "-j needs 1..64";
     } else if (a == "--report") {
       if (!value(&o->report)) return "--report needs a file";
+    } else if (a == "--shard") {
+      if (!value(&v)) return "--shard needs K/N";
+      if (const std::string e = parseShard(v, &o->shard); !e.empty()) return e;
+    } else if (a == "--skip-unchanged") {
+      o->skip_unchanged = true;
     } else if (a == "--backend") {
       if (!value(&o->backend) || (o->backend != "auto" && o->backend != "osmesa" && o->backend != "egl"))
         return "--backend needs auto, osmesa or egl";

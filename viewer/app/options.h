@@ -7,6 +7,7 @@
 
 #include "loader.h"
 #include "render/renderer.h"
+#include "shard.h"
 
 namespace gp {
 
@@ -37,6 +38,8 @@ struct Options {
   std::string backend = "auto";  // headless context: auto, osmesa or egl
   int jobs = 1;                  // -j N: worker processes for a batch
   std::string report;            // --report FILE: per-file JSON report
+  Shard shard;                   // --shard K/N: this batch task's share (docs/scale.md)
+  bool skip_unchanged = false;   // --skip-unchanged: the output folder's manifest
   std::string renderer = "gl";  // --renderer gl|cpu: the GL path or the CPU reference
   std::string mask;             // compare --mask sphere|background|band:N ("" = all pixels)
   // Environments and HDR (docs/environments.md).
