@@ -16,8 +16,8 @@ packages=(build-essential cmake pkg-config libtinygltf-dev libopenimageio-dev li
 if [[ "$mode" == test ]]; then
   # The window tests (Xvfb, and xdotool for real input events), the glTF validator (node), the
   # assimp corpus, the sanitizer build (clang, its runtimes, and llvm-14 for llvm-symbolizer)
-  # and the fuzz harness.
-  packages+=(xvfb xauth xdotool assimp-testmodels clang libclang-rt-14-dev llvm-14)
+  # and the fuzz harness; Slurm and munge for the one-node cluster of tests/slurm/.
+  packages+=(xvfb xauth xdotool assimp-testmodels clang libclang-rt-14-dev llvm-14 slurm-wlm munge)
   # node and npm for the glTF validator: Debian's packages unless another install provides them.
   command -v node >/dev/null && command -v npm >/dev/null || packages+=(nodejs npm)
 fi

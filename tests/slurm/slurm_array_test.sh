@@ -1,0 +1,170 @@
+#!/usr/bin/env bash
+# A real distributed run (docs/scale.md): a one-node Slurm cluster started here (munged with
+# a test key, slurmctld and slurmd with a generated slurm.conf in a scratch folder), a 4-task
+# job array over 40 scenes through bench/slurm/submit.sh, the merge of the shard reports, and
+# every output byte-identical to one single-process batch's; then the same submission with
+# --skip-unchanged renders nothing. The daemons are stopped by pid at the end, also when the
+# test fails; a cluster that does not start fails the test with the daemons' log lines.
+#   tests/slurm/slurm_array_test.sh GLTF_PREVIEW SOURCE_DIR SCRATCH_DIR
+set -uo pipefail
+cli=$1 src=$2 work=$3
+rm -rf "$work"
+mkdir -p "$work"/{state,spool,log,scenes,single,array,reports,logs}
+# Sockets and pid files in a short folder of their own (a socket path has at most 107 bytes).
+run=$(mktemp -d /tmp/gp-slurm.XXXXXX)
+chmod 700 "$run"
+conf=$work/slurm.conf
+export SLURM_CONF=$conf
+
+pids=()
+stop() {
+  for pid in "${pids[@]}"; do kill "$pid" 2>/dev/null; done
+  for pid in "${pids[@]}"; do
+    for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+    kill -KILL "$pid" 2>/dev/null
+  done
+  # munged runs as a daemon: its pid file names it.
+  if [[ -s $run/munged.pid ]]; then
+    local m
+    m=$(cat "$run/munged.pid")
+    kill "$m" 2>/dev/null
+    for _ in $(seq 50); do kill -0 "$m" 2>/dev/null || break; sleep 0.1; done
+  fi
+  rm -rf "$run"
+}
+trap stop EXIT
+logs() {
+  for f in "$work"/log/*.log; do
+    echo "--- $f (last 40 lines)"
+    tail -n 40 "$f"
+  done
+}
+fail() {
+  echo "FAIL: $*"
+  logs
+  exit 1
+}
+
+# Free TCP ports for the two daemons (another run of this test may hold others).
+read -r ctl_port node_port < <(python3 -c '
+import socket
+s = [socket.socket() for _ in range(2)]
+for x in s: x.bind(("127.0.0.1", 0))
+print(*[x.getsockname()[1] for x in s])')
+host=$(hostname -s)
+user=$(id -un)
+
+# munge with a key of this test only, on a socket of its own.
+dd if=/dev/urandom of="$work/munge.key" bs=1024 count=1 status=none
+chmod 400 "$work/munge.key"
+munged --key-file="$work/munge.key" --socket="$run/munge.sock" --pid-file="$run/munged.pid" \
+  --log-file="$work/log/munged.log" --seed-file="$run/munged.seed" --force \
+  || fail "munged did not start"
+
+cat > "$conf" <<CONF
+ClusterName=gptest
+SlurmctldHost=$host(127.0.0.1)
+SlurmUser=$user
+SlurmdUser=$user
+SlurmctldPort=$ctl_port
+SlurmdPort=$node_port
+AuthType=auth/munge
+CredType=cred/munge
+AuthInfo=socket=$run/munge.sock
+StateSaveLocation=$work/state
+SlurmdSpoolDir=$work/spool
+SlurmctldPidFile=$run/slurmctld.pid
+SlurmdPidFile=$run/slurmd.pid
+SlurmctldLogFile=$work/log/slurmctld.log
+SlurmdLogFile=$work/log/slurmd.log
+SlurmctldDebug=info
+SlurmdDebug=info
+ProctrackType=proctrack/linuxproc
+TaskPlugin=task/none
+JobAcctGatherType=jobacct_gather/none
+AccountingStorageType=accounting_storage/none
+JobCompType=jobcomp/none
+SelectType=select/cons_tres
+SelectTypeParameters=CR_CPU
+SchedulerType=sched/backfill
+MpiDefault=none
+ReturnToService=2
+MailProg=/bin/true
+NodeName=gpnode NodeHostname=$host NodeAddr=127.0.0.1 CPUs=$(nproc) State=UNKNOWN
+PartitionName=gptest Nodes=gpnode Default=YES MaxTime=INFINITE State=UP
+CONF
+
+slurmctld -D -f "$conf" >>"$work/log/slurmctld.stdout.log" 2>&1 &
+pids+=($!)
+slurmd -D -f "$conf" -N gpnode >>"$work/log/slurmd.stdout.log" 2>&1 &
+pids+=($!)
+up=0
+for _ in $(seq 120); do
+  if sinfo -h -N -o '%t' 2>/dev/null | grep -qx 'idle'; then up=1; break; fi
+  for pid in "${pids[@]}"; do kill -0 "$pid" 2>/dev/null || fail "a Slurm daemon (pid $pid) exited"; done
+  sleep 0.5
+done
+(( up )) || fail "the node did not become idle: $(sinfo -N 2>&1 | tr '\n' ' ')"
+echo "cluster up: $(sinfo -h -N -o '%N %t %c' 2>&1)"
+
+# 40 scenes: the worksheet turned by 40 angles, in 20 folders two each, so that 20 names
+# are shared (a.gltf, b.gltf ...) and the batch gives them -2 suffixes.
+python3 - "$src/samples/worksheet" "$work/scenes" <<'PY' || fail "cannot make the scenes"
+import json, math, os, shutil, sys
+src, dst = sys.argv[1], sys.argv[2]
+doc = json.load(open(os.path.join(src, "worksheet.gltf")))
+for i in range(40):
+    folder = os.path.join(dst, "f%02d" % (i % 20))
+    os.makedirs(folder, exist_ok=True)
+    for name in os.listdir(src):
+        if name != "worksheet.gltf" and not os.path.exists(os.path.join(folder, name)):
+            shutil.copy(os.path.join(src, name), folder)
+    a = math.radians(9 * i)
+    doc["nodes"][0]["rotation"] = [0.0, math.sin(a / 2), 0.0, math.cos(a / 2)]
+    json.dump(doc, open(os.path.join(folder, "s%d.gltf" % (i // 20)), "w"))
+PY
+(cd "$work/scenes" && find . -name '*.gltf' | sort) > "$work/scenes/all.list"
+(( $(wc -l < "$work/scenes/all.list") == 40 )) || fail "expected 40 scenes"
+
+opts=(--size 24 --ssaa 1)
+"$cli" render "@$work/scenes/all.list" --out-dir "$work/single" "${opts[@]}" -q --report "$work/single.json" \
+  || fail "the single-process batch failed"
+
+submit() {
+  "$src/bench/slurm/submit.sh" -n 4 --wait --logs "$work/logs" "$cli" "$work/scenes/all.list" "$work/array" \
+    "$work/reports" "${opts[@]}"
+}
+ids=$(submit) || { cat "$work"/logs/* 2>/dev/null; fail "the array or its merge failed (jobs $ids)"; }
+echo "jobs: $ids"
+all=$work/reports/all.json
+python3 - "$all" "$work/single" "$work/array" 40 rendered <<'PY' || { cat "$work"/logs/*; fail "first submission"; }
+import json, os, sys
+all, single, array, n, what = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4]), sys.argv[5]
+r = json.load(open(all))
+s = r["summary"]
+print("merged:", {k: s[k] for k in ("files", "rendered", "skipped", "failed", "exit_code")}, "shards:",
+      [p["files"] for p in s["shards"]])
+assert s["files"] == n and s["failed"] == 0 and s["exit_code"] == 0 and not s["missing"], s
+assert len(s["shards"]) == 4, s
+assert s[what] == n, (what, s)
+outs = sorted(os.path.basename(f["output"]) for f in r["files"])
+assert len(set(outs)) == n, "an output twice"
+names = sorted(f for f in os.listdir(single) if f.endswith(".png"))
+assert names == outs, (names, outs)
+assert sorted(f for f in os.listdir(array) if f.endswith(".png")) == names
+for f in names:
+    a, b = open(os.path.join(single, f), "rb").read(), open(os.path.join(array, f), "rb").read()
+    assert a == b, f + " differs from the single-process batch"
+left = [f for f in os.listdir(array) if f.startswith(".gltf-preview-tmp-")]
+assert not left, left
+PY
+# Again: every output is up to date, nothing is rendered.
+ids=$(submit) || { cat "$work"/logs/* 2>/dev/null; fail "the second submission failed (jobs $ids)"; }
+echo "jobs: $ids"
+python3 - "$all" "$work/single" "$work/array" 40 skipped <<'PY' || fail "second submission"
+import json, sys
+s = json.load(open(sys.argv[1]))["summary"]
+print("merged again:", {k: s[k] for k in ("files", "rendered", "skipped", "failed", "exit_code")})
+assert s["files"] == 40 and s["skipped"] == 40 and s["rendered"] == 0 and s["exit_code"] == 0, s
+PY
+echo "PASS"
