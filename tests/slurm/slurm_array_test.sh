@@ -9,106 +9,16 @@
 set -uo pipefail
 cli=$1 src=$2 work=$3
 rm -rf "$work"
-mkdir -p "$work"/{state,spool,log,scenes,single,array,reports,logs}
-# Sockets and pid files in a short folder of their own (a socket path has at most 107 bytes).
-run=$(mktemp -d /tmp/gp-slurm.XXXXXX)
-chmod 700 "$run"
-conf=$work/slurm.conf
-export SLURM_CONF=$conf
-
-pids=()
-stop() {
-  for pid in "${pids[@]}"; do kill "$pid" 2>/dev/null; done
-  for pid in "${pids[@]}"; do
-    for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
-    kill -KILL "$pid" 2>/dev/null
-  done
-  # munged runs as a daemon: its pid file names it.
-  if [[ -s $run/munged.pid ]]; then
-    local m
-    m=$(cat "$run/munged.pid")
-    kill "$m" 2>/dev/null
-    for _ in $(seq 50); do kill -0 "$m" 2>/dev/null || break; sleep 0.1; done
-  fi
-  rm -rf "$run"
-}
-trap stop EXIT
-logs() {
-  for f in "$work"/log/*.log; do
-    echo "--- $f (last 40 lines)"
-    tail -n 40 "$f"
-  done
-}
+mkdir -p "$work"/{scenes,single,array,reports,logs}
+source "$src/bench/slurm/local_cluster.sh"
 fail() {
-  echo "FAIL: $*"
-  logs
+  cluster_fail "$@"
   exit 1
 }
+cluster_start "$work/cluster" || exit 1
 
-# Free TCP ports for the two daemons (another run of this test may hold others).
-read -r ctl_port node_port < <(python3 -c '
-import socket
-s = [socket.socket() for _ in range(2)]
-for x in s: x.bind(("127.0.0.1", 0))
-print(*[x.getsockname()[1] for x in s])')
-host=$(hostname -s)
-user=$(id -un)
-
-# munge with a key of this test only, on a socket of its own.
-dd if=/dev/urandom of="$work/munge.key" bs=1024 count=1 status=none
-chmod 400 "$work/munge.key"
-munged --key-file="$work/munge.key" --socket="$run/munge.sock" --pid-file="$run/munged.pid" \
-  --log-file="$work/log/munged.log" --seed-file="$run/munged.seed" --force \
-  || fail "munged did not start"
-
-cat > "$conf" <<CONF
-ClusterName=gptest
-SlurmctldHost=$host(127.0.0.1)
-SlurmUser=$user
-SlurmdUser=$user
-SlurmctldPort=$ctl_port
-SlurmdPort=$node_port
-AuthType=auth/munge
-CredType=cred/munge
-AuthInfo=socket=$run/munge.sock
-StateSaveLocation=$work/state
-SlurmdSpoolDir=$work/spool
-SlurmctldPidFile=$run/slurmctld.pid
-SlurmdPidFile=$run/slurmd.pid
-SlurmctldLogFile=$work/log/slurmctld.log
-SlurmdLogFile=$work/log/slurmd.log
-SlurmctldDebug=info
-SlurmdDebug=info
-ProctrackType=proctrack/linuxproc
-TaskPlugin=task/none
-JobAcctGatherType=jobacct_gather/none
-AccountingStorageType=accounting_storage/none
-JobCompType=jobcomp/none
-SelectType=select/cons_tres
-SelectTypeParameters=CR_CPU
-SchedulerType=sched/backfill
-MpiDefault=none
-ReturnToService=2
-MailProg=/bin/true
-NodeName=gpnode NodeHostname=$host NodeAddr=127.0.0.1 CPUs=$(nproc) State=UNKNOWN
-PartitionName=gptest Nodes=gpnode Default=YES MaxTime=INFINITE State=UP
-CONF
-
-slurmctld -D -f "$conf" >>"$work/log/slurmctld.stdout.log" 2>&1 &
-pids+=($!)
-slurmd -D -f "$conf" -N gpnode >>"$work/log/slurmd.stdout.log" 2>&1 &
-pids+=($!)
-up=0
-for _ in $(seq 120); do
-  if sinfo -h -N -o '%t' 2>/dev/null | grep -qx 'idle'; then up=1; break; fi
-  for pid in "${pids[@]}"; do kill -0 "$pid" 2>/dev/null || fail "a Slurm daemon (pid $pid) exited"; done
-  sleep 0.5
-done
-(( up )) || fail "the node did not become idle: $(sinfo -N 2>&1 | tr '\n' ' ')"
-echo "cluster up: $(sinfo -h -N -o '%N %t %c' 2>&1)"
-
-# 40 scenes: the worksheet turned by 40 angles, in 20 folders two each, so that 20 names
-# are shared (a.gltf, b.gltf ...) and the batch gives them -2 suffixes.
+# 40 scenes: the worksheet turned by 40 angles, s0.gltf and s1.gltf in each of 20 folders, so
+# that every name is shared and the batch gives them the suffixes -2 ... -20.
 python3 - "$src/samples/worksheet" "$work/scenes" <<'PY' || fail "cannot make the scenes"
 import json, math, os, shutil, sys
 src, dst = sys.argv[1], sys.argv[2]
