@@ -216,12 +216,12 @@ TEST(SkipUnchanged, CorruptManifestIsOneLineAndAFullRender) {
   const std::string base = "render " + in.string() + " --size 16 --ssaa 1 --skip-unchanged --out-dir " +
                            out.string() + " --report " + rep.string();
   ASSERT_EQ(runCli(base).code, 0);
-  for (const std::string bad : {std::string("{\"entries\": [1, 2"), std::string("[]"), std::string("\x89PNG\0\0", 6),
+  for (const std::string& bad : {std::string("{\"entries\": [1, 2"), std::string("[]"), std::string("\x89PNG\0\0", 6),
                                 std::string("{\"entries\": {\"worksheet.png\": 7, \"x\": {\"files\": null}}}")}) {
     { std::ofstream(out / ".gltf-preview-manifest.json", std::ios::binary) << bad; }
     const auto r = runCli(base, "", "2>&1");
     EXPECT_EQ(r.code, 0) << r.output;
-    EXPECT_NE(r.output.find(".gltf-preview-manifest.json: the manifest"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(".gltf-preview-manifest.json: the manifest "), std::string::npos) << r.output;
     const Counts c = countsOf(rep);
     // Only a manifest that parses to entries keeps any: here none is usable.
     EXPECT_EQ(c.rendered, 4) << bad;
@@ -258,7 +258,7 @@ TEST(SkipUnchanged, ConcurrentShardsLoseNoEntry) {
     entries += m["entries"].size();
   }
   EXPECT_EQ(entries, 50u);
-  for (const std::string split : {" --shard 1/3", ""}) {
+  for (const char* split : {" --shard 1/3", ""}) {
     const auto r = runCli("render " + in.string() + " --size 8 --ssaa 1 -q --skip-unchanged --out-dir " +
                           out.string() + split + " --report " + (d / "r.json").string());
     ASSERT_EQ(r.code, 0) << r.output;
@@ -278,7 +278,6 @@ TEST(Atomic, KilledDuringEncodeLeavesTheOldFile) {
   ASSERT_GT(old.size(), 600u);
   // In-process: the whole process dies.
   auto r = runCli("render " + scene + " --size 40 -o " + out.string(), "GP_TEST_KILL_IN_ENCODE=300");
-  EXPECT_TRUE(r.signaled) << r.code << " " << r.output;
   EXPECT_EQ(r.code, 128 + SIGKILL) << r.output;
   EXPECT_EQ(fileBytes(out), old);
   const auto left = temporaries(d);

@@ -70,7 +70,7 @@ bool isManifestFileName(const std::string& name) {
 std::string fileHash(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   if (!f) return "missing";
-  uint64_t h = 1469598103934665603ull;
+  uint64_t h = 14695981039346656037ull;
   char buf[1 << 16];
   while (f) {
     f.read(buf, sizeof buf);
@@ -170,11 +170,21 @@ void Manifest::load(const std::string& dir, const std::string& own, std::vector<
       continue;
     }
     const bool mine = p.filename().string() == own;
-    for (auto e = it->begin(); e != it->end(); ++e)
-      if (e->is_object()) {
-        entries_.emplace(e.key(), *e);
-        if (mine) own_[e.key()] = *e;
+    size_t malformed = 0;
+    for (auto e = it->begin(); e != it->end(); ++e) {
+      const nlohmann::json& j = *e;
+      const bool ok = j.is_object() && j.contains("files") && j["files"].is_object() && j.contains("options") &&
+                      j["options"].is_string() && j.contains("output") && j["output"].is_string();
+      if (!ok) {
+        ++malformed;
+        continue;
       }
+      entries_.emplace(e.key(), j);
+      if (mine) own_[e.key()] = j;
+    }
+    if (malformed > 0)
+      errors->push_back(p.string() + ": the manifest has " + std::to_string(malformed) +
+                        " malformed entries; their files are rendered again");
   }
 }
 
