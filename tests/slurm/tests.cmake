@@ -5,4 +5,4 @@
 add_test(NAME slurm.array_matches_one_batch
   COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/slurm_array_test.sh $<TARGET_FILE:gltf-preview> ${CMAKE_SOURCE_DIR}
           ${CMAKE_BINARY_DIR}/slurm-test)
-set_tests_properties(slurm.array_matches_one_batch PROPERTIES TIMEOUT 600 PASS_REGULAR_EXPRESSION "^PASS|\nPASS")
+set_tests_properties(slurm.array_matches_one_batch PROPERTIES TIMEOUT 600)
