@@ -159,9 +159,12 @@ void Manifest::load(const std::string& dir, const std::string& own, std::vector<
     nlohmann::json doc;
     try {
       doc = nlohmann::json::parse(bytes);
-    } catch (const nlohmann::json::exception& e) {
-      errors->push_back(p.string() + ": the manifest is not valid JSON (" + e.what() +
+    } catch (const nlohmann::json::parse_error& e) {
+      errors->push_back(p.string() + ": the manifest is not valid JSON (at byte " + std::to_string(e.byte) +
                         "); its files are rendered again");
+      continue;
+    } catch (const nlohmann::json::exception&) {
+      errors->push_back(p.string() + ": the manifest is not valid JSON; its files are rendered again");
       continue;
     }
     auto it = doc.is_object() ? doc.find("entries") : doc.end();
