@@ -80,9 +80,23 @@ TEST(Shard, ParsesKOfNAndRefusesTheRest) {
   for (const char* bad : {"7/7", "-1/3", "1/0", "1", "a/3", "1/3x", "/3", "1/", "0/10000000"})
     EXPECT_NE(gp::parseShard(bad, &s), "") << bad;
   // On the command line: exit 1 with the reason.
-  const auto r = runCli("render " + kSphere + "/sphere.gltf --shard 3/3 -o /tmp/never.png");
+  const fs::path d = scratchDir("scale", "shard-usage");
+  auto r = runCli("render " + kSphere + "/sphere.gltf --shard 3/3 -o " + (d / "a.png").string());
   EXPECT_EQ(r.code, 1) << r.output;
   EXPECT_NE(r.output.find("--shard needs K/N"), std::string::npos) << r.output;
+  // Only render takes them: thumbnail, info and compare refuse them by name.
+  r = runCli("thumbnail -s 32 --shard 0/2 " + kSphere + "/sphere.gltf " + (d / "t.png").string());
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("--shard is for render, not thumbnail"), std::string::npos) << r.output;
+  r = runCli("info " + kSphere + "/sphere.gltf --skip-unchanged");
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("--skip-unchanged is for render, not info"), std::string::npos) << r.output;
+  // --skip-unchanged with --reference or --camera all: exit 1.
+  EXPECT_EQ(runCli("render " + kSphere + "/sphere.gltf --skip-unchanged --reference " + kSphere + "/x.png -o " +
+                   (d / "a.png").string()).code, 1);
+  EXPECT_EQ(runCli("render " + kSphere + "/sphere.gltf --skip-unchanged --camera all -o " + (d / "a.png").string())
+                .code, 1);
+  EXPECT_TRUE(fs::is_empty(d));
 }
 
 // The share of an input depends on its relative path only: the same in every build and on

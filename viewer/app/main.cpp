@@ -956,6 +956,11 @@ int main(int argc, char** argv) {
     std::cerr << "gltf-preview: " << e << " (see --help)\n";
     return kUsage;
   }
+  if (cmd != "render" && (o.shard.active() || o.skip_unchanged)) {
+    std::cerr << "gltf-preview: " << (o.shard.active() ? "--shard" : "--skip-unchanged") << " is for render, not "
+              << cmd << " (see --help)\n";
+    return kUsage;
+  }
   if (cmd == "compare") return compareCommand(o);
   if (cmd == "info") return infoCommand(o);
   if (cmd == "thumbnail") {

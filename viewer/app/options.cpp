@@ -160,6 +160,8 @@ std::string parseOptions(const std::vector<std::string>& args, Options* o, bool 
       if (!value(&v) || !toInt(v, &o->jobs) || o->jobs < 1 || o->jobs > 64) return "-j needs 1..64";
     } else if (a == "--report") {
       if (!value(&o->report)) return "--report needs a file";
+    } else if (view && (a == "--shard" || a == "--skip-unchanged")) {
+      return a + " is for a render batch, not the window";
     } else if (a == "--shard") {
       if (!value(&v)) return "--shard needs K/N";
       if (const std::string e = parseShard(v, &o->shard); !e.empty()) return e;
