@@ -12,22 +12,24 @@ cluster_pids=()
 cluster_run=
 cluster_work=
 
+# Safe under `set -e` (the bench): a daemon that is gone already is no error.
 cluster_stop() {
   local pid m
-  for pid in "${cluster_pids[@]}"; do kill "$pid" 2>/dev/null; done
+  for pid in "${cluster_pids[@]}"; do kill "$pid" 2>/dev/null || true; done
   for pid in "${cluster_pids[@]}"; do
     for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
-    kill -KILL "$pid" 2>/dev/null
+    kill -KILL "$pid" 2>/dev/null || true
   done
   cluster_pids=()
   # munged runs as a daemon: its pid file names it.
   if [[ -n $cluster_run && -s $cluster_run/munged.pid ]]; then
     m=$(cat "$cluster_run/munged.pid")
-    kill "$m" 2>/dev/null
+    kill "$m" 2>/dev/null || true
     for _ in $(seq 50); do kill -0 "$m" 2>/dev/null || break; sleep 0.1; done
   fi
-  [[ -n $cluster_run ]] && rm -rf "$cluster_run"
+  if [[ -n $cluster_run ]]; then rm -rf "$cluster_run"; fi
   cluster_run=
+  return 0
 }
 
 cluster_logs() {
