@@ -55,7 +55,7 @@ s = r["summary"]
 print("merged:", {k: s[k] for k in ("files", "rendered", "skipped", "failed", "exit_code")}, "shards:",
       [p["files"] for p in s["shards"]])
 assert s["files"] == n and s["failed"] == 0 and s["exit_code"] == 0 and not s["missing"], s
-assert len(s["shards"]) == 4 and all(p["files"] > 0 for p in s["shards"]), s
+assert len(s["shards"]) == 4 and min(p["files"] for p in s["shards"]) > 0, s
 assert s[what] == n, (what, s)
 outs = sorted(os.path.basename(f["output"]) for f in r["files"])
 assert len(set(outs)) == n, "an output twice"
