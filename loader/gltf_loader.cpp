@@ -11,6 +11,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
+#include "extension.h"
 #include "fs_confine.h"
 #include "image.h"
 #include "loader.h"
@@ -504,7 +505,7 @@ class SceneBuilder {
     const auto& gi = m_.images[size_t(image)];
     std::string err;
     const auto t0 = std::chrono::steady_clock::now();
-    if (!decodeImage(gi.image, ipath, out, &err, opt_.limits.pixels)) fail(ipath, err.substr(ipath.size() + 2));
+    if (!decodeImage(gi.image, "", out, &err, opt_.limits.pixels)) fail(ipath, err);
     s_->decode_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     ++s_->decoded_images;
   }
@@ -589,8 +590,7 @@ bool loadEnvironmentFolder(const std::string& dir, Environment* env, std::string
   for (size_t f = 0; f < 6; ++f) {
     fs::path found;
     for (const auto& p : files) {
-      std::string ext = p.extension().string();
-      std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+      const std::string ext = lowerExtension(p);
       if (ext != ".png" && ext != ".jpg" && ext != ".jpeg" && ext != ".hdr" && ext != ".exr") continue;
       const std::string stem = p.stem().string();
       for (const char* token : {kShort[f], kLong[f]}) {

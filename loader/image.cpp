@@ -14,6 +14,7 @@
 #include <fstream>
 #include <memory>
 
+#include "extension.h"
 #include "image_codecs.h"
 #include "image_oiio.h"
 
@@ -53,12 +54,6 @@ bool readWholeFile(const std::string& path, std::vector<uint8_t>* out, std::stri
 constexpr int kPngLevel = 3;
 
 bool light(const char* ext) { return std::strcmp(ext, "png") == 0 || std::strcmp(ext, "jpg") == 0; }
-
-std::string lowerExtension(const std::string& path) {
-  std::string e = fs::path(path).extension().string();
-  for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return e;
-}
 
 }  // namespace
 
@@ -104,7 +99,7 @@ namespace {
 // The OpenImageIO module for what the light path lacks; nullptr + `err` (naming `what`).
 const OiioApi* heavy(const std::string& what, std::string* err) {
   const OiioApi* api = oiioApi(err);
-  if (!api) *err = what + ": " + *err;
+  if (!api) *err = namedMessage(what, *err);
   return api;
 }
 }  // namespace
@@ -113,7 +108,7 @@ bool decodeImage(const std::vector<uint8_t>& bytes, const std::string& what, Ima
                  uint64_t max_pixels) {
   const char* ext = formatExtension(bytes);
   if (!ext) {
-    *err = what + ": not a PNG, JPEG, HDR or EXR image";
+    *err = namedMessage(what, "not a PNG, JPEG, HDR or EXR image");
     return false;
   }
   if (!light(ext)) {
@@ -122,7 +117,7 @@ bool decodeImage(const std::vector<uint8_t>& bytes, const std::string& what, Ima
     ImageProbe probe;
     if (!api || !api->probe(bytes, ext, what, &probe, err)) return false;
     if (uint64_t(probe.width) * uint64_t(probe.height) > max_pixels) {
-      *err = what + ": " + codec::overPixelsLimit(probe.width, probe.height, max_pixels);
+      *err = namedMessage(what, codec::overPixelsLimit(probe.width, probe.height, max_pixels));
       return false;
     }
     return api->decode(bytes, ext, what, out, err);
@@ -131,7 +126,7 @@ bool decodeImage(const std::vector<uint8_t>& bytes, const std::string& what, Ima
   const bool png = std::strcmp(ext, "png") == 0;
   const bool ok = png ? codec::pngDecode(bytes.data(), bytes.size(), max_pixels, out, &reason)
                       : codec::jpegDecode(bytes.data(), bytes.size(), max_pixels, out, &reason);
-  if (!ok) *err = what + ": cannot decode the " + ext + " image (" + reason + ")";
+  if (!ok) *err = namedMessage(what, std::string("cannot decode the ") + ext + " image (" + reason + ")");
   return ok;
 }
 
@@ -145,7 +140,7 @@ bool decodeImageWithOiio(const std::vector<uint8_t>& bytes, const std::string& w
 bool probeImage(const std::vector<uint8_t>& bytes, const std::string& what, ImageProbe* out, std::string* err) {
   const char* ext = formatExtension(bytes);
   if (!ext) {
-    *err = what + ": not a PNG, JPEG, HDR or EXR image";
+    *err = namedMessage(what, "not a PNG, JPEG, HDR or EXR image");
     return false;
   }
   if (!light(ext)) {
@@ -158,7 +153,7 @@ bool probeImage(const std::vector<uint8_t>& bytes, const std::string& what, Imag
   const bool ok = std::strcmp(ext, "png") == 0 ? codec::pngHeader(bytes.data(), bytes.size(), &h, &reason)
                                                : codec::jpegHeader(bytes.data(), bytes.size(), &h, &reason);
   if (!ok) {
-    *err = what + ": cannot read the header of the " + ext + " image (" + reason + ")";
+    *err = namedMessage(what, std::string("cannot read the header of the ") + ext + " image (" + reason + ")");
     return false;
   }
   out->width = h.width;

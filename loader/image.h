@@ -12,11 +12,18 @@
 
 namespace gp {
 
+// The one form of the image functions' messages: "what: reason", or the reason alone when
+// `what` is empty (for a caller that names the source itself, as the loader does with the
+// glTF path of the image).
+inline std::string namedMessage(const std::string& what, const std::string& reason) {
+  return what.empty() ? reason : what + ": " + reason;
+}
+
 // Each image's pixel cap unless a caller passes its own (LoadLimits::pixels, --limit pixels=N).
 constexpr uint64_t kDefaultMaxImagePixels = uint64_t(8192) * 8192;
 
 // Decodes encoded bytes (PNG, JPEG; HDR and EXR as linear float) into `out`,
-// top row first. `what` names the source in messages. The header's size is checked
+// top row first. `what` names the source in messages (namedMessage). The header's size is checked
 // against `max_pixels` before any pixel buffer is allocated. False + `err` on failure,
 // with `out` untouched.
 bool decodeImage(const std::vector<uint8_t>& bytes, const std::string& what, Image* out,
@@ -33,7 +40,8 @@ struct ImageProbe {
 
 // Reads only the header of encoded bytes (PNG, JPEG, HDR, EXR): size, channels and
 // whether it decodes to float, so that limits are checked before any decode.
-// False + `err` (starting with `what`) when the format is unknown or the header is bad.
+// False + `err` (namedMessage: `what`, then the reason) when the format is unknown or the
+// header is bad.
 bool probeImage(const std::vector<uint8_t>& bytes, const std::string& what, ImageProbe* out,
                 std::string* err);
 

@@ -20,12 +20,12 @@ bool oiioDecode(const std::vector<uint8_t>& bytes, const char* ext, const std::s
   auto input = OIIO::ImageInput::create(ext, false, &config);
   OIIO::ImageSpec opened;
   if (!input || !input->set_ioproxy(&proxy) || !input->open(name, opened, config)) {
-    *err = what + ": cannot decode the " + ext + " image (" + OIIO::geterror() + ")";
+    *err = namedMessage(what, std::string("cannot decode the ") + ext + " image (" + OIIO::geterror() + ")");
     return false;
   }
   const OIIO::ImageSpec& spec = input->spec();
   if (spec.width <= 0 || spec.height <= 0 || spec.nchannels < 1 || spec.depth != 1) {
-    *err = what + ": the image has no pixels";
+    *err = namedMessage(what, "the image has no pixels");
     return false;
   }
   // Into a local image, handed over only when the whole read succeeded: a file that breaks
@@ -46,7 +46,7 @@ bool oiioDecode(const std::vector<uint8_t>& bytes, const char* ext, const std::s
     ok = input->read_image(0, 0, 0, channels, OIIO::TypeDesc::UINT8, img.pixels8.data());
   }
   if (!ok) {
-    *err = what + ": cannot decode the " + ext + " image (" + input->geterror() + ")";
+    *err = namedMessage(what, std::string("cannot decode the ") + ext + " image (" + input->geterror() + ")");
     return false;
   }
   img.srgb = out->srgb;
@@ -62,12 +62,12 @@ bool oiioProbe(const std::vector<uint8_t>& bytes, const char* ext, const std::st
   auto input = OIIO::ImageInput::create(ext, false, &config);
   OIIO::ImageSpec opened;
   if (!input || !input->set_ioproxy(&proxy) || !input->open(std::string("image.") + ext, opened, config)) {
-    *err = what + ": cannot read the header of the " + ext + " image (" + OIIO::geterror() + ")";
+    *err = namedMessage(what, std::string("cannot read the header of the ") + ext + " image (" + OIIO::geterror() + ")");
     return false;
   }
   const OIIO::ImageSpec& spec = input->spec();
   if (spec.width <= 0 || spec.height <= 0 || spec.nchannels < 1 || spec.depth != 1) {
-    *err = what + ": the image has no pixels";
+    *err = namedMessage(what, "the image has no pixels");
     return false;
   }
   out->width = spec.width;

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "exit_codes.h"
 #include "image.h"
 #include "scene.h"
 
@@ -30,8 +31,9 @@ struct LoadOptions {
   bool decode_base_color = true;
 };
 
-// Exit codes of the command line (cli.md) that a load can end in.
-enum class LoadStatus { Ok = 0, Input = 2, Unsupported = 5 };
+// The exit codes of the command line (exit_codes.h) that a load can end in.
+enum class LoadStatus { Ok = exit_code::kOk, Input = exit_code::kInput, Unsupported = exit_code::kUnsupported };
+constexpr int exitCodeOf(LoadStatus status) { return int(status); }
 
 struct LoadError {
   LoadStatus status = LoadStatus::Ok;

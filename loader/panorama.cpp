@@ -7,6 +7,7 @@
 #include <thread>
 #include <vector>
 
+#include "extension.h"
 #include "image.h"
 #include "srgb.h"
 
@@ -94,8 +95,7 @@ glm::dvec3 cubeFaceDirection(int face, double sc, double tc) {
 }
 
 bool isPanoramaPath(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  const std::string ext = lowerExtension(path);
   return ext == ".hdr" || ext == ".exr" || ext == ".png" || ext == ".jpg" || ext == ".jpeg";
 }
 

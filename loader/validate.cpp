@@ -829,7 +829,6 @@ class Validator {
   // "" when image `i` has bytes that probe well; else why not.
   std::string imageProblem(size_t i, ImageProbe* probe, std::string* field) {
     const auto& img = m_.images[i];
-    const std::string path = idx("images", i);
     if (i < in_.image_problems->size() && !(*in_.image_problems)[i].empty()) return (*in_.image_problems)[i];
     if (img.image.empty()) {
       if (img.uri.empty()) return "image has no data";
@@ -839,7 +838,7 @@ class Validator {
              (it != in_.uri_refusals->end() ? ": it " + it->second : std::string());
     }
     std::string err;
-    if (!probeImage(img.image, path, probe, &err)) return err.substr(path.size() + 2);
+    if (!probeImage(img.image, "", probe, &err)) return err;
     if (uint64_t(probe->width) * uint64_t(probe->height) > opt_.limits.pixels)
       return "image is " + std::to_string(probe->width) + "x" + std::to_string(probe->height) +
              " pixels, over the pixels limit of " + str(opt_.limits.pixels) + " (raise it with --limit pixels=N)";

@@ -11,7 +11,8 @@ target_compile_definitions(gp_sandbox_tests PRIVATE GP_SOURCE_DIR="${CMAKE_SOURC
   GP_BINARY_DIR="${CMAKE_BINARY_DIR}" GP_CLI="$<TARGET_FILE:gltf-preview-sandbox-test>"
   GP_SHIPPED_CLI="$<TARGET_FILE:gltf-preview>" GP_WITHOUT="$<TARGET_FILE:gp_without_kernel_feature>"
   $<$<BOOL:${GP_SANITIZE}>:GP_SANITIZE_BUILD=1>)
-target_include_directories(gp_sandbox_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests/support ${CMAKE_SOURCE_DIR}/viewer/app)
+target_include_directories(gp_sandbox_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests/support ${CMAKE_SOURCE_DIR}/viewer/app
+  ${CMAKE_SOURCE_DIR}/loader)
 target_link_libraries(gp_sandbox_tests PRIVATE GTest::gtest_main PkgConfig::SECCOMP)
 add_dependencies(gp_sandbox_tests gltf-preview gltf-preview-sandbox-test gp_without_kernel_feature)
 gtest_discover_tests(gp_sandbox_tests TEST_PREFIX "sandbox." DISCOVERY_TIMEOUT 60)

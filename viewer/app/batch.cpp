@@ -13,14 +13,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include "extension.h"
+
 namespace gp {
 namespace fs = std::filesystem;
 
 namespace {
 
 bool sceneFile(const fs::path& p) {
-  std::string e = p.extension().string();
-  for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
+  const std::string e = lowerExtension(p);
   return e == ".gltf" || e == ".glb";
 }
 

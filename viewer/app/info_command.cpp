@@ -115,7 +115,7 @@ std::string sceneInfoJson(const Scene& scene, const Options& options) {
 int infoCommand(const Options& options) {
   if (options.inputs.size() != 1) {
     std::cerr << "gltf-preview: info needs exactly one SCENE (see --help)\n";
-    return 1;
+    return exit_code::kUsage;
   }
   LoadOptions lo;
   lo.scene = options.scene;
@@ -127,10 +127,10 @@ int infoCommand(const Options& options) {
   LoadError le;
   if (!loadScene(options.inputs[0], lo, &scene, &le)) {
     std::cerr << le.message << "\n";
-    return le.status == LoadStatus::Unsupported ? 5 : 2;
+    return exitCodeOf(le.status);
   }
   std::cout << sceneInfoJson(scene, options) << "\n";
-  return 0;
+  return exit_code::kOk;
 }
 
 }  // namespace gp

@@ -23,6 +23,7 @@
 #include "metrics.h"
 #include "options.h"
 #include "batch.h"
+#include "extension.h"
 #include "sandbox.h"
 #include "supervisor.h"
 #include "platform/headless_context.h"
@@ -40,21 +41,7 @@ using namespace gp;
 
 namespace {
 
-enum Exit { kOk = 0, kUsage = 1, kInput = 2, kGl = 3, kMismatch = 4, kUnsupported = 5, kTimeout = 6, kWrite = 7 };
-
-// A batch exits with its most severe code, in the order 3, 6, 7, 2, 5, 4, 0.
-int severity(int code) {
-  switch (code) {
-    case kGl: return 6;
-    case kTimeout: return 5;
-    case kWrite: return 4;
-    case kInput: return 3;
-    case kUnsupported: return 2;
-    case kMismatch: return 1;
-    default: return 0;
-  }
-}
-int worse(int a, int b) { return severity(b) > severity(a) ? b : a; }
+using namespace gp::exit_code;
 
 // The deadline of `thumbnail` without --timeout: under the 8 s after which file managers'
 // thumbnailer hosts give up, so that the tool stops its worker and exits 6 first.
@@ -181,8 +168,7 @@ struct Timings {
 };
 
 bool isJpeg(const std::string& path) {
-  std::string ext = fs::path(path).extension().string();
-  for (auto& c : ext) c = char(std::tolower(c));
+  const std::string ext = lowerExtension(path);
   return ext == ".jpg" || ext == ".jpeg";
 }
 
@@ -416,7 +402,7 @@ class Headless {
     timings_.images_decoded += scene.decoded_images;
     if (!loaded) {
       std::cerr << le.message << "\n";
-      return le.status == LoadStatus::Unsupported ? kUnsupported : kInput;
+      return exitCodeOf(le.status);
     }
     if (o_.verbosity >= 1)
       for (const auto& w : scene.warnings) std::cerr << "warning: " << input << ": " << w << "\n";

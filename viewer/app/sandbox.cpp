@@ -17,6 +17,8 @@
 #include <cstring>
 #include <filesystem>
 
+#include "exit_codes.h"
+
 #ifdef GP_SANDBOX_TEST_HOOKS
 #include <netinet/in.h>
 #include <sys/ptrace.h>
@@ -62,11 +64,11 @@ void onSigsys(int, siginfo_t* info, void*) {
   const int fd = g_report_fd >= 0 ? g_report_fd : 2;
   if (g_report_fd < 0) {
     const char prefix[] = "gltf-preview: sandbox violation: ";
-    if (write(fd, prefix, sizeof prefix - 1) < 0) _exit(3);
+    if (write(fd, prefix, sizeof prefix - 1) < 0) _exit(exit_code::kGl);
   }
-  if (write(fd, name, std::strlen(name)) < 0) _exit(3);
-  if (g_report_fd < 0 && write(fd, "\n", 1) < 0) _exit(3);
-  _exit(3);
+  if (write(fd, name, std::strlen(name)) < 0) _exit(exit_code::kGl);
+  if (g_report_fd < 0 && write(fd, "\n", 1) < 0) _exit(exit_code::kGl);
+  _exit(exit_code::kGl);
 }
 
 #ifdef GP_SANDBOX_TEST_HOOKS
@@ -76,8 +78,8 @@ void onSigsys(int, siginfo_t* info, void*) {
 // succeeds says so on stderr and the render goes on (the tests expect exit 3).
 void reportRefused(const std::string& what) {
   const int fd = g_report_fd >= 0 ? g_report_fd : 2;
-  if (write(fd, what.data(), what.size()) < 0) _exit(3);
-  _exit(3);
+  if (write(fd, what.data(), what.size()) < 0) _exit(exit_code::kGl);
+  _exit(exit_code::kGl);
 }
 
 std::thread* g_probe_thread = nullptr;

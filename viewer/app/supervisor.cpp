@@ -54,7 +54,7 @@ int runSupervised(const std::function<int()>& work, double timeout_s, std::strin
   if (pid == 0) {
     close(report[0]);
     g_report_fd = report[1];
-    int code = 3;
+    int code = kSupervisorCrash;
     try {
       code = work();
     } catch (const std::exception& e) {

@@ -7,11 +7,13 @@
 #include <functional>
 #include <string>
 
+#include "exit_codes.h"
+
 namespace gp {
 
 // Exit codes of cli.md that the supervisor itself produces.
-constexpr int kSupervisorCrash = 3;    // the worker died from a signal
-constexpr int kSupervisorTimeout = 6;  // the worker ran past the deadline (killed)
+constexpr int kSupervisorCrash = exit_code::kGl;         // the worker died from a signal
+constexpr int kSupervisorTimeout = exit_code::kTimeout;  // the worker ran past the deadline (killed)
 
 // Forks a worker that runs `work` and exits with its result; waits at most
 // `timeout_s` seconds (no deadline when 0), then SIGKILLs it. Returns the worker's exit

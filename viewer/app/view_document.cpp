@@ -8,17 +8,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include "extension.h"
+
 namespace fs = std::filesystem;
 
 namespace gp {
 
 namespace {
-
-std::string lowerExtension(const fs::path& p) {
-  std::string ext = p.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  return ext;
-}
 
 bool isSceneFile(const fs::path& p) {
   const std::string ext = lowerExtension(p);

@@ -35,7 +35,7 @@ using namespace gp;
 
 namespace {
 
-enum Exit { kOk = 0, kUsage = 1, kInput = 2, kGl = 3, kWrite = 7 };
+using namespace gp::exit_code;
 
 const char* kUsageText = R"(gltf-preview-view: the interactive window of gltf-preview
 
