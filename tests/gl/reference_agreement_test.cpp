@@ -60,6 +60,10 @@ struct Case {
   int part;
   double max_rmse;  // in 8-bit levels, sphere and background away from the silhouette
   double min_ssim;
+  // The HDR and environment options, which the reference models in double (issue 13).
+  float exposure = 0.0f;
+  ToneMap tone_map = ToneMap::None;
+  double env_rotate_deg = 0.0;
 };
 
 // GL at one sample per pixel against the reference at 4 x 4 rays (its default), the
@@ -82,6 +86,9 @@ TEST_P(Agreement, GlMatchesTheReferenceAtTheStatedTolerance) {
   RenderSettings s;
   s.part = c.part;
   s.background.mode = c.part == 1 ? BackgroundMode::Color : BackgroundMode::Env;
+  s.exposure = c.exposure;
+  s.tone_map = c.tone_map;
+  s.env_rotate_deg = c.env_rotate_deg;
   const test::Pixels gl = test::render(scene, s, poses[0].pose, size, size, &err);
   ASSERT_TRUE(err.empty()) << err;
   SphereFit fit;
@@ -126,12 +133,20 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"samples/nissibeach/nissibeach.gltf", 2, 5.0, 0.95},
                       Case{"samples/nissibeach/nissibeach.gltf", 3, 7.0, 0.93},
                       Case{"samples/nissibeach/nissibeach.gltf", 4, 14.0, 0.88},
-                      Case{"tests/data/orientation/orientation.gltf", 3, 7.0, 0.98}),
+                      Case{"tests/data/orientation/orientation.gltf", 3, 7.0, 0.98},
+                      // --exposure, --tonemap and --env-rotate: the same math on both sides.
+                      Case{"samples/worksheet/worksheet.gltf", 2, 9.0, 0.92, 1.0f, ToneMap::Neutral, 0.0},
+                      Case{"samples/worksheet/worksheet.gltf", 3, 12.0, 0.85, -1.0f, ToneMap::None, 90.0},
+                      Case{"samples/nissibeach/nissibeach.gltf", 2, 5.0, 0.95, 0.0f, ToneMap::None, 120.0},
+                      Case{"samples/nissibeach/nissibeach.gltf", 3, 7.0, 0.93, 1.5f, ToneMap::Neutral, 45.0}),
     [](const auto& info) {
       std::string n = info.param.scene;
       n = n.substr(n.rfind('/') + 1);
       n = n.substr(0, n.find('.'));
-      return n + "_part" + std::to_string(info.param.part);
+      n += "_part" + std::to_string(info.param.part);
+      if (info.param.exposure != 0.0f || info.param.tone_map != ToneMap::None || info.param.env_rotate_deg != 0.0)
+        n += "_hdr" + std::to_string(info.index);
+      return n;
     });
 
 }  // namespace

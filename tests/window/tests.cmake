@@ -17,6 +17,18 @@ if(GP_BUILD_VIEWER)
   # A scripted run loads the scene before it opens the window: no display needed for exit 2.
   gp_window_exit_test(missing_scene 2 "no such file"
                       $<TARGET_FILE:gltf-preview-view> ${CMAKE_BINARY_DIR}/missing.gltf --frames 2)
+  # --limit is honoured: the scripted load meets it before any window opens.
+  gp_window_exit_test(option_limit 2 "over the pixels limit"
+                      $<TARGET_FILE:gltf-preview-view> ${CMAKE_SOURCE_DIR}/samples/worksheet/worksheet.gltf
+                      --limit pixels=16 --frames 2)
+  # The shared options the window has no use for are refused by name (exit 1), not dropped.
+  foreach(opt "-o;x.png" "--out-dir;x" "--reference;x.png" "--tolerance;1,1" "-j;2" "--report;x.json"
+              "--timeout;5" "--sandbox;on" "--backend;egl" "--renderer;cpu" "--mask;sphere")
+    list(GET opt 0 name)
+    string(REGEX REPLACE "[^a-z]" "" tag "${name}")
+    gp_window_exit_test(refuses_${tag} 1 "${name} is not an option of the window"
+                        $<TARGET_FILE:gltf-preview-view> x.gltf ${opt} --frames 2)
+  endforeach()
   gp_window_exit_test(no_display 3 "DISPLAY"
                       ${CMAKE_COMMAND} -E env --unset=DISPLAY --unset=WAYLAND_DISPLAY
                       $<TARGET_FILE:gltf-preview-view> ${CMAKE_SOURCE_DIR}/samples/worksheet/worksheet.gltf)
@@ -43,7 +55,9 @@ else()
     # ARGS go to both; VIEW_ARGS only to the window (scripted keys, drops); HEADLESS_ARGS only
     # to the headless render (the options those keys and drops stand for). ALSO_SSAA1 adds
     # window.${name}_ssaa1, the same with --ssaa 1 on both sides.
-    cmake_parse_arguments(W "ALSO_SSAA1" "SIZE;RESIZE_FROM" "ARGS;VIEW_ARGS;HEADLESS_ARGS" ${ARGN})
+    # CHANGES: ARGS must change the picture (checked), so that the window cannot pass by
+    # ignoring them.
+    cmake_parse_arguments(W "ALSO_SSAA1;CHANGES" "SIZE;RESIZE_FROM" "ARGS;VIEW_ARGS;HEADLESS_ARGS" ${ARGN})
     if(W_ALSO_SSAA1)
       set(pass ARGS ${W_ARGS} --ssaa 1 VIEW_ARGS ${W_VIEW_ARGS} HEADLESS_ARGS ${W_HEADLESS_ARGS} SIZE ${W_SIZE})
       if(W_RESIZE_FROM)
@@ -63,7 +77,7 @@ else()
         -DXVFB_RUN=${GP_XVFB_RUN} -DSCENE=${CMAKE_SOURCE_DIR}/${scene}
         -DOUT=${GP_WINDOW_OUT}/${name} -DSIZE=${W_SIZE} -DVIEW_SIZE=${view_size}
         "-DRESIZE=${resize}" "-DARGS=${W_ARGS}" "-DVIEW_ARGS=${W_VIEW_ARGS}"
-        "-DHEADLESS_ARGS=${W_HEADLESS_ARGS}"
+        "-DHEADLESS_ARGS=${W_HEADLESS_ARGS}" -DCHANGES=${W_CHANGES}
         -P ${CMAKE_CURRENT_LIST_DIR}/window_parity.cmake)
     # One Xvfb at a time within a test run: fewer display-number races (see window_parity.cmake).
     set_tests_properties(window.${name} PROPERTIES LABELS window TIMEOUT 180 RESOURCE_LOCK xvfb)
@@ -111,6 +125,17 @@ else()
   # F moves the glTF camera (to the auto camera's distance), R must bring its own pose back.
   gp_window_test(keys_frame_reset samples/worksheet/worksheet.gltf SIZE 320x320
                  VIEW_ARGS --keys FR)
+  # Every shared option the window honours changes its picture as it changes render's.
+  gp_window_test(option_exposure_tonemap samples/worksheet/worksheet.gltf SIZE 256x256 CHANGES
+                 ARGS --exposure 1 --tonemap neutral)
+  gp_window_test(option_exposure_down samples/nissibeach/nissibeach.gltf SIZE 256x256 CHANGES
+                 ARGS --exposure -1.5)
+  gp_window_test(option_env_rotate samples/nissibeach/nissibeach.gltf SIZE 256x256 CHANGES
+                 ARGS --env-rotate 90)
+  gp_window_test(option_roughness samples/rough/rough.gltf SIZE 256x256 CHANGES
+                 ARGS --roughness --no-cache)
+  gp_window_test(option_env_size samples/worksheet/worksheet.gltf SIZE 256x256 CHANGES
+                 ARGS --env ${CMAKE_SOURCE_DIR}/samples/hdr/sky.hdr --env-size 8 --part 2)
   gp_window_test(drop_environment_folder samples/worksheet/worksheet.gltf SIZE 320x320
                  VIEW_ARGS --drop ${CMAKE_SOURCE_DIR}/samples/nissibeach
                  HEADLESS_ARGS --env ${CMAKE_SOURCE_DIR}/samples/nissibeach)

@@ -2,7 +2,8 @@
 # The window's screenshot is its picture at rest, drawn by the headless path's supersampled
 # target with the same --ssaa / --msaa defaults: it must be byte-identical to `render`.
 # Inputs: CLI, VIEW, XVFB_RUN, SCENE, OUT (path without extension), SIZE, VIEW_SIZE, RESIZE,
-# ARGS (extra options for both), VIEW_ARGS (window only), HEADLESS_ARGS (headless only).
+# ARGS (extra options for both), VIEW_ARGS (window only), HEADLESS_ARGS (headless only);
+# CHANGES (ON/OFF): ARGS must change the headless picture, so that a window ignoring them fails.
 get_filename_component(out_dir ${OUT} DIRECTORY)
 file(MAKE_DIRECTORY ${out_dir})
 # ARGS and RESIZE arrive as CMake lists; expanded unquoted, each item is one argument.
@@ -15,6 +16,16 @@ execute_process(COMMAND ${CLI} render ${SCENE} --size ${SIZE} ${extra} ${headles
                 RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "headless render failed (exit ${rc})")
+endif()
+
+if(CHANGES)
+  execute_process(COMMAND ${CLI} render ${SCENE} --size ${SIZE} ${headless_extra} -o ${OUT}.default.png
+                  RESULT_VARIABLE rc)
+  execute_process(COMMAND ${CLI} compare ${OUT}.default.png ${OUT}.headless.png --tolerance 0,0
+                  RESULT_VARIABLE rc OUTPUT_QUIET)
+  if(NOT rc EQUAL 4)
+    message(FATAL_ERROR "${ARGS} do not change the headless picture (compare exit ${rc}): the test proves nothing")
+  endif()
 endif()
 
 # xvfb-run -a picks the first free display number; two runs starting at once (another build's

@@ -125,7 +125,9 @@ Options:
                           raise the input limits (defaults file=256, buffer=256,
                           pixels=67108864, decoded=1024; see docs/limits.md): over one, exit 2
   --renderer gl|cpu       gl (default), or cpu: the analytic CPU reference renderer (spheres only,
-                          exit 5 otherwise; --ssaa N gives N x N rays per pixel, default 4)
+                          exit 5 otherwise; --ssaa N gives N x N rays per pixel, default 4;
+                          --exposure, --tonemap and --env-rotate as on the GL path; --roughness,
+                          --msaa and --backend are refused by name, exit 5)
   --mask sphere|background|band:N
                           compare only: count the sphere, the background, or every pixel farther
                           than N pixels from the silhouette (coverage from the alpha of A, else B:
@@ -417,14 +419,7 @@ class Headless {
       std::cerr << input << ": " << err << "\n";
       return kGl;
     }
-    RenderSettings rs;
-    rs.part = o_.part;
-    rs.background = resolvedBackground(o_);
-    rs.tangent_frame = o_.tangent_frame;
-    rs.exposure = float(o_.exposure);
-    rs.tone_map = o_.tone_map;
-    rs.env_rotate_deg = o_.env_rotate;
-    rs.roughness = o_.roughness;
+    const RenderSettings rs = renderSettings(o_);
     t = Clock::now();
     if (!renderer_.setScene(scene, rs, &err)) {
       std::cerr << input << ": " << err << "\n";
@@ -570,10 +565,9 @@ class Headless {
       std::cerr << err << "\n";
       return kUnsupported;
     }
-    RenderSettings rs;
-    rs.part = o_.part;
-    rs.background = resolvedBackground(o_);
-    rs.tangent_frame = o_.tangent_frame;
+    // The settings of the GL path; what the reference does not model (--roughness) was
+    // refused before (cpuUnsupportedOption).
+    const RenderSettings rs = renderSettings(o_);
     std::vector<NamedPose> poses;
     if (int c = cameraPoses(scene, input, &poses); c != kOk) return c;
     int code = kOk;
@@ -774,6 +768,10 @@ int main(int argc, char** argv) {
       std::cerr << "gltf-preview: thumbnail needs -s SIZE INPUT OUTPUT\n";
       return kUsage;
     }
+    if (const std::string r = refusedOption(o, {"-o", "--output", "--out-dir"}); !r.empty()) {
+      std::cerr << "gltf-preview: thumbnail writes its OUTPUT argument (" << r << " is for render; see --help)\n";
+      return kUsage;
+    }
     o.output = o.inputs[1];
     o.inputs.pop_back();
     // The desktop runs thumbnailers unattended: always a sandboxed worker with a deadline.
@@ -784,6 +782,15 @@ int main(int argc, char** argv) {
     if (o.timeout_s <= 0.0) o.timeout_s = kThumbnailTimeoutS;
     // Supersampling 4x4 suits small pictures; large ones are capped at a 2048-pixel render.
     if (o.ssaa < 0) o.ssaa = std::clamp(2048 / std::max(o.width, o.height), 1, 4);
+  }
+  if (!o.mask.empty()) {
+    std::cerr << "gltf-preview: --mask is an option of compare, not of " << cmd << " (see --help)\n";
+    return kUsage;
+  }
+  // What the CPU reference does not model is refused by name (cli.md), never ignored.
+  if (const std::string why = cpuUnsupportedOption(o); !why.empty()) {
+    std::cerr << (o.inputs.empty() ? std::string("gltf-preview") : o.inputs.front()) << ": " << why << "\n";
+    return kUnsupported;
   }
   return Headless(o).run();
 }

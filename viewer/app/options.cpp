@@ -67,6 +67,35 @@ double failThreshold(double level) { return (level + 0.5) / 255.0; }
 int glSsaa(const Options& o) { return o.ssaa > 0 ? o.ssaa : 2; }
 int glMsaa(const Options& o) { return o.msaa >= 0 ? o.msaa : 0; }
 
+RenderSettings renderSettings(const Options& o) {
+  RenderSettings rs;
+  rs.part = o.part;
+  rs.background = resolvedBackground(o);
+  rs.tangent_frame = o.tangent_frame;
+  rs.exposure = float(o.exposure);
+  rs.tone_map = o.tone_map;
+  rs.env_rotate_deg = o.env_rotate;
+  rs.roughness = o.roughness;
+  return rs;
+}
+
+std::string refusedOption(const Options& o, const std::vector<std::string>& refused) {
+  for (const std::string& g : o.given)
+    for (const std::string& r : refused)
+      if (g == r) return g;
+  return "";
+}
+
+std::string cpuUnsupportedOption(const Options& o) {
+  if (o.renderer != "cpu") return "";
+  const std::string opt = refusedOption(o, {"--msaa", "--roughness", "--backend"});
+  if (opt == "--msaa") return "--msaa: the CPU reference renderer (--renderer cpu) does not multisample; it averages --ssaa N x N rays per pixel";
+  if (opt == "--roughness")
+    return "--roughness: the CPU reference renderer (--renderer cpu) does not model rough metals (the GGX-prefiltered environment)";
+  if (opt == "--backend") return "--backend: the CPU reference renderer (--renderer cpu) makes no GL context";
+  return "";
+}
+
 Background resolvedBackground(const Options& o) {
   if (o.background) return *o.background;
   Background b;
@@ -83,6 +112,7 @@ std::string parseOptions(const std::vector<std::string>& args, Options* o, bool 
       return true;
     };
     std::string v;
+    if (!a.empty() && a[0] == '-' && a != "-") o->given.push_back(a);
     if (a == "-o" || a == "--output") {
       if (!value(&o->output)) return a + " needs a file name";
     } else if (a == "--out-dir") {

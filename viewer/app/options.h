@@ -50,11 +50,26 @@ struct Options {
   // view only
   std::string screenshot;
   int frames = 0;
+  // Every option given on the command line, as written ("--exposure", "-o"), in order: what a
+  // front end does not honour it refuses by name (refusedOption).
+  std::vector<std::string> given;
 };
 
 // Parses the options after the command word. `allow_inputs` bounds how many positional
 // arguments are taken. Returns "" on success, else the usage error (exit 1).
 std::string parseOptions(const std::vector<std::string>& args, Options* options, bool view);
+
+// The first option of `options.given` that is in `refused`, or "" when none is: a front end
+// names what it does not honour instead of ignoring it.
+std::string refusedOption(const Options& options, const std::vector<std::string>& refused);
+
+// `render --renderer cpu` (and thumbnail): "" when the CPU reference models every option
+// given, else one sentence naming the first option it does not (exit 5, cli.md).
+std::string cpuUnsupportedOption(const Options& options);
+
+// The render settings of the parsed options: the one translation for every front end (render,
+// thumbnail, the window, the CPU reference).
+RenderSettings renderSettings(const Options& options);
 
 // The background actually used for a part: --background, else the part's default.
 Background resolvedBackground(const Options& options);

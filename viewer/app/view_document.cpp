@@ -112,6 +112,12 @@ bool ViewDocument::load(const std::string& path, const std::string& env) {
     error_ = e.message;
     return false;
   }
+  if (prefilter_ && scene->env_kind == EnvKind::Cube && scene->environment) {
+    PrefilterInfo info;
+    prefilterEnvironment(&*scene->environment, prefilter_options_, &info);
+  } else if (prefilter_ && scene->env_kind == EnvKind::BuiltIn) {
+    scene->warnings.push_back("--roughness needs a cube environment; the built-in sky stays a mirror");
+  }
   previous_ = std::move(current_);
   previous_path_ = path_;
   previous_env_ = env_;

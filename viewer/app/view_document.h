@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "loader.h"
+#include "prefilter.h"
 
 namespace gp {
 
@@ -33,6 +34,13 @@ class ViewDocument {
  public:
   // `base` carries the options every load uses (scene index, which images to decode).
   explicit ViewDocument(const LoadOptions& base) : base_(base) {}
+
+  // --roughness: every later load prefilters its cube environment with `options` (the light's
+  // own mips, the cache, or a GGX prefilter computed here), as `render --roughness` does.
+  void prefilterWith(const PrefilterOptions& options) {
+    prefilter_ = true;
+    prefilter_options_ = options;
+  }
 
   // Loads `path` with environment `env` ("" = the file's own, "none", or a folder). On success
   // the new scene replaces the current one (which is kept as previous()) and error() is cleared;
@@ -62,6 +70,8 @@ class ViewDocument {
 
  private:
   LoadOptions base_;
+  bool prefilter_ = false;
+  PrefilterOptions prefilter_options_;
   std::unique_ptr<Scene> current_, previous_;
   std::string path_, env_, previous_path_, previous_env_, error_;
   int loads_ = 0;

@@ -43,7 +43,10 @@ Usage:
   gltf-preview view SCENE [options] [--screenshot FILE --frames N] [--resize WxH]
 
 Takes the shared options of `gltf-preview render` (--size, --scene, --camera, --part,
---tangent-frame, --env, --background, --ssaa, --msaa, --timings, -q, -v), with its defaults.
+--tangent-frame, --env, --env-size, --env-rotate, --exposure, --tonemap, --roughness,
+--no-cache, --background, --ssaa, --msaa, --limit, --timings, -q, -v), with its defaults; the
+others (the outputs, --reference, the batch and worker options, --backend, --renderer) are
+refused by name (exit 1).
 While the camera moves (or the scene reloads, or a key changes the picture) the window draws
 one sample per pixel; once the picture has been still for 150 ms it draws the --ssaa / --msaa
 frame of `render` once and keeps showing it. The title says which.
@@ -117,9 +120,12 @@ class Viewer {
  public:
   Viewer(const Options& o, const ViewScript& script)
       : o_(o), script_(script), resize_w_(script.resize_w), resize_h_(script.resize_h),
-        doc_(loadOptions(o)), bg_(o.background) {
-    settings_.part = o.part;
-    settings_.tangent_frame = o.tangent_frame;
+        doc_(loadOptions(o)), settings_(renderSettings(o)), bg_(o.background) {
+    if (o.roughness) {
+      PrefilterOptions po;
+      if (!o.no_cache) po.cache_dir = defaultCacheDir();
+      doc_.prefilterWith(po);
+    }
   }
 
   int run();
@@ -128,6 +134,9 @@ class Viewer {
   static LoadOptions loadOptions(const Options& o) {
     LoadOptions lo;
     lo.scene = o.scene;
+    lo.limits = o.limits;
+    lo.env_size = o.env_size;
+    lo.env_mips = o.roughness;
     // Every part can be chosen with a key, so decode what any part reads.
     lo.decode_normal_maps = true;
     lo.decode_base_color = true;
@@ -685,6 +694,12 @@ int Viewer::run() {
   return exit_code_;
 }
 
+// The shared options of the parser that the window does not honour: outputs, comparisons,
+// batch and worker control, the headless backend and the CPU reference.
+const std::vector<std::string> kNotForTheWindow = {
+    "-o", "--output", "--out-dir", "--reference", "--tolerance", "-j", "--jobs", "--report", "--timeout",
+    "--sandbox", "--backend", "--renderer", "--mask"};
+
 // Takes the view-only scripting options that the shared parser does not know.
 std::string takeViewOptions(std::vector<std::string>* args, ViewScript* script) {
   for (size_t i = 0; i < args->size(); ++i) {
@@ -732,6 +747,9 @@ int main(int argc, char** argv) {
   if (e.empty() && o.inputs.size() != 1) e = "view takes one SCENE";
   if (e.empty() && script.resize_w > 0 && o.frames < 1 && script.until_reloads < 1)
     e = "--resize needs --frames N";
+  // The shared options the window has no use for are refused by name, never ignored.
+  if (const std::string r = e.empty() ? refusedOption(o, kNotForTheWindow) : ""; !r.empty())
+    e = r + " is not an option of the window (it is for gltf-preview render)";
   if (!e.empty()) {
     std::cerr << "gltf-preview-view: " << e << " (see --help)\n";
     return kUsage;

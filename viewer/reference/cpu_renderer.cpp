@@ -111,15 +111,34 @@ glm::dvec3 rotateToNormal(const glm::dvec3& n, const glm::dvec3& v) {
          glm::dvec3(sgn_nz * b, sgn_nz * (1.0 + n.y * n.y * a), -n.y) * v.y + n * v.z;
 }
 
+// Khronos PBR Neutral (shaders/preview.frag, pbrNeutral) in double.
+glm::dvec3 pbrNeutral(glm::dvec3 color) {
+  const double start_compression = 0.8 - 0.04;
+  const double desaturation = 0.15;
+  const double x = std::min({color.x, color.y, color.z});
+  const double offset = x < 0.08 ? x - 6.25 * x * x : 0.04;
+  color -= offset;
+  const double peak = std::max({color.x, color.y, color.z});
+  if (peak < start_compression) return color;
+  const double d = 1.0 - start_compression;
+  const double new_peak = 1.0 - d * d / (peak + d - start_compression);
+  color *= new_peak / peak;
+  const double g = 1.0 - 1.0 / (desaturation * (peak - new_peak) + 1.0);
+  return glm::mix(color, glm::dvec3(new_peak), g);
+}
+
 // Everything a ray needs, prepared once per image.
 struct Shading {
   const Scene* scene = nullptr;
   int part = 4;
+  double exposure_scale = 1.0;        // --exposure: 2^EV
+  ToneMap tone_map = ToneMap::None;   // --tonemap
   glm::dvec3 background_linear{0.0};  // the clear colour, decoded
   bool transparent = false;
   bool env_background = false;        // misses show the environment
   std::array<LinearImage, 6> faces;   // linear cube faces (EnvKind::Cube)
-  glm::dmat3 env_rotation_t{1.0};
+  glm::dmat3 env_rotation_t{1.0};       // cube: transpose(R(q)) * Ry(--env-rotate)
+  glm::dmat3 builtin_rotation_t{1.0};   // built-in sky: transpose(Ry(--env-rotate))
   double env_intensity = 1.0;
   glm::dvec3 base_factor{1.0};
   bool has_base_map = false;
@@ -143,12 +162,31 @@ glm::dvec3 environmentOf(const Shading& sh, const glm::dvec3& d) {
     const int clamp = 0x812F;
     return sh.env_intensity * bilinear(sh.faces[size_t(f)], s, t, clamp, clamp);
   }
-  if (scene.env_kind == EnvKind::BuiltIn) return builtinEnvironmentReference(glm::normalize(d));
+  if (scene.env_kind == EnvKind::BuiltIn) return builtinEnvironmentReference(glm::normalize(sh.builtin_rotation_t * d));
   return sh.background_linear;
 }
 
-// Linear colour of one ray and whether it hit the sphere.
-glm::dvec3 traceRay(const Shading& sh, const SphereFit& sphere, const glm::dvec3& origin,
+// The shader's last steps before its sRGB encode (shaders/preview.frag, main): exposure,
+// then the tone curve. The clamp of the encode follows per ray in renderReference.
+glm::dvec3 finish(const Shading& sh, glm::dvec3 c) {
+  c *= sh.exposure_scale;
+  if (sh.tone_map == ToneMap::Neutral) return pbrNeutral(c);
+  if (sh.tone_map == ToneMap::Clamp) return glm::clamp(c, 0.0, 1.0);
+  return c;
+}
+
+glm::dvec3 shadeRay(const Shading& sh, const SphereFit& sphere, const glm::dvec3& origin, const glm::dvec3& dir,
+                    bool* hit);
+
+// Linear colour of one ray and whether it hit the sphere: what the shader writes before its
+// encode, or the clear colour as is where no shader runs (a miss without the background pass).
+glm::dvec3 traceRay(const Shading& sh, const SphereFit& sphere, const glm::dvec3& origin, const glm::dvec3& dir,
+                    bool* hit) {
+  const glm::dvec3 c = shadeRay(sh, sphere, origin, dir, hit);
+  return *hit || sh.env_background ? finish(sh, c) : c;
+}
+
+glm::dvec3 shadeRay(const Shading& sh, const SphereFit& sphere, const glm::dvec3& origin,
                     const glm::dvec3& dir, bool* hit) {
   const glm::dvec3 oc = origin - sphere.center;
   const double b = glm::dot(oc, dir);
@@ -372,9 +410,20 @@ bool fitSphere(const Scene& scene, double tolerance, SphereFit* out, std::string
 bool renderReference(const Scene& scene, const SphereFit& sphere, const RenderSettings& settings,
                      const CameraPose& pose, int width, int height, int ssaa, ReferenceImage* out,
                      std::string* err) {
+  if (settings.roughness) {
+    *err = scene.file + ": --roughness: the reference renderer does not model rough metals";
+    return false;
+  }
   Shading sh;
   sh.scene = &scene;
   sh.part = settings.part;
+  sh.exposure_scale = std::exp2(double(settings.exposure));
+  sh.tone_map = settings.tone_map;
+  // --env-rotate: the environment turned by Ry about +Y, read at transpose(Ry) * d (the GL
+  // path's cubeLookupMatrix, in double).
+  const double a = settings.env_rotate_deg * kPi / 180.0;
+  const glm::dmat3 ry(std::cos(a), 0.0, -std::sin(a), 0.0, 1.0, 0.0, std::sin(a), 0.0, std::cos(a));
+  sh.builtin_rotation_t = glm::transpose(ry);
   const Background& bg = settings.background;
   sh.transparent = bg.mode == BackgroundMode::Transparent;
   const glm::dvec3 clear = bg.mode == BackgroundMode::Color ? glm::dvec3(bg.color) : glm::dvec3(0.0);
@@ -385,7 +434,7 @@ bool renderReference(const Scene& scene, const SphereFit& sphere, const RenderSe
       const Image& face = scene.environment->faces[f];
       sh.faces[f] = toLinear(face, !face.isFloat());
     }
-    sh.env_rotation_t = glm::transpose(glm::mat3_cast(scene.environment->rotation));
+    sh.env_rotation_t = glm::transpose(glm::mat3_cast(scene.environment->rotation)) * ry;
     sh.env_intensity = scene.environment->intensity;
   }
   const MeshInstance& inst = scene.instances[size_t(sphere.mesh_instance)];
