@@ -9,12 +9,19 @@ add_library(gp_glad STATIC ${GLAD_DIR}/src/gl.c)
 target_include_directories(gp_glad PUBLIC ${GLAD_DIR}/include)
 set_target_properties(gp_glad PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+# The plan: render settings and shader variants from the options and the scene. No GL header:
+# the CPU-only code (options, info, the CPU reference) includes this, not the renderer.
+add_library(gp_plan STATIC plan/settings.cpp)
+target_include_directories(gp_plan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(gp_plan PRIVATE ${GP_WARNINGS})
+target_link_libraries(gp_plan PUBLIC gp_loader glm::glm)
+
 # The renderer: never includes GLFW or OSMesa.
 add_library(gp_render STATIC
   render/camera.cpp render/renderer.cpp render/offscreen.cpp)
 target_include_directories(gp_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(gp_render PRIVATE ${GP_WARNINGS})
-target_link_libraries(gp_render PUBLIC gp_loader gp_glad gp_shaders glm::glm)
+target_link_libraries(gp_render PUBLIC gp_plan gp_loader gp_glad gp_shaders glm::glm)
 
 # Headless contexts (OSMesa and EGL), both libraries opened at run time: headers only here.
 add_library(gp_osmesa STATIC platform/osmesa_context.cpp platform/egl_context.cpp)

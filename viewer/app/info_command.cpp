@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "loader.h"
-#include "render/renderer.h"
+#include "plan/settings.h"
 
 namespace gp {
 namespace {
@@ -87,13 +87,16 @@ std::string sceneInfoJson(const Scene& scene, const Options& options) {
                    {"radius", sphere.radius}};
   }
 
+  // The variants the renderer compiles for these options (viewer/plan/settings.h).
+  const RenderSettings settings = renderSettings(options);
+  const bool rough = roughEnvironment(scene, settings);
   Json prims = Json::array();
   for (size_t mi = 0; mi < scene.meshes.size(); ++mi)
     for (const auto& p : scene.meshes[mi].primitives) {
       const Material* mat = p.material >= 0 ? &scene.materials[size_t(p.material)] : nullptr;
       const TangentFrame frame =
           options.part >= 4 ? tangentFrameFor(p, mat, options.tangent_frame) : TangentFrame::None;
-      const ShaderKey key = shaderKeyFor(p, mat, scene.env_kind, options.part, options.tangent_frame);
+      const ShaderKey key = primitiveShaderKey(p, mat, scene.env_kind, settings, rough);
       Json e;
       e["path"] = p.path;
       e["material"] = p.material >= 0 ? Json(p.material) : Json(nullptr);
@@ -108,6 +111,9 @@ std::string sceneInfoJson(const Scene& scene, const Options& options) {
     }
   j["part"] = options.part;
   j["primitives"] = prims;
+  j["background_shader_defines"] = backgroundPass(scene.env_kind, settings)
+                                       ? defineList(backgroundShaderKey(scene.env_kind, settings).defines())
+                                       : Json(nullptr);
   j["warnings"] = scene.warnings;
   return j.dump(2);
 }

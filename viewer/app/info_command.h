@@ -9,8 +9,9 @@
 namespace gp {
 
 // The JSON text of `info` for a loaded scene: counts, image sizes, extensions, world
-// bounds, each primitive's tangent frame and shader defines (for `options.part`,
-// `options.tangent_frame`) and the warnings. Pure: no GL, no I/O.
+// bounds, each primitive's tangent frame and full shader defines and the background quad's
+// (null when it is not drawn), for the render settings of `options` (renderSettings: part,
+// tangent frame, background, exposure, tone map, roughness), and the warnings. Pure: no GL, no I/O.
 std::string sceneInfoJson(const Scene& scene, const Options& options);
 
 // Runs `info` for options.inputs (exactly one SCENE): prints the JSON and returns the exit

@@ -55,8 +55,11 @@ Usage:
   gltf-preview thumbnail -s SIZE INPUT OUTPUT
   gltf-preview compare A.png B.png [--tolerance L,P] [--mask sphere|background|band:N]
   gltf-preview info SCENE [--scene N] [--part 1..4] [--tangent-frame F] [--env DIR|none]
+                          [--background B] [--exposure EV] [--tonemap T] [--roughness]
                           counts, image sizes, extensions, world bounds, each primitive's
-                          tangent frame and shader variant, and the warnings, as JSON on stdout
+                          tangent frame and full shader variant (every define the renderer
+                          compiles for these options) and the background quad's, and the
+                          warnings, as JSON on stdout
   gltf-preview --help | --version
 
 Options:

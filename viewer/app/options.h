@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "loader.h"
-#include "render/renderer.h"
+#include "plan/settings.h"
 
 namespace gp {
 

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "render/camera.h"
-#include "render/renderer.h"
+#include "plan/settings.h"
 #include "scene.h"
 
 namespace gp {

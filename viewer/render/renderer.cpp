@@ -13,78 +13,6 @@
 
 namespace gp {
 
-TangentFrame tangentFrameFor(const Primitive& prim, const Material* mat, TangentFrameRequest req) {
-  if (!mat || !mat->normal_texture.present() || !prim.hasTexcoordSet(mat->normal_texture.texcoord))
-    return TangentFrame::None;
-  if (req == TangentFrameRequest::Auto) req = mat->tangent_frame;
-  switch (req) {
-    case TangentFrameRequest::Worksheet: return TangentFrame::Worksheet;
-    case TangentFrameRequest::Gltf: return prim.hasTangents() ? TangentFrame::Gltf : TangentFrame::Uv;
-    case TangentFrameRequest::Uv: return TangentFrame::Uv;
-    case TangentFrameRequest::Auto: break;
-  }
-  return prim.hasTangents() ? TangentFrame::Gltf : TangentFrame::Uv;
-}
-
-ShaderKey shaderKeyFor(const Primitive& prim, const Material* mat, EnvKind env, int part,
-                       TangentFrameRequest req) {
-  ShaderKey k;
-  k.env = env;
-  const TangentFrame frame = part >= 4 ? tangentFrameFor(prim, mat, req) : TangentFrame::None;
-  k.normal_map = frame != TangentFrame::None;
-  k.tangent_worksheet = frame == TangentFrame::Worksheet;
-  // The per-vertex frames read a tangent attribute: TANGENT for Gltf, the generated UV
-  // tangents for Uv (Primitive::uv_tangents, or generated at upload when the loader left none).
-  k.tangent_attribute = frame == TangentFrame::Gltf || frame == TangentFrame::Uv;
-  k.base_color_map = part >= 3 && mat && mat->base_color_texture.present() &&
-                     prim.hasTexcoordSet(mat->base_color_texture.texcoord);
-  k.base_color_uv1 = k.base_color_map && mat->base_color_texture.texcoord == 1;
-  k.normal_uv1 = k.normal_map && mat->normal_texture.texcoord == 1;
-  k.base_color_uv_transform = k.base_color_map && mat->base_color_texture.has_uv_transform;
-  k.normal_uv_transform = k.normal_map && mat->normal_texture.has_uv_transform;
-  k.texcoord = (k.normal_map && !k.normal_uv1) || (k.base_color_map && !k.base_color_uv1);
-  k.texcoord1 = k.normal_uv1 || k.base_color_uv1;
-  k.double_sided = mat && mat->double_sided;
-  // The material's alpha and unlit flag act where the material's colour is read (Parts 3, 4).
-  k.alpha_mode = part >= 3 && mat ? mat->alpha_mode : AlphaMode::Opaque;
-  k.unlit = part >= 3 && mat && mat->unlit;
-  return k;
-}
-
-ShaderKey backgroundKey(EnvKind env) {
-  ShaderKey k;
-  k.env = env;
-  return k;
-}
-
-std::string ShaderKey::defines() const {
-  std::string d;
-  d += env == EnvKind::Cube ? "#define ENV_CUBE\n" : env == EnvKind::BuiltIn ? "#define ENV_BUILTIN\n" : "#define ENV_NONE\n";
-  if (normal_map) d += tangent_worksheet ? "#define HAS_NORMAL_MAP\n#define TANGENT_WORKSHEET\n"
-                                         : "#define HAS_NORMAL_MAP\n#define TANGENT_VERTEX\n";
-  if (texcoord) d += "#define HAS_TEXCOORD\n";
-  if (tangent_attribute) d += "#define HAS_TANGENT\n";
-  if (base_color_map) d += "#define HAS_BASE_COLOR_MAP\n";
-  if (bench_per_vertex_normals) d += "#define BENCH_PER_VERTEX_NORMALS\n";
-  if (texcoord1) d += "#define HAS_TEXCOORD1\n";
-  if (base_color_uv1) d += "#define BASE_COLOR_UV1\n";
-  if (normal_uv1) d += "#define NORMAL_UV1\n";
-  if (base_color_uv_transform) d += "#define BASE_COLOR_UV_TRANSFORM\n";
-  if (normal_uv_transform) d += "#define NORMAL_UV_TRANSFORM\n";
-  if (double_sided) d += "#define DOUBLE_SIDED\n";
-  if (alpha_mode == AlphaMode::Mask) d += "#define ALPHA_MASK\n";
-  if (alpha_mode == AlphaMode::Blend) d += "#define ALPHA_BLEND\n";
-  if (unlit) d += "#define UNLIT\n";
-  if (audit == AuditOutput::LinearColor) d += "#define AUDIT_LINEAR\n";
-  if (audit == AuditOutput::Reflection) d += "#define AUDIT_REFLECTION\n";
-  if (audit_unguarded) d += "#define AUDIT_UNGUARDED\n";
-  if (env_rough) d += "#define ENV_ROUGH\n";
-  if (exposure) d += "#define EXPOSURE\n";
-  if (tone_map == ToneMap::Clamp) d += "#define TONEMAP_CLAMP\n";
-  if (tone_map == ToneMap::Neutral) d += "#define TONEMAP_NEUTRAL\n";
-  return d;
-}
-
 namespace {
 
 GLuint compile(GLenum type, const std::string& src, std::string* err) {
@@ -105,15 +33,6 @@ GLuint compile(GLenum type, const std::string& src, std::string* err) {
 }
 
 glm::mat4 toFloat(const glm::dmat4& m) { return glm::mat4(m); }
-
-// The background quad's key with the audit output of `settings` (tests only).
-ShaderKey auditedKey(ShaderKey k, const RenderSettings& settings) {
-  k.audit = settings.audit;
-  k.audit_unguarded = settings.audit_unguarded;
-  k.exposure = settings.exposure != 0.0f;
-  k.tone_map = settings.tone_map;
-  return k;
-}
 
 // The environment's rotation with --env-rotate composed in, as the lookup rule's matrix: the
 // shader reads world d at transpose(R) * F * d, F = diag(-1, 1, 1); turning the environment by
@@ -349,14 +268,10 @@ bool Renderer::setScene(const Scene& scene, const RenderSettings& settings, std:
     for (const Primitive& prim : mesh.primitives) {
       const Material* mat = prim.material >= 0 ? &scene.materials[size_t(prim.material)] : nullptr;
       GpuPrimitive gp;
-      gp.key = shaderKeyFor(prim, mat, scene.env_kind, settings.part, settings.tangent_frame);
-      gp.key.audit = settings.audit;
-      gp.key.audit_unguarded = settings.audit_unguarded;
+      // The plan's full variant (viewer/plan/settings.h, as `info` prints it), read from the
+      // prefiltered cube actually uploaded.
+      gp.key = primitiveShaderKey(prim, mat, scene.env_kind, settings, bool(env_rough_));
       gp.key.bench_per_vertex_normals = bench_per_vertex_normals_;
-      gp.key.exposure = settings.exposure != 0.0f;
-      gp.key.tone_map = settings.tone_map;
-      // Roughness 0 keeps the mirror variant: the worksheet's lookup, unchanged.
-      gp.key.env_rough = env_rough_ && settings.part >= 3 && mat && mat->roughness_factor > 0.0f && !gp.key.unlit;
       gp.material = prim.material;
       gp.vao = gl::makeVertexArray();
       glBindVertexArray(gp.vao.id());
@@ -404,9 +319,8 @@ bool Renderer::setScene(const Scene& scene, const RenderSettings& settings, std:
     }
     meshes_.push_back(std::move(gm));
   }
-  // Part 1's default background is a colour (options.cpp); an explicit env is drawn in any part.
-  const bool background_pass = settings.background.mode == BackgroundMode::Env && scene.env_kind != EnvKind::None;
-  if (background_pass && !program(auditedKey(backgroundKey(scene.env_kind), settings), err)) return false;
+  if (backgroundPass(scene.env_kind, settings) && !program(backgroundShaderKey(scene.env_kind, settings), err))
+    return false;
   const GLenum e = glGetError();
   if (e != GL_NO_ERROR) {
     *err = "GL error " + std::to_string(e) + " while uploading the scene";
@@ -416,7 +330,7 @@ bool Renderer::setScene(const Scene& scene, const RenderSettings& settings, std:
 }
 
 void Renderer::drawBackground(const CameraMatrices& camera) {
-  Program* p = program(auditedKey(backgroundKey(scene_->env_kind), settings_), nullptr);
+  Program* p = program(backgroundShaderKey(scene_->env_kind, settings_), nullptr);
   glUseProgram(p->program.id());
   const glm::mat4 identity(1.0f);
   glUniformMatrix4fv(p->u_model, 1, GL_FALSE, glm::value_ptr(identity));
@@ -517,7 +431,7 @@ void Renderer::draw(const CameraMatrices& camera, unsigned fbo, int width, int h
   glCullFace(GL_BACK);
   glFrontFace(GL_CCW);
 
-  const bool background_pass = bg.mode == BackgroundMode::Env && scene_->env_kind != EnvKind::None;
+  const bool background_pass = backgroundPass(scene_->env_kind, settings_);
   if (env_cube_) {
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_CUBE_MAP, env_cube_.id());

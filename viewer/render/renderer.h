@@ -9,80 +9,10 @@
 
 #include "camera.h"
 #include "gl/objects.h"
+#include "plan/settings.h"
 #include "scene.h"
 
 namespace gp {
-
-enum class BackgroundMode { Env, Transparent, Color };
-
-struct Background {
-  BackgroundMode mode = BackgroundMode::Env;
-  glm::vec3 color{0.0f};  // sRGB-encoded, [0, 1] (for Color)
-};
-
-// A numerics audit output (docs/numerics.md), for tests only: never set from the CLI. It
-// needs a float target (OffscreenTarget::createAudit): the values are not sRGB-encoded.
-enum class AuditOutput {
-  None,
-  LinearColor,  // the linear colour before the clamp and the sRGB encode
-  Reflection,   // the world-space environment lookup direction (reflection or background ray)
-};
-
-// --tonemap: None is the plain clamp inside the sRGB encode; Clamp states it explicitly
-// (the same pixels); Neutral is the Khronos PBR Neutral curve.
-enum class ToneMap { None, Clamp, Neutral };
-
-struct RenderSettings {
-  int part = 4;  // worksheet part 1..4
-  Background background;
-  TangentFrameRequest tangent_frame = TangentFrameRequest::Auto;
-  AuditOutput audit = AuditOutput::None;
-  bool audit_unguarded = false;  // audit only: drop the shader's NaN guards (plants NaN)
-  // Environments and HDR (docs/environments.md).
-  float exposure = 0.0f;             // --exposure EV: the linear colour times 2^EV
-  ToneMap tone_map = ToneMap::None;  // --tonemap, just before the one sRGB encode
-  double env_rotate_deg = 0.0;       // --env-rotate: about +Y, counter-clockwise from above
-  // --roughness: materials with roughness > 0 read Environment::rough_levels (Cube only).
-  bool roughness = false;
-};
-
-// The shader variant of one draw: derived from the scene by shaderKeyFor (a pure function).
-struct ShaderKey {
-  EnvKind env = EnvKind::BuiltIn;
-  bool normal_map = false;        // Part 4 with a usable normal map (needs TEXCOORD_0)
-  bool tangent_worksheet = false; // rotate_to_normal, else the per-vertex tangent
-  bool texcoord = false;
-  bool tangent_attribute = false;
-  bool base_color_map = false;
-  bool bench_per_vertex_normals = false;  // benchmark only (bench/sweep_*), never from the CLI
-  // Material variants (issue 9): each adds a define only when a primitive needs it.
-  bool texcoord1 = false;                // TEXCOORD_1 is read (a map uses set 1)
-  bool base_color_uv1 = false;           // the base colour map reads TEXCOORD_1
-  bool normal_uv1 = false;               // the normal map reads TEXCOORD_1
-  bool base_color_uv_transform = false;  // KHR_texture_transform on the base colour map
-  bool normal_uv_transform = false;      // KHR_texture_transform on the normal map
-  bool double_sided = false;             // back faces drawn, the normal turned toward the eye
-  AlphaMode alpha_mode = AlphaMode::Opaque;  // Parts 3-4: MASK discards, BLEND outputs alpha
-  bool unlit = false;                    // Parts 3-4: KHR_materials_unlit, the base colour as is
-  AuditOutput audit = AuditOutput::None;
-  bool audit_unguarded = false;
-  bool exposure = false;             // EXPOSURE: --exposure is not 0
-  ToneMap tone_map = ToneMap::None;  // TONEMAP_CLAMP / TONEMAP_NEUTRAL
-  bool env_rough = false;            // ENV_ROUGH: --roughness and a material roughness > 0
-  auto operator<=>(const ShaderKey&) const = default;
-  std::string defines() const;  // the #define lines of this variant
-};
-
-// Which frame a primitive's normal map uses: worksheet (rotate_to_normal), gltf (its
-// TANGENT attribute) or uv (tangents generated from TEXCOORD_0).
-enum class TangentFrame { None, Worksheet, Gltf, Uv };
-TangentFrame tangentFrameFor(const Primitive& prim, const Material* mat, TangentFrameRequest req);
-
-// The variant of a mesh primitive for `part` and the scene's environment kind.
-ShaderKey shaderKeyFor(const Primitive& prim, const Material* mat, EnvKind env, int part,
-                       TangentFrameRequest req);
-// The variant of the background quad.
-ShaderKey backgroundKey(EnvKind env);
 
 // Compiles a vertex and a fragment shader and links them into a program: its id, or 0 and
 // `err` (the stage and the driver's log) when a stage does not compile or the link fails.

@@ -1,0 +1,131 @@
+// `info` prints the shader variants the renderer compiles: for every sample and test asset
+// and a spread of options, the variants of `gltf-preview info` (each primitive's
+// shader_defines and background_shader_defines) are exactly the keys that Renderer::setScene
+// compiled for the same options (viewer/plan/settings.h computes both).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "gl_support.h"
+#include "loader.h"
+#include "options.h"
+#include "prefilter.h"
+#include "render/renderer.h"
+#include "run_cli.h"
+
+namespace gp {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Every scene of samples/ and of the test assets that are meant to render (not hostile/).
+std::vector<std::string> scenes() {
+  std::vector<std::string> out;
+  for (const char* dir : {"samples", "tests/data/assets", "tests/data/NormalTangentMirrorTest", "tests/data/builtin",
+                          "tests/data/orientation"})
+    for (const auto& e : fs::recursive_directory_iterator(fs::path(GP_SOURCE_DIR) / dir)) {
+      const std::string ext = e.path().extension().string();
+      if (e.is_regular_file() && (ext == ".gltf" || ext == ".glb")) out.push_back(e.path().string());
+    }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::vector<std::string> words(const std::string& s) {
+  std::istringstream in(s);
+  std::vector<std::string> w;
+  for (std::string x; in >> x;) w.push_back(x);
+  return w;
+}
+
+// "ENV_CUBE HAS_NORMAL_MAP ..." of one variant, in the order of ShaderKey::defines().
+std::string joined(const nlohmann::json& list) {
+  std::string s;
+  for (const auto& d : list) s += d.get<std::string>() + " ";
+  return s;
+}
+
+std::string joined(const ShaderKey& key) {
+  std::istringstream in(key.defines());
+  std::string s;
+  for (std::string line; std::getline(in, line);) s += line.substr(std::string("#define ").size()) + " ";
+  return s;
+}
+
+// The variants `info` prints for `scene` with `args`; false when info refused the scene.
+bool infoVariants(const std::string& scene, const std::string& args, std::set<std::string>* out) {
+  const test::CliResult r = test::runCli("info " + scene + " " + args, "", "2>/dev/null");
+  if (r.code != 0) return false;
+  const auto j = nlohmann::json::parse(r.output);
+  for (const auto& p : j.at("primitives")) out->insert(joined(p.at("shader_defines")));
+  if (!j.contains("background_shader_defines")) {
+    ADD_FAILURE() << scene << ": info prints no background_shader_defines";
+    return true;
+  }
+  if (!j.at("background_shader_defines").is_null()) out->insert(joined(j.at("background_shader_defines")));
+  return true;
+}
+
+// The variants the renderer compiles for `scene` with `args`, loaded and prefiltered as
+// `render` does; false when the load refused the scene.
+bool compiledVariants(const std::string& scene, const std::string& args, std::set<std::string>* out) {
+  std::vector<std::string> a = words(args);
+  a.push_back(scene);
+  Options o;
+  EXPECT_EQ(parseOptions(a, &o, false), "");
+  LoadOptions lo;
+  lo.scene = o.scene;
+  lo.env = o.env;
+  lo.env_size = o.env_size;
+  lo.env_mips = o.roughness;
+  Scene s;
+  LoadError le;
+  if (!loadScene(scene, lo, &s, &le)) return false;
+  if (o.roughness && s.env_kind == EnvKind::Cube && s.environment) {
+    PrefilterOptions po;
+    po.cache_dir = std::string(GP_BINARY_DIR) + "/plan-variants-prefilter";
+    PrefilterInfo info;
+    prefilterEnvironment(&*s.environment, po, &info);
+  }
+  Renderer renderer;  // a fresh one: compiledKeys() lists every variant it ever compiled
+  std::string err;
+  EXPECT_TRUE(renderer.init(&err)) << err;
+  EXPECT_TRUE(renderer.setScene(s, renderSettings(o), &err)) << scene << ": " << err;
+  for (const ShaderKey& k : renderer.compiledKeys()) out->insert(joined(k));
+  return true;
+}
+
+class PlanVariants : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(PlanVariants, InfoPrintsWhatTheRendererCompiles) {
+  ASSERT_TRUE(test::ensureContext());
+  const std::string args = GetParam();
+  int compared = 0;
+  for (const std::string& scene : scenes()) {
+    std::set<std::string> printed, compiled;
+    const bool info_ok = infoVariants(scene, args, &printed);
+    const bool render_ok = compiledVariants(scene, args, &compiled);
+    EXPECT_EQ(info_ok, render_ok) << scene << " " << args;
+    if (!info_ok || !render_ok) continue;
+    ++compared;
+    EXPECT_EQ(printed, compiled) << scene << " " << args;
+  }
+  EXPECT_GE(compared, 15);
+}
+
+INSTANTIATE_TEST_SUITE_P(Options, PlanVariants,
+                         ::testing::Values("", "--part 1", "--part 2", "--part 3", "--part 4 --tangent-frame worksheet",
+                                           "--part 4 --tangent-frame uv", "--exposure 1 --tonemap neutral",
+                                           "--tonemap clamp --background none", "--part 1 --background env",
+                                           "--roughness", "--roughness --part 2 --exposure -1", "--env none"),
+                         [](const auto& info) { return "options" + std::to_string(info.index); });
+
+}  // namespace
+}  // namespace gp

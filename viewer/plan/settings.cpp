@@ -1,0 +1,107 @@
+#include "settings.h"
+
+namespace gp {
+
+TangentFrame tangentFrameFor(const Primitive& prim, const Material* mat, TangentFrameRequest req) {
+  if (!mat || !mat->normal_texture.present() || !prim.hasTexcoordSet(mat->normal_texture.texcoord))
+    return TangentFrame::None;
+  if (req == TangentFrameRequest::Auto) req = mat->tangent_frame;
+  switch (req) {
+    case TangentFrameRequest::Worksheet: return TangentFrame::Worksheet;
+    case TangentFrameRequest::Gltf: return prim.hasTangents() ? TangentFrame::Gltf : TangentFrame::Uv;
+    case TangentFrameRequest::Uv: return TangentFrame::Uv;
+    case TangentFrameRequest::Auto: break;
+  }
+  return prim.hasTangents() ? TangentFrame::Gltf : TangentFrame::Uv;
+}
+
+ShaderKey shaderKeyFor(const Primitive& prim, const Material* mat, EnvKind env, int part,
+                       TangentFrameRequest req) {
+  ShaderKey k;
+  k.env = env;
+  const TangentFrame frame = part >= 4 ? tangentFrameFor(prim, mat, req) : TangentFrame::None;
+  k.normal_map = frame != TangentFrame::None;
+  k.tangent_worksheet = frame == TangentFrame::Worksheet;
+  // The per-vertex frames read a tangent attribute: TANGENT for Gltf, the generated UV
+  // tangents for Uv (Primitive::uv_tangents, or generated at upload when the loader left none).
+  k.tangent_attribute = frame == TangentFrame::Gltf || frame == TangentFrame::Uv;
+  k.base_color_map = part >= 3 && mat && mat->base_color_texture.present() &&
+                     prim.hasTexcoordSet(mat->base_color_texture.texcoord);
+  k.base_color_uv1 = k.base_color_map && mat->base_color_texture.texcoord == 1;
+  k.normal_uv1 = k.normal_map && mat->normal_texture.texcoord == 1;
+  k.base_color_uv_transform = k.base_color_map && mat->base_color_texture.has_uv_transform;
+  k.normal_uv_transform = k.normal_map && mat->normal_texture.has_uv_transform;
+  k.texcoord = (k.normal_map && !k.normal_uv1) || (k.base_color_map && !k.base_color_uv1);
+  k.texcoord1 = k.normal_uv1 || k.base_color_uv1;
+  k.double_sided = mat && mat->double_sided;
+  // The material's alpha and unlit flag act where the material's colour is read (Parts 3, 4).
+  k.alpha_mode = part >= 3 && mat ? mat->alpha_mode : AlphaMode::Opaque;
+  k.unlit = part >= 3 && mat && mat->unlit;
+  return k;
+}
+
+ShaderKey backgroundKey(EnvKind env) {
+  ShaderKey k;
+  k.env = env;
+  return k;
+}
+
+std::string ShaderKey::defines() const {
+  std::string d;
+  d += env == EnvKind::Cube ? "#define ENV_CUBE\n" : env == EnvKind::BuiltIn ? "#define ENV_BUILTIN\n" : "#define ENV_NONE\n";
+  if (normal_map) d += tangent_worksheet ? "#define HAS_NORMAL_MAP\n#define TANGENT_WORKSHEET\n"
+                                         : "#define HAS_NORMAL_MAP\n#define TANGENT_VERTEX\n";
+  if (texcoord) d += "#define HAS_TEXCOORD\n";
+  if (tangent_attribute) d += "#define HAS_TANGENT\n";
+  if (base_color_map) d += "#define HAS_BASE_COLOR_MAP\n";
+  if (bench_per_vertex_normals) d += "#define BENCH_PER_VERTEX_NORMALS\n";
+  if (texcoord1) d += "#define HAS_TEXCOORD1\n";
+  if (base_color_uv1) d += "#define BASE_COLOR_UV1\n";
+  if (normal_uv1) d += "#define NORMAL_UV1\n";
+  if (base_color_uv_transform) d += "#define BASE_COLOR_UV_TRANSFORM\n";
+  if (normal_uv_transform) d += "#define NORMAL_UV_TRANSFORM\n";
+  if (double_sided) d += "#define DOUBLE_SIDED\n";
+  if (alpha_mode == AlphaMode::Mask) d += "#define ALPHA_MASK\n";
+  if (alpha_mode == AlphaMode::Blend) d += "#define ALPHA_BLEND\n";
+  if (unlit) d += "#define UNLIT\n";
+  if (audit == AuditOutput::LinearColor) d += "#define AUDIT_LINEAR\n";
+  if (audit == AuditOutput::Reflection) d += "#define AUDIT_REFLECTION\n";
+  if (audit_unguarded) d += "#define AUDIT_UNGUARDED\n";
+  if (env_rough) d += "#define ENV_ROUGH\n";
+  if (exposure) d += "#define EXPOSURE\n";
+  if (tone_map == ToneMap::Clamp) d += "#define TONEMAP_CLAMP\n";
+  if (tone_map == ToneMap::Neutral) d += "#define TONEMAP_NEUTRAL\n";
+  return d;
+}
+
+ShaderKey primitiveShaderKey(const Primitive& prim, const Material* mat, EnvKind env,
+                             const RenderSettings& settings, bool rough_environment) {
+  ShaderKey k = shaderKeyFor(prim, mat, env, settings.part, settings.tangent_frame);
+  k.audit = settings.audit;
+  k.audit_unguarded = settings.audit_unguarded;
+  k.exposure = settings.exposure != 0.0f;
+  k.tone_map = settings.tone_map;
+  // Roughness 0 keeps the mirror variant: the worksheet's lookup, unchanged.
+  k.env_rough = rough_environment && settings.part >= 3 && mat && mat->roughness_factor > 0.0f && !k.unlit;
+  return k;
+}
+
+ShaderKey backgroundShaderKey(EnvKind env, const RenderSettings& settings) {
+  ShaderKey k = backgroundKey(env);
+  k.audit = settings.audit;
+  k.audit_unguarded = settings.audit_unguarded;
+  k.exposure = settings.exposure != 0.0f;
+  k.tone_map = settings.tone_map;
+  return k;
+}
+
+bool backgroundPass(EnvKind env, const RenderSettings& settings) {
+  // Part 1's default background is a colour (options.cpp); an explicit env is drawn in any part.
+  return settings.background.mode == BackgroundMode::Env && env != EnvKind::None;
+}
+
+bool roughEnvironment(const Scene& scene, const RenderSettings& settings) {
+  return settings.roughness && scene.env_kind == EnvKind::Cube && scene.environment.has_value();
+}
+
+}  // namespace gp
