@@ -1,5 +1,7 @@
 #include "batch.h"
 
+#include "exit_codes.h"
+
 #include <poll.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -14,14 +16,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include "extension.h"
+
 namespace gp {
 namespace fs = std::filesystem;
 
 namespace {
 
 bool sceneFile(const fs::path& p) {
-  std::string e = p.extension().string();
-  for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
+  const std::string e = lowerExtension(p);
   return e == ".gltf" || e == ".glb";
 }
 
@@ -169,7 +172,7 @@ std::vector<FileRecord> runWorkers(int jobs, size_t count, const std::function<F
   for (size_t i = 0; i < count; ++i)
     if (!have[i]) {
       records[i].index = i;
-      records[i].exit_code = 3;  // the worker died before it reported this file
+      records[i].exit_code = exit_code::kGl;  // the worker died before it reported this file
       records[i].worker = int(i % size_t(std::max(jobs, 1))) + 1;
       done(records[i]);
     }

@@ -27,6 +27,7 @@
 #include "options.h"
 #include "atomic_write.h"
 #include "batch.h"
+#include "extension.h"
 #include "manifest.h"
 #include "report_merge.h"
 #include "sandbox.h"
@@ -46,21 +47,7 @@ using namespace gp;
 
 namespace {
 
-enum Exit { kOk = 0, kUsage = 1, kInput = 2, kGl = 3, kMismatch = 4, kUnsupported = 5, kTimeout = 6, kWrite = 7 };
-
-// A batch exits with its most severe code, in the order 3, 6, 7, 2, 5, 4, 0.
-int severity(int code) {
-  switch (code) {
-    case kGl: return 6;
-    case kTimeout: return 5;
-    case kWrite: return 4;
-    case kInput: return 3;
-    case kUnsupported: return 2;
-    case kMismatch: return 1;
-    default: return 0;
-  }
-}
-int worse(int a, int b) { return severity(b) > severity(a) ? b : a; }
+using namespace gp::exit_code;
 
 // The deadline of `thumbnail` without --timeout: under the 8 s after which file managers'
 // thumbnailer hosts give up, so that the tool stops its worker and exits 6 first.
@@ -74,8 +61,11 @@ Usage:
   gltf-preview thumbnail -s SIZE INPUT OUTPUT
   gltf-preview compare A.png B.png [--tolerance L,P] [--mask sphere|background|band:N]
   gltf-preview info SCENE [--scene N] [--part 1..4] [--tangent-frame F] [--env DIR|none]
+                          [--background B] [--exposure EV] [--tonemap T] [--roughness]
                           counts, image sizes, extensions, world bounds, each primitive's
-                          tangent frame and shader variant, and the warnings, as JSON on stdout
+                          tangent frame and full shader variant (every define the renderer
+                          compiles for these options) and the background quad's, and the
+                          warnings, as JSON on stdout
   gltf-preview report merge A.json B.json ... -o ALL.json
                           one --report from a batch's shards: every file, the totals and the
                           most severe exit code; a shard report that is missing or unreadable
@@ -156,7 +146,9 @@ Options:
                           raise the input limits (defaults file=256, buffer=256,
                           pixels=67108864, decoded=1024; see docs/limits.md): over one, exit 2
   --renderer gl|cpu       gl (default), or cpu: the analytic CPU reference renderer (spheres only,
-                          exit 5 otherwise; --ssaa N gives N x N rays per pixel, default 4)
+                          exit 5 otherwise; --ssaa N gives N x N rays per pixel, default 4;
+                          --exposure, --tonemap and --env-rotate as on the GL path; --roughness,
+                          --msaa and --backend are refused by name, exit 5)
   --mask sphere|background|band:N
                           compare only: count the sphere, the background, or every pixel farther
                           than N pixels from the silhouette (coverage from the alpha of A, else B:
@@ -199,8 +191,7 @@ struct Timings {
 };
 
 bool isJpeg(const std::string& path) {
-  std::string ext = fs::path(path).extension().string();
-  for (auto& c : ext) c = char(std::tolower(c));
+  const std::string ext = lowerExtension(path);
   return ext == ".jpg" || ext == ".jpeg";
 }
 
@@ -530,7 +521,7 @@ class Headless {
     timings_.images_decoded += scene.decoded_images;
     if (!loaded) {
       std::cerr << le.message << "\n";
-      return le.status == LoadStatus::Unsupported ? kUnsupported : kInput;
+      return exitCodeOf(le.status);
     }
     if (o_.verbosity >= 1)
       for (const auto& w : scene.warnings) std::cerr << "warning: " << input << ": " << w << "\n";
@@ -545,14 +536,7 @@ class Headless {
       std::cerr << input << ": " << err << "\n";
       return kGl;
     }
-    RenderSettings rs;
-    rs.part = o_.part;
-    rs.background = resolvedBackground(o_);
-    rs.tangent_frame = o_.tangent_frame;
-    rs.exposure = float(o_.exposure);
-    rs.tone_map = o_.tone_map;
-    rs.env_rotate_deg = o_.env_rotate;
-    rs.roughness = o_.roughness;
+    const RenderSettings rs = renderSettings(o_);
     t = Clock::now();
     if (!renderer_.setScene(scene, rs, &err)) {
       std::cerr << input << ": " << err << "\n";
@@ -698,10 +682,9 @@ class Headless {
       std::cerr << err << "\n";
       return kUnsupported;
     }
-    RenderSettings rs;
-    rs.part = o_.part;
-    rs.background = resolvedBackground(o_);
-    rs.tangent_frame = o_.tangent_frame;
+    // The settings of the GL path; what the reference does not model (--roughness) was
+    // refused before (cpuUnsupportedOption).
+    const RenderSettings rs = renderSettings(o_);
     std::vector<NamedPose> poses;
     if (int c = cameraPoses(scene, input, &poses); c != kOk) return c;
     int code = kOk;
@@ -968,6 +951,10 @@ int main(int argc, char** argv) {
       std::cerr << "gltf-preview: thumbnail needs -s SIZE INPUT OUTPUT\n";
       return kUsage;
     }
+    if (const std::string r = refusedOption(o, {"-o", "--output", "--out-dir"}); !r.empty()) {
+      std::cerr << "gltf-preview: thumbnail writes its OUTPUT argument (" << r << " is for render; see --help)\n";
+      return kUsage;
+    }
     o.output = o.inputs[1];
     o.inputs.pop_back();
     // The desktop runs thumbnailers unattended: always a sandboxed worker with a deadline.
@@ -978,6 +965,15 @@ int main(int argc, char** argv) {
     if (o.timeout_s <= 0.0) o.timeout_s = kThumbnailTimeoutS;
     // Supersampling 4x4 suits small pictures; large ones are capped at a 2048-pixel render.
     if (o.ssaa < 0) o.ssaa = std::clamp(2048 / std::max(o.width, o.height), 1, 4);
+  }
+  if (!o.mask.empty()) {
+    std::cerr << "gltf-preview: --mask is an option of compare, not of " << cmd << " (see --help)\n";
+    return kUsage;
+  }
+  // What the CPU reference does not model is refused by name (cli.md), never ignored.
+  if (const std::string why = cpuUnsupportedOption(o); !why.empty()) {
+    std::cerr << (o.inputs.empty() ? std::string("gltf-preview") : o.inputs.front()) << ": " << why << "\n";
+    return kUnsupported;
   }
   return Headless(o).run();
 }

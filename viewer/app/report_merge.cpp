@@ -10,26 +10,15 @@
 #include <nlohmann/json.hpp>
 
 #include "atomic_write.h"
+#include "exit_codes.h"
 
 namespace gp {
 
 namespace {
 
-int severity(int code) {
-  switch (code) {
-    case 3: return 6;
-    case 6: return 5;
-    case 7: return 4;
-    case 2: return 3;
-    case 5: return 2;
-    case 4: return 1;
-    default: return code == 0 ? 0 : 7;  // a code cli.md does not know is worse than all
-  }
-}
-
 int usage(const std::string& m) {
   std::cerr << "gltf-preview: " << m << " (see --help)\n";
-  return 1;
+  return exit_code::kUsage;
 }
 
 // A shard's report, or "" + the reason it is not one.
@@ -55,7 +44,7 @@ bool readReport(const std::string& path, nlohmann::json* doc, std::string* why) 
 
 }  // namespace
 
-int worseExitCode(int a, int b) { return severity(b) > severity(a) ? b : a; }
+int worseExitCode(int a, int b) { return exit_code::worse(a, b); }
 
 int reportCommand(const std::vector<std::string>& args) {
   if (args.empty() || args[0] != "merge") return usage("report needs a subcommand: report merge A.json B.json ... -o ALL.json");
@@ -85,7 +74,7 @@ int reportCommand(const std::vector<std::string>& args) {
     if (!readReport(path, &doc, &why)) {
       std::cerr << path << ": " << why << "\n";
       missing.push_back(path);
-      merge_code = 2;
+      merge_code = exit_code::kInput;
       continue;
     }
     const nlohmann::json& s = doc["summary"];
@@ -121,7 +110,7 @@ int reportCommand(const std::vector<std::string>& args) {
   std::string err;
   if (!writeFileAtomic(out, doc.dump(2) + "\n", &err)) {
     std::cerr << err << "\n";
-    return worseExitCode(merge_code, 7);
+    return worseExitCode(merge_code, exit_code::kWrite);
   }
   return merge_code;
 }

@@ -8,17 +8,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include "extension.h"
+
 namespace fs = std::filesystem;
 
 namespace gp {
 
 namespace {
-
-std::string lowerExtension(const fs::path& p) {
-  std::string ext = p.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  return ext;
-}
 
 bool isSceneFile(const fs::path& p) {
   const std::string ext = lowerExtension(p);
@@ -115,6 +111,12 @@ bool ViewDocument::load(const std::string& path, const std::string& env) {
   if (!loadScene(path, lo, scene.get(), &e)) {
     error_ = e.message;
     return false;
+  }
+  if (prefilter_ && scene->env_kind == EnvKind::Cube && scene->environment) {
+    PrefilterInfo info;
+    prefilterEnvironment(&*scene->environment, prefilter_options_, &info);
+  } else if (prefilter_ && scene->env_kind == EnvKind::BuiltIn) {
+    scene->warnings.push_back("--roughness needs a cube environment; the built-in sky stays a mirror");
   }
   previous_ = std::move(current_);
   previous_path_ = path_;
