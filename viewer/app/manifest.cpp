@@ -7,6 +7,8 @@
 #include <fstream>
 #include <iterator>
 
+#include "uri.h"
+
 namespace gp {
 namespace fs = std::filesystem;
 
@@ -25,20 +27,6 @@ bool readAll(const std::string& path, std::string* out) {
   if (!f) return false;
   out->assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
   return !f.bad();
-}
-
-std::string percentDecode(const std::string& s) {
-  std::string out;
-  for (size_t i = 0; i < s.size(); ++i) {
-    if (s[i] == '%' && i + 2 < s.size() && std::isxdigit(static_cast<unsigned char>(s[i + 1])) &&
-        std::isxdigit(static_cast<unsigned char>(s[i + 2]))) {
-      out.push_back(char(std::stoi(s.substr(i + 1, 2), nullptr, 16)));
-      i += 2;
-    } else {
-      out.push_back(s[i]);
-    }
-  }
-  return out;
 }
 
 // The JSON of a .gltf, or the JSON chunk of a .glb; discarded when neither.

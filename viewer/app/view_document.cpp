@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "extension.h"
+#include "uri.h"
 
 namespace fs = std::filesystem;
 
@@ -19,20 +20,6 @@ namespace {
 bool isSceneFile(const fs::path& p) {
   const std::string ext = lowerExtension(p);
   return ext == ".gltf" || ext == ".glb";
-}
-
-std::string percentDecode(const std::string& s) {
-  std::string out;
-  for (size_t i = 0; i < s.size(); ++i) {
-    if (s[i] == '%' && i + 2 < s.size() && std::isxdigit(static_cast<unsigned char>(s[i + 1])) &&
-        std::isxdigit(static_cast<unsigned char>(s[i + 2]))) {
-      out.push_back(char(std::stoi(s.substr(i + 1, 2), nullptr, 16)));
-      i += 2;
-    } else {
-      out.push_back(s[i]);
-    }
-  }
-  return out;
 }
 
 // The JSON text of a .gltf, or the JSON chunk of a .glb; "" when unreadable.
