@@ -32,6 +32,11 @@ find_program(GLAD_EXECUTABLE glad REQUIRED)
 # The light image path (loader/image_png.cpp, image_jpeg.cpp): libpng and libjpeg-turbo.
 find_package(PNG REQUIRED)
 pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
+# The compression extensions (docs/limits.md): meshopt linked (one 108 KB library), Draco and
+# WebP only in their modules, opened for files that use them.
+find_package(meshoptimizer REQUIRED)
+pkg_check_modules(DRACO REQUIRED IMPORTED_TARGET draco)
+pkg_check_modules(WEBP REQUIRED IMPORTED_TARGET libwebp)
 
 add_subdirectory(loader)
 add_subdirectory(shaders)

@@ -11,6 +11,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
+#include "compressed.h"
 #include "fs_confine.h"
 #include "image.h"
 #include "loader.h"
@@ -658,13 +659,19 @@ bool loadBytes(const std::string& path, const std::vector<unsigned char>& bytes,
     *error = {LoadStatus::Input, path + ": the file is over 4 GB, more than a glTF file can hold"};
     return false;
   }
+  // EXT_meshopt_compression fallback buffers become empty before tinygltf reads buffers, so
+  // that their files (or the GLB chunk they stand in for) are never read (compressed.h).
+  std::vector<unsigned char> rewritten;
+  detail::FallbackBuffers fallbacks;
   try {
     detail::prescan(bytes);
+    detail::prepareCompressedJson(bytes, &rewritten, &fallbacks);
   } catch (const Failure& f) {
     *error = {f.status, path + ": " + (f.path.empty() ? "" : f.path + ": ") + f.message};
     return false;
   }
-  const bool glb = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
+  const std::vector<unsigned char>& input = rewritten.empty() ? bytes : rewritten;
+  const bool glb = input.size() >= 4 && std::memcmp(input.data(), "glTF", 4) == 0;
   detail::FsConfine confine;
   confine.base = base;
   confine.memory = memory;
@@ -678,10 +685,10 @@ bool loadBytes(const std::string& path, const std::vector<unsigned char>& bytes,
   std::string err, warn;
   bool ok = false;
   try {
-    ok = glb ? gltf.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), unsigned(bytes.size()),
+    ok = glb ? gltf.LoadBinaryFromMemory(&model, &err, &warn, input.data(), unsigned(input.size()),
                                          confine.base)
-             : gltf.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(bytes.data()),
-                                        unsigned(bytes.size()), confine.base);
+             : gltf.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(input.data()),
+                                        unsigned(input.size()), confine.base);
   } catch (const std::exception& e) {
     // tinygltf 2.7 throws from inside its parser on some inputs (vector::at on an
     // empty data: image, std::bad_alloc); the input is refused, never the process.
@@ -699,6 +706,8 @@ bool loadBytes(const std::string& path, const std::vector<unsigned char>& bytes,
     in.options = &options;
     in.image_problems = &hook.problems;
     in.uri_refusals = &confine.refusals;
+    in.streams = &scene->decoded_streams;
+    in.predecoded_bytes = detail::decodeCompressed(&model, fallbacks, options, &scene->decoded_streams, &scene->warnings);
     const detail::Validation v = detail::validateModel(model, in, &scene->warnings);
     SceneBuilder builder(model, v, options, scene);
     builder.build();

@@ -15,7 +15,9 @@
 #include <memory>
 
 #include "image_codecs.h"
+#include "codec_modules.h"
 #include "image_oiio.h"
+#include "module_open.h"
 
 
 namespace gp {
@@ -29,6 +31,7 @@ const char* formatExtension(const std::vector<uint8_t>& b) {
   if (starts("\xff\xd8\xff", 3)) return "jpg";
   if (starts("#?RADIANCE", 10) || starts("#?RGBE", 6)) return "hdr";
   if (starts("\x76\x2f\x31\x01", 4)) return "exr";
+  if (b.size() >= 12 && std::memcmp(b.data(), "RIFF", 4) == 0 && std::memcmp(b.data() + 8, "WEBP", 4) == 0) return "webp";
   return nullptr;
 }
 
@@ -53,6 +56,7 @@ bool readWholeFile(const std::string& path, std::vector<uint8_t>* out, std::stri
 constexpr int kPngLevel = 3;
 
 bool light(const char* ext) { return std::strcmp(ext, "png") == 0 || std::strcmp(ext, "jpg") == 0; }
+bool webp(const char* ext) { return std::strcmp(ext, "webp") == 0; }
 
 std::string lowerExtension(const std::string& path) {
   std::string e = fs::path(path).extension().string();
@@ -100,7 +104,60 @@ const OiioApi* oiioApi(std::string* err) {
   return api;
 }
 
+namespace detail {
+const WebpApi* webpApi(std::string* err) {
+  static const WebpApi* api = nullptr;
+  static std::string failure;
+  static bool tried = false;
+  if (!tried) {
+    tried = true;
+    using Entry = const WebpApi* (*)();
+    auto entry = reinterpret_cast<Entry>(openModuleEntry("gltf-preview-webp.so", "GP_WEBP_MODULE", "gp_webp_api", &failure));
+    if (entry && entry()->version == kWebpApiVersion) api = entry();
+    else if (entry) failure = "gltf-preview-webp.so is not of this version";
+  }
+  if (!api && err) *err = "cannot load the WebP module (" + failure + ")";
+  return api;
+}
+}  // namespace detail
+
 namespace {
+// The WebP module (EXT_texture_webp): the header, or the decode after the pixels limit.
+bool webpProbe(const std::vector<uint8_t>& bytes, const std::string& what, ImageProbe* out, std::string* err) {
+  const detail::WebpApi* api = detail::webpApi(err);
+  if (!api) {
+    *err = what + ": " + *err;
+    return false;
+  }
+  std::string reason;
+  if (!api->header(bytes.data(), bytes.size(), &out->width, &out->height, &out->channels, &reason)) {
+    *err = what + ": cannot read the header of the webp image (" + reason + ")";
+    return false;
+  }
+  out->is_float = false;
+  return true;
+}
+
+bool webpDecode(const std::vector<uint8_t>& bytes, const std::string& what, Image* out, std::string* err,
+                uint64_t max_pixels) {
+  ImageProbe probe;
+  if (!webpProbe(bytes, what, &probe, err)) return false;
+  if (uint64_t(probe.width) * uint64_t(probe.height) > max_pixels) {
+    *err = what + ": " + codec::overPixelsLimit(probe.width, probe.height, max_pixels);
+    return false;
+  }
+  Image img;
+  std::string reason;
+  if (!detail::webpApi(err)->decode(bytes.data(), bytes.size(), max_pixels, &img.width, &img.height, &img.channels,
+                                    &img.pixels8, &reason)) {
+    *err = what + ": cannot decode the webp image (" + reason + ")";
+    return false;
+  }
+  img.srgb = out->srgb;
+  *out = std::move(img);
+  return true;
+}
+
 // The OpenImageIO module for what the light path lacks; nullptr + `err` (naming `what`).
 const OiioApi* heavy(const std::string& what, std::string* err) {
   const OiioApi* api = oiioApi(err);
@@ -113,9 +170,10 @@ bool decodeImage(const std::vector<uint8_t>& bytes, const std::string& what, Ima
                  uint64_t max_pixels) {
   const char* ext = formatExtension(bytes);
   if (!ext) {
-    *err = what + ": not a PNG, JPEG, HDR or EXR image";
+    *err = what + ": not a PNG, JPEG, WebP, HDR or EXR image";
     return false;
   }
+  if (webp(ext)) return webpDecode(bytes, what, out, err, max_pixels);
   if (!light(ext)) {
     // The module's decode allocates from the header: check the limit on the header first.
     const OiioApi* api = heavy(what, err);
@@ -145,9 +203,10 @@ bool decodeImageWithOiio(const std::vector<uint8_t>& bytes, const std::string& w
 bool probeImage(const std::vector<uint8_t>& bytes, const std::string& what, ImageProbe* out, std::string* err) {
   const char* ext = formatExtension(bytes);
   if (!ext) {
-    *err = what + ": not a PNG, JPEG, HDR or EXR image";
+    *err = what + ": not a PNG, JPEG, WebP, HDR or EXR image";
     return false;
   }
+  if (webp(ext)) return webpProbe(bytes, what, out, err);
   if (!light(ext)) {
     const OiioApi* api = heavy(what, err);
     return api && api->probe(bytes, ext, what, out, err);

@@ -126,6 +126,15 @@ struct Environment {
 
 enum class EnvKind { BuiltIn, Cube, None };
 
+// One object a compression extension decoded (for `info`): the extension, the glTF path
+// of the compressed object, the bytes it takes in the file and the bytes it decodes to.
+struct DecodedStream {
+  std::string extension;
+  std::string path;
+  uint64_t compressed_bytes = 0;
+  uint64_t decoded_bytes = 0;
+};
+
 struct Scene {
   std::string file;  // the path the scene was read from
   std::vector<Image> images;  // decoded only where used; others stay empty
@@ -141,6 +150,7 @@ struct Scene {
   std::vector<std::string> extensions_used;
   std::vector<std::string> extensions_required;
   std::vector<std::string> warnings;
+  std::vector<DecodedStream> decoded_streams;  // meshopt bufferViews, Draco primitives, WebP images
   int decoded_images = 0;
   // Of the file as a whole (for `info`): the chosen glTF scene (-1 = none, root nodes used)
   // and the file's node and texture counts.

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "compressed.h"
 #include "fs_confine.h"
 #include "image.h"
 
@@ -30,7 +31,16 @@ constexpr const char* kUnlit = "KHR_materials_unlit";
 // The extensions the tool renders; any other is refused when required and ignored, with
 // one warning, when only used.
 bool implementedExtension(const std::string& e) {
-  return e == kIbl || e == kQuantization || e == kTextureTransform || e == kUnlit;
+  return e == kIbl || e == kQuantization || e == kTextureTransform || e == kUnlit || e == kMeshopt || e == kDraco ||
+         e == kWebp;
+}
+
+// Why a required extension is refused: KHR_texture_basisu by name (no Debian package
+// decodes Basis Universal), any other as not supported.
+std::string refusedRequired(const std::string& e) {
+  if (e == kBasisu)
+    return "required extension " + e + " is not supported (KTX2 / Basis Universal textures: no Debian package decodes them)";
+  return "required extension " + e + " is not supported";
 }
 
 std::string str(uint64_t v) { return std::to_string(v); }
@@ -158,8 +168,7 @@ void checkRequiredExtensions(const unsigned char* json, size_t size) {
   if (it == doc.end() || !it->is_array()) return;
   for (const auto& e : *it)
     if (e.is_string() && !implementedExtension(e.get<std::string>()))
-      fail("extensionsRequired", "required extension " + e.get<std::string>() + " is not supported",
-           LoadStatus::Unsupported);
+      fail("extensionsRequired", refusedRequired(e.get<std::string>()), LoadStatus::Unsupported);
 }
 
 void checkGlbContainer(const std::vector<unsigned char>& b) {
@@ -250,7 +259,7 @@ namespace {
 class Validator {
  public:
   Validator(const tinygltf::Model& m, const ValidationInput& in, std::vector<std::string>* warnings)
-      : m_(m), opt_(*in.options), in_(in), warnings_(warnings), reader_(m) {}
+      : m_(m), opt_(*in.options), in_(in), warnings_(warnings), reader_(m), decoded_(in.predecoded_bytes) {}
 
   Validation run() {
     checkExtensions();
@@ -288,12 +297,15 @@ class Validator {
     for (const auto& e : m_.extensionsRequired) {
       if (e == kQuantization) quantized_ = true;
       if (!implementedExtension(e))
-        fail("extensionsRequired", "required extension " + e + " is not supported", LoadStatus::Unsupported);
+        fail("extensionsRequired", refusedRequired(e), LoadStatus::Unsupported);
     }
     std::set<std::string> warned;
     for (const auto& e : m_.extensionsUsed) {
       if (e == kQuantization) quantized_ = true;
-      if (!implementedExtension(e) && warned.insert(e).second)
+      if (e == kBasisu && warned.insert(e).second)
+        warn("extensionsUsed", "extension " + e + " (KTX2) is not decoded (no Debian package decodes Basis Universal); "
+                               "textures use their fallback source");
+      else if (!implementedExtension(e) && warned.insert(e).second)
         warn("extensionsUsed", "extension " + e + " is not implemented and is ignored");
     }
   }
@@ -855,11 +867,22 @@ class Validator {
       if (problem.empty()) v_.image_sizes[i] = {probes_[i].width, probes_[i].height};
       if (problem.empty()) {
         if (v_.image_used[i]) addDecoded(imageBytes(probes_[i]), idx("images", i));
+        const auto& bytes = m_.images[i].image;
+        if (in_.streams && bytes.size() >= 12 && std::memcmp(bytes.data() + 8, "WEBP", 4) == 0)
+          in_.streams->push_back({kWebp, idx("images", i), bytes.size(), imageBytes(probes_[i])});
         continue;
       }
+      // A KTX2 image (KHR_texture_basisu) is never decoded: the extension's one warning covers it.
+      if (!v_.image_used[i] && isKtx2(m_.images[i])) continue;
       if (v_.image_used[i] || iblFace(i)) fail(idx("images", i) + field, problem);
       warn(idx("images", i) + field, problem + " (the image is not used)");
     }
+  }
+
+  static bool isKtx2(const tinygltf::Image& img) {
+    static const unsigned char kMagic[12] = {0xAB, 'K', 'T', 'X', ' ', '2', '0', 0xBB, '\r', '\n', 0x1A, '\n'};
+    return img.mimeType == "image/ktx2" ||
+           (img.image.size() >= 12 && std::memcmp(img.image.data(), kMagic, 12) == 0);
   }
 
   // Whether image i is a mip-0 face of the scene's light (the one environment decode).

@@ -77,6 +77,8 @@ struct ValidationInput {
   const LoadOptions* options = nullptr;
   const std::vector<std::string>* image_problems = nullptr;  // from the image hook
   const std::map<std::string, std::string>* uri_refusals = nullptr;  // from FsConfine
+  uint64_t predecoded_bytes = 0;  // what the compression extensions decoded (compressed.h)
+  std::vector<DecodedStream>* streams = nullptr;  // WebP images are added here
 };
 
 // Validates the whole model (every object, reached or not): indices in range,
