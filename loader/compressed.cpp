@@ -70,15 +70,24 @@ bool prepareCompressedJson(const std::vector<unsigned char>& bytes, std::vector<
   // indices have: they get the Draco bufferView until decodeCompressed gives them theirs.
   auto meshes = doc.find("meshes");
   auto accessors = doc.find("accessors");
+  auto views = doc.find("bufferViews");
+  const size_t view_count = views != doc.end() && views->is_array() ? views->size() : 0;
   if (meshes != doc.end() && meshes->is_array() && accessors != doc.end() && accessors->is_array())
-    for (auto& mesh : *meshes) {
+    for (size_t mi = 0; mi < meshes->size(); ++mi) {
+      auto& mesh = (*meshes)[mi];
       if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array()) continue;
-      for (auto& p : mesh["primitives"]) {
+      for (size_t pi = 0; pi < mesh["primitives"].size(); ++pi) {
+        auto& p = mesh["primitives"][pi];
         if (!p.is_object() || !p.contains("extensions") || !p["extensions"].is_object()) continue;
         const auto& ext = p["extensions"];
         if (!ext.contains(kDraco) || !ext[kDraco].is_object()) continue;
         const auto& d = ext[kDraco];
         if (!d.contains("bufferView") || !d["bufferView"].is_number_unsigned()) continue;
+        // Here, before tinygltf, which would name the indices accessor instead.
+        if (d["bufferView"].get<uint64_t>() >= view_count)
+          fail(idx("meshes", mi) + ".primitives[" + std::to_string(pi) + "].extensions." + kDraco + ".bufferView",
+               "bufferView index " + std::to_string(d["bufferView"].get<uint64_t>()) + " is out of range (the file has " +
+                   std::to_string(view_count) + ")");
         if (!p.contains("indices") || !p["indices"].is_number_unsigned()) continue;
         const uint64_t a = p["indices"].get<uint64_t>();
         if (a >= accessors->size() || !(*accessors)[a].is_object() || (*accessors)[a].contains("bufferView")) continue;

@@ -138,7 +138,7 @@ const Case kCases[] = {
     {"texture_source_out_of_range.gltf", LoadStatus::Input, "textures[0].source: image index 3 is out of range (the file has 1)"},
     {"texture_sampler_out_of_range.gltf", LoadStatus::Input,
      "textures[0].sampler: sampler index 0 is out of range (the file has 0)"},
-    {"image_not_an_image.gltf", LoadStatus::Input, "images[0]: not a PNG, JPEG, HDR or EXR image"},
+    {"image_not_an_image.gltf", LoadStatus::Input, "images[0]: not a PNG, JPEG, WebP, HDR or EXR image"},
     {"image_buffer_view_overrun.gltf", LoadStatus::Input,
      "bufferViews[4].byteLength: bufferView (offset 64, length 4000) does not fit in buffers[0] (104 bytes)"},
     {"image_too_many_pixels.gltf", LoadStatus::Input,
@@ -173,7 +173,7 @@ struct WarningCase {
 
 // Recoverable oddities: the load succeeds with exactly this warning.
 const WarningCase kWarnings[] = {
-    {"image_unused_broken.gltf", "images[0]: not a PNG, JPEG, HDR or EXR image (the image is not used)"},
+    {"image_unused_broken.gltf", "images[0]: not a PNG, JPEG, WebP, HDR or EXR image (the image is not used)"},
     {"normal_zero_length.gltf", "meshes[0].primitives[0].attributes.NORMAL: 1 zero-length normals"},
     {"ibl_rotation_not_unit.gltf", "extensions.EXT_lights_image_based.lights[0].rotation: rotation is not of unit length; normalised"},
 };
@@ -289,7 +289,7 @@ TEST(HostileCli, ExitCodesAndMessages) {
   EXPECT_EQ(r.code, 5);
   r = run("render " + kDir + "image_unused_broken.gltf --size 16 -o " + (d / "a.png").string());
   EXPECT_EQ(r.code, 0) << r.output;
-  EXPECT_EQ(r.output, "warning: " + kDir + "image_unused_broken.gltf: images[0]: not a PNG, JPEG, HDR or EXR image "
+  EXPECT_EQ(r.output, "warning: " + kDir + "image_unused_broken.gltf: images[0]: not a PNG, JPEG, WebP, HDR or EXR image "
                                            "(the image is not used)\n");
   EXPECT_TRUE(fs::exists(d / "a.png"));
 }

@@ -89,7 +89,7 @@ TEST(Cli, UndecodableImage) {
   std::ofstream(d / "env_py.png") << "not a png";
   const Result r = run("render " + (d / "worksheet.gltf").string() + " -o " + (d / "o.png").string());
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("worksheet.gltf: images[3]: not a PNG, JPEG, HDR or EXR image"), std::string::npos)
+  EXPECT_NE(r.output.find("worksheet.gltf: images[3]: not a PNG, JPEG, WebP, HDR or EXR image"), std::string::npos)
       << r.output;
 }
 

@@ -68,5 +68,26 @@ TEST(ImagePaths, HeadlessRenderLoadsNoOpenImageIoNoGlfwNoX11) {
   EXPECT_NE(cmp.find("libOpenImageIO"), std::string::npos);
 }
 
+// libdraco and libwebp live in modules opened only for files that use them: a PNG/JPEG
+// render maps neither, a Draco or WebP file maps its own library and not the other.
+TEST(ImagePaths, DracoAndWebpAreMappedOnlyForFilesThatUseThem) {
+  const std::string out = (fs::path(GP_BINARY_DIR) / "image-paths-codecs.png").string();
+  const std::string dir = std::string(GP_SOURCE_DIR) + "/tests/data/compressed/";
+  const std::string plain = loadedLibraries("render " + std::string(GP_SOURCE_DIR) +
+                                            "/samples/nissibeach/nissibeach.gltf --size 64 -o " + out);
+  ASSERT_NE(plain.find("libOSMesa"), std::string::npos) << "the trace shows no library at all";
+  EXPECT_EQ(plain.find("libdraco"), std::string::npos);
+  EXPECT_EQ(plain.find("libwebp"), std::string::npos);
+  const std::string meshopt = loadedLibraries("render " + dir + "sphere_meshopt.glb --size 64 -o " + out);
+  EXPECT_EQ(meshopt.find("libdraco"), std::string::npos);
+  EXPECT_EQ(meshopt.find("libwebp"), std::string::npos);
+  const std::string draco = loadedLibraries("render " + dir + "sphere_draco.glb --size 64 -o " + out);
+  EXPECT_NE(draco.find("libdraco"), std::string::npos);
+  EXPECT_EQ(draco.find("libwebp"), std::string::npos);
+  const std::string webp = loadedLibraries("render " + dir + "checker_webp.gltf --size 64 -o " + out);
+  EXPECT_NE(webp.find("libwebp"), std::string::npos);
+  EXPECT_EQ(webp.find("libdraco"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace gp

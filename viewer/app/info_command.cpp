@@ -78,6 +78,12 @@ std::string sceneInfoJson(const Scene& scene, const Options& options) {
   j["images"] = images;
   j["extensions_used"] = scene.extensions_used;
   j["extensions_required"] = scene.extensions_required;
+  // What the compression extensions decoded: each object, its bytes in the file and decoded.
+  Json compressed = Json::array();
+  for (const auto& d : scene.decoded_streams)
+    compressed.push_back({{"extension", d.extension}, {"path", d.path}, {"compressed_bytes", d.compressed_bytes},
+                          {"decoded_bytes", d.decoded_bytes}});
+  j["compressed"] = compressed;
 
   const BoundingSphere sphere = worldBoundingSphere(scene);
   if (sphere.empty) {

@@ -1,0 +1,229 @@
+// The compression extensions on the small committed files of tests/data/compressed (made by
+// gltfpack, draco_transcoder and cwebp: make_compressed.sh): each decodes to the geometry or
+// pixels of its uncompressed source, and each hostile change to the extension JSON is one
+// line with the glTF path and the documented status, before any decoder runs.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "loader.h"
+#include "run_cli.h"
+
+namespace fs = std::filesystem;
+
+namespace gp {
+namespace {
+
+const std::string kDir = std::string(GP_SOURCE_DIR) + "/tests/data/compressed/";
+
+std::string readText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<unsigned char> bytesOf(const std::string& s) { return {s.begin(), s.end()}; }
+
+// Loads a .gltf's text in memory with its .bin (and images) from the folder.
+bool loadText(const std::string& name, const std::string& text, Scene* scene, LoadError* error,
+              const LoadOptions& options = LoadOptions()) {
+  MemoryFiles files;
+  for (const auto& e : fs::directory_iterator(kDir))
+    if (e.path().extension() != ".gltf") files[e.path().filename().string()] = bytesOf(readText(e.path().string()));
+  return loadSceneFromMemory(name, bytesOf(text), files, options, scene, error);
+}
+
+std::string replaced(std::string s, const std::string& from, const std::string& to) {
+  const size_t at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) s.replace(at, from.size(), to);
+  return s;
+}
+
+// The largest distance between the two scenes' world positions, vertex for vertex after
+// matching each compressed vertex to its nearest source vertex (the tools reorder them).
+double maxVertexOffset(const Scene& a, const Scene& b) {
+  const auto& pa = a.meshes.at(0).primitives.at(0).positions;
+  double worst = 0.0;
+  const glm::dmat4& wa = a.instances.at(0).world;
+  const glm::dmat4& wb = b.instances.at(0).world;
+  for (const auto& v : b.meshes.at(0).primitives.at(0).positions) {
+    const glm::dvec3 q = glm::dvec3(wb * glm::dvec4(glm::dvec3(v), 1.0));
+    double best = 1e30;
+    for (const auto& u : pa) best = std::min(best, glm::length(glm::dvec3(wa * glm::dvec4(glm::dvec3(u), 1.0)) - q));
+    worst = std::max(worst, best);
+  }
+  return worst;
+}
+
+Scene loadOk(const std::string& path) {
+  Scene s;
+  LoadError e;
+  EXPECT_TRUE(loadScene(path, LoadOptions(), &s, &e)) << e.message;
+  return s;
+}
+
+TEST(Compressed, MeshoptAndDracoDecodeToTheSourceSphere) {
+  const Scene source = loadOk(std::string(GP_SOURCE_DIR) + "/tests/data/builtin/sphere.gltf");
+  for (const char* f : {"sphere_meshopt.glb", "sphere_meshopt.gltf", "sphere_draco.glb", "sphere_draco.gltf"}) {
+    SCOPED_TRACE(f);
+    const Scene s = loadOk(kDir + f);
+    ASSERT_EQ(s.meshes.size(), 1u);
+    // 11904 indices in the source; gltfpack and Draco keep every triangle.
+    EXPECT_EQ(s.meshes[0].primitives[0].indices.size(), source.meshes[0].primitives[0].indices.size());
+    // The unit sphere: gltfpack's 14-bit and Draco's 11-bit positions move a vertex by
+    // at most 2 / 2^11 = 0.001 (measured: 0.0002 and 0.0006).
+    EXPECT_LT(maxVertexOffset(source, s), 0.001);
+    EXPECT_FALSE(s.decoded_streams.empty());
+    for (const auto& d : s.decoded_streams) EXPECT_GT(d.decoded_bytes, d.compressed_bytes) << d.path;
+  }
+}
+
+TEST(Compressed, InfoListsEachDecodedObject) {
+  const auto r = test::runCli("info " + kDir + "sphere_meshopt.glb");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("\"extension\": \"EXT_meshopt_compression\""), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("\"path\": \"bufferViews[2]\""), std::string::npos) << r.output;
+  const auto d = test::runCli("info " + kDir + "sphere_draco.glb");
+  ASSERT_EQ(d.code, 0) << d.output;
+  EXPECT_NE(d.output.find("\"compressed_bytes\": 6912"), std::string::npos) << d.output;
+  EXPECT_NE(d.output.find("\"path\": \"meshes[0].primitives[0]\""), std::string::npos) << d.output;
+}
+
+TEST(Compressed, WebpIsPreferredAndDecodesToThePngPixels) {
+  const Scene png = loadOk(kDir + "checker_png.gltf");
+  for (const char* f : {"checker_webp.gltf", "checker_webp_only.gltf"}) {
+    SCOPED_TRACE(f);
+    const Scene s = loadOk(kDir + f);
+    const int image = s.materials.at(0).base_color_texture.image;
+    // The WebP image is the one decoded: the fallback PNG (images[0] of checker_webp) is not.
+    EXPECT_EQ(image, std::string(f) == "checker_webp.gltf" ? 1 : 0);
+    ASSERT_FALSE(s.images[size_t(image)].pixels8.empty());
+    const Image& a = png.images[0];
+    const Image& b = s.images[size_t(image)];
+    ASSERT_EQ(b.width, a.width);
+    ASSERT_EQ(b.height, a.height);
+    for (int p = 0; p < a.width * a.height; ++p)
+      for (int c = 0; c < 3; ++c)
+        EXPECT_EQ(b.pixels8[size_t(p * b.channels + c)], a.pixels8[size_t(p * a.channels + c)]) << p;
+    EXPECT_TRUE(s.warnings.empty()) << s.warnings[0];
+  }
+}
+
+TEST(Compressed, BasisuRefusedWhenRequiredAndFallsBackWithOneWarning) {
+  Scene s;
+  LoadError e;
+  EXPECT_FALSE(loadScene(kDir + "checker_basisu_required.gltf", LoadOptions(), &s, &e));
+  EXPECT_EQ(e.status, LoadStatus::Unsupported);
+  EXPECT_NE(e.message.find("extensionsRequired: required extension KHR_texture_basisu is not supported (KTX2"),
+            std::string::npos) << e.message;
+  const Scene f = loadOk(kDir + "checker_basisu.gltf");
+  EXPECT_EQ(f.materials.at(0).base_color_texture.image, 0);
+  EXPECT_FALSE(f.images[0].pixels8.empty());
+  ASSERT_EQ(f.warnings.size(), 1u) << f.warnings[1];
+  EXPECT_NE(f.warnings[0].find("KHR_texture_basisu (KTX2) is not decoded"), std::string::npos) << f.warnings[0];
+  const auto r = test::runCli("render " + kDir + "checker_basisu_required.gltf -o " +
+                              (fs::path(GP_BINARY_DIR) / "basisu.png").string(), "", "2>&1");
+  EXPECT_EQ(r.code, 5) << r.output;
+}
+
+struct Hostile {
+  const char* file;
+  const char* from;
+  const char* to;
+  LoadStatus status;
+  const char* message;
+};
+
+class CompressedHostile : public ::testing::TestWithParam<Hostile> {};
+
+TEST_P(CompressedHostile, RefusedWithThePath) {
+  const Hostile& h = GetParam();
+  const std::string text = replaced(readText(kDir + h.file), h.from, h.to);
+  Scene s;
+  LoadError e;
+  EXPECT_FALSE(loadText(h.file, text, &s, &e));
+  EXPECT_EQ(e.status, h.status) << e.message;
+  EXPECT_NE(e.message.find(h.message), std::string::npos) << e.message;
+  EXPECT_EQ(e.message.find('\n'), std::string::npos) << e.message;
+}
+
+const Hostile kHostile[] = {
+    // meshopt: each field checked before the decoder runs.
+    {"sphere_meshopt.gltf", "\"byteLength\":6418,", "\"byteLength\":64180,", LoadStatus::Input,
+     "bufferViews[0].extensions.EXT_meshopt_compression.byteLength: the compressed data (offset 0, length 64180) does not fit in buffers[0]"},
+    {"sphere_meshopt.gltf", "\"byteStride\":8,\"mode\"", "\"byteStride\":6,\"mode\"", LoadStatus::Input,
+     "bufferViews[0].extensions.EXT_meshopt_compression.byteStride: byteStride 6 is not a multiple of 4"},
+    {"sphere_meshopt.gltf", "\"mode\":\"TRIANGLES\",\"count\":11904", "\"mode\":\"TRIANGLES\",\"count\":11903", LoadStatus::Input,
+     "bufferViews[2].extensions.EXT_meshopt_compression.count: count 11903 is not a multiple of 3"},
+    {"sphere_meshopt.gltf", "\"mode\":\"TRIANGLES\"", "\"mode\":\"STRIPS\"", LoadStatus::Input,
+     "bufferViews[2].extensions.EXT_meshopt_compression.mode: mode must be ATTRIBUTES, TRIANGLES or INDICES"},
+    {"sphere_meshopt.gltf", "\"filter\":\"OCTAHEDRAL\"", "\"filter\":\"QUATERNION\"", LoadStatus::Input,
+     "bufferViews[1].extensions.EXT_meshopt_compression.byteStride: the QUATERNION filter needs a byteStride of 8"},
+    {"sphere_meshopt.gltf", "\"count\":1986}}},{\"buffer\":1,\"byteOffset\":15888",
+     "\"count\":1987}}},{\"buffer\":1,\"byteOffset\":15888", LoadStatus::Input,
+     "bufferViews[0].byteLength: byteLength 15888 is not the extension's count * byteStride (15896)"},
+    {"sphere_meshopt.gltf", "{\"buffer\":0,\"byteOffset\":0,\"byteLength\":6418", "{\"buffer\":1,\"byteOffset\":0,\"byteLength\":6418",
+     LoadStatus::Input, "bufferViews[0].extensions.EXT_meshopt_compression.buffer: buffers[1] is a fallback buffer"},
+    {"sphere_meshopt.gltf", "\"byteLength\":47640,", "\"byteLength\":400,", LoadStatus::Input,
+     "bufferViews[0].byteLength: bufferView (offset 0, length 15888) does not fit in buffers[1] (400 bytes)"},
+    // The decoder's own failure: compressed bytes that are not a meshopt stream.
+    {"sphere_meshopt.gltf", "\"byteOffset\":6420,\"byteLength\":2341", "\"byteOffset\":6419,\"byteLength\":2341", LoadStatus::Input,
+     "bufferViews[1].extensions.EXT_meshopt_compression: the meshopt decoder rejects the ATTRIBUTES data"},
+    // Draco: the declared counts and types against the decoded mesh.
+    {"sphere_draco.gltf", "\"count\":2143,\"max\"", "\"count\":2144,\"max\"", LoadStatus::Input,
+     "differs from the other Draco attributes' 2143"},
+    {"sphere_draco.gltf", "\"componentType\":5123,\"count\":11904", "\"componentType\":5123,\"count\":11901", LoadStatus::Input,
+     "meshes[0].primitives[0].extensions.KHR_draco_mesh_compression: the Draco mesh has 2143 points and 3968 triangles, "
+     "more than the accessors declare (2143 and 3967)"},
+    {"sphere_draco.gltf", "\"POSITION\":1,\"TEXCOORD_0\":2", "\"POSITION\":7,\"TEXCOORD_0\":2", LoadStatus::Input,
+     "meshes[0].primitives[0].extensions.KHR_draco_mesh_compression: the Draco mesh has no attribute of unique id 7"},
+    {"sphere_draco.gltf", "\"componentType\":5126,\"count\":2143,\"type\":\"VEC2\"",
+     "\"componentType\":5126,\"count\":2143,\"type\":\"VEC3\"", LoadStatus::Input,
+     "the Draco attribute of unique id 2 has 2 components, the accessor 3"},
+    {"sphere_draco.gltf", "\"bufferView\":0,\"attributes\"", "\"bufferView\":3,\"attributes\"", LoadStatus::Input,
+     "meshes[0].primitives[0].extensions.KHR_draco_mesh_compression.bufferView: bufferView index 3 is out of range"},
+    {"sphere_draco.gltf", "\"byteLength\":6912}]", "\"byteLength\":6000}]", LoadStatus::Input,
+     "meshes[0].primitives[0].extensions.KHR_draco_mesh_compression: Draco cannot decode the mesh"},
+    {"sphere_draco.gltf", "\"mode\":4", "\"mode\":5", LoadStatus::Unsupported,
+     "meshes[0].primitives[0].mode: Draco primitives are decoded as triangle lists only"},
+    // WebP: the source index, and the image limits as for any image.
+    {"checker_webp.gltf", "\"source\": 1", "\"source\": 9", LoadStatus::Input,
+     "textures[0].extensions.EXT_texture_webp.source: image index 9 is out of range (the file has 2)"},
+};
+
+INSTANTIATE_TEST_SUITE_P(Cases, CompressedHostile, ::testing::ValuesIn(kHostile));
+
+TEST(Compressed, DecodedBytesCountAgainstTheLimit) {
+  LoadOptions o;
+  o.limits.decoded_bytes = 20000;  // the first meshopt view decodes to 15888 bytes, the second to 7944
+  Scene s;
+  LoadError e;
+  EXPECT_FALSE(loadText("sphere_meshopt.gltf", readText(kDir + "sphere_meshopt.gltf"), &s, &e, o));
+  EXPECT_NE(e.message.find("bufferViews[1].extensions.EXT_meshopt_compression: decoding it needs more than the "
+                           "decoded limit of 20000 bytes"), std::string::npos) << e.message;
+  o.limits.pixels = 3;  // the checker is 2x2
+  o.limits.decoded_bytes = LoadLimits().decoded_bytes;
+  EXPECT_FALSE(loadText("checker_webp_only.gltf", readText(kDir + "checker_webp_only.gltf"), &s, &e, o));
+  EXPECT_NE(e.message.find("images[0]: image is 2x2 pixels, over the pixels limit of 3"), std::string::npos) << e.message;
+}
+
+TEST(Compressed, AFallbackBufferIsNeverRead) {
+  // A fallback buffer naming a file that does not exist: never opened, so the load succeeds;
+  // a plain bufferView on it is refused.
+  std::string text = replaced(readText(kDir + "sphere_meshopt.gltf"), "{\"byteLength\":47640,",
+                              "{\"uri\":\"no_such_file.bin\",\"byteLength\":47640,");
+  Scene s;
+  LoadError e;
+  EXPECT_TRUE(loadText("sphere_meshopt.gltf", text, &s, &e)) << e.message;
+  text = replaced(text, "\"bufferViews\":[", "\"bufferViews\":[{\"buffer\":1,\"byteLength\":4},");
+  EXPECT_FALSE(loadText("sphere_meshopt.gltf", text, &s, &e));
+  EXPECT_NE(e.message.find("bufferViews[0].buffer: buffers[1] is an EXT_meshopt_compression fallback buffer"),
+            std::string::npos) << e.message;
+}
+
+}  // namespace
+}  // namespace gp
