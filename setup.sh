@@ -12,12 +12,12 @@ jobs="${GP_JOBS:-$(nproc)}"
 
 packages=(build-essential cmake pkg-config libtinygltf-dev libopenimageio-dev libglm-dev
           libosmesa6-dev libglfw3-dev libstb-dev nlohmann-json3-dev python3-glad libgtest-dev
-          libpng-dev libturbojpeg0-dev libseccomp-dev)
+          libpng-dev libturbojpeg0-dev libseccomp-dev libmeshoptimizer-dev libdraco-dev libwebp-dev)
 if [[ "$mode" == test ]]; then
   # The window tests (Xvfb, and xdotool for real input events), the glTF validator (node), the
   # assimp corpus, the sanitizer build (clang, its runtimes, and llvm-14 for llvm-symbolizer)
-  # and the fuzz harness.
-  packages+=(xvfb xauth xdotool assimp-testmodels clang libclang-rt-14-dev llvm-14)
+  # and the fuzz harness; the tools that make the compressed test assets (tests/compressed).
+  packages+=(xvfb xauth xdotool assimp-testmodels clang libclang-rt-14-dev llvm-14 gltfpack draco webp)
   # node and npm for the glTF validator: Debian's packages unless another install provides them.
   command -v node >/dev/null && command -v npm >/dev/null || packages+=(nodejs npm)
 fi
@@ -41,9 +41,9 @@ fi
 
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 if [[ "$mode" == render ]]; then
-  # Only what the render runs: the command-line tool and the OpenImageIO module it opens
-  # (the test suite, the window and the benchmarks wait for ./setup.sh test).
-  cmake --build "$build" -j "$jobs" --target gltf-preview gltf-preview-oiio
+  # Only what the render runs: the command-line tool and the modules it opens (OpenImageIO,
+  # Draco, WebP; the test suite, the window and the benchmarks wait for ./setup.sh test).
+  cmake --build "$build" -j "$jobs" --target gltf-preview gltf-preview-oiio gltf-preview-draco gltf-preview-webp
 else
   cmake --build "$build" -j "$jobs"
 fi

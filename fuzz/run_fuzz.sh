@@ -22,10 +22,13 @@ CC=clang CXX=clang++ cmake -S "$src" -B "$build" -DGP_FUZZ=ON -DGP_BUILD_TESTS=O
   -DCMAKE_BUILD_TYPE=RelWithDebInfo > "$build.configure.log" 2>&1 || { cat "$build.configure.log"; exit 1; }
 targets=()
 for h in "${harnesses[@]}"; do targets+=(--target "gp_fuzz_$h"); done
-cmake --build "$build" "${targets[@]}" --target gltf-preview-oiio -j "$jobs"
+cmake --build "$build" "${targets[@]}" --target gltf-preview-oiio gltf-preview-draco gltf-preview-webp -j "$jobs"
 
 # HDR and EXR decode through the OpenImageIO module, as in the product.
 export GP_OIIO_MODULE=$build/viewer/gltf-preview-oiio.so
+# Draco and WebP through their modules, likewise (loader/module_open.h).
+export GP_DRACO_MODULE=$build/viewer/gltf-preview-draco.so
+export GP_WEBP_MODULE=$build/viewer/gltf-preview-webp.so
 export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:allocator_may_return_null=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export OPENIMAGEIO_THREADS=1
