@@ -131,7 +131,7 @@ const Case kCases[] = {
     {"points_only.gltf", LoadStatus::Unsupported,
      "meshes[0].primitives[0].mode: the scene has only points and lines, which the tool does not draw"},
     {"required_extension_unsupported.gltf", LoadStatus::Unsupported,
-     "extensionsRequired: required extension KHR_draco_mesh_compression is not supported"},
+     "extensionsRequired: required extension EXT_mesh_gpu_instancing is not supported"},
     // Materials, textures, images.
     {"material_texture_out_of_range.gltf", LoadStatus::Input,
      "materials[0].pbrMetallicRoughness.baseColorTexture.index: texture index 4 is out of range (the file has 1)"},

@@ -158,8 +158,8 @@ variant('scene_root_has_parent.gltf', seq(set_(['nodes'], [{'children': [1]}, {'
 variant('default_scene_out_of_range.gltf', set_(['scene'], 2))
 variant('scene_without_mesh.gltf', set_(['nodes'], [{}]))
 variant('points_only.gltf', set_(['meshes', 0, 'primitives', 0, 'mode'], 0))
-variant('required_extension_unsupported.gltf', seq(set_(['extensionsUsed'], ['KHR_draco_mesh_compression']),
-                                                   set_(['extensionsRequired'], ['KHR_draco_mesh_compression'])))
+variant('required_extension_unsupported.gltf', seq(set_(['extensionsUsed'], ['EXT_mesh_gpu_instancing']),
+                                                   set_(['extensionsRequired'], ['EXT_mesh_gpu_instancing'])))
 variant('camera_yfov_invalid.gltf', seq(set_(['cameras'], [{'type': 'perspective', 'perspective': {'yfov': 4.0, 'znear': 0.1}}]),
                                         set_(['nodes'], [{'mesh': 0, 'camera': 0}])))
 variant('skin_joint_out_of_range.gltf', set_(['skins'], [{'joints': [0, 8]}]))

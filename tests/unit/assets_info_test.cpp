@@ -104,7 +104,7 @@ TEST(AssetsInfo, ExitCodesAsRender) {
   EXPECT_EQ(info(asset("quad_modes.gltf") + " --bogus").code, 1);
   // The refusal names the extension on stderr.
   const std::string err = gp::test::runCli("info " + asset("required_unknown.gltf"), "", "2>&1 >/dev/null").output;
-  EXPECT_NE(err.find("KHR_draco_mesh_compression"), std::string::npos);
+  EXPECT_NE(err.find("EXT_mesh_gpu_instancing"), std::string::npos);
 }
 
 }  // namespace

@@ -52,7 +52,7 @@ TEST(AssetsExtensions, RequiredUnknownExtensionIsRefusedByName) {
   LoadError e;
   EXPECT_FALSE(loadScene(asset("required_unknown.gltf"), LoadOptions(), &s, &e));
   EXPECT_EQ(e.status, LoadStatus::Unsupported);
-  EXPECT_NE(e.message.find("KHR_draco_mesh_compression"), std::string::npos) << e.message;
+  EXPECT_NE(e.message.find("EXT_mesh_gpu_instancing"), std::string::npos) << e.message;
   EXPECT_NE(e.message.find("extensionsRequired"), std::string::npos) << e.message;
 }
 

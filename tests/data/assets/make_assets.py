@@ -198,8 +198,8 @@ def make_extensions():
     g = Gltf()
     m = g.add("meshes", {"primitives": [quad(g, uv=False)]})
     g.add("scenes", {"nodes": [g.add("nodes", {"mesh": m})]})
-    g.j["extensionsUsed"] = ["KHR_draco_mesh_compression"]
-    g.j["extensionsRequired"] = ["KHR_draco_mesh_compression"]
+    g.j["extensionsUsed"] = ["EXT_mesh_gpu_instancing"]
+    g.j["extensionsRequired"] = ["EXT_mesh_gpu_instancing"]
     g.write("required_unknown.gltf")
 
     g = Gltf()
