@@ -8,6 +8,11 @@
 #include <fstream>
 #include <sstream>
 
+#include <meshoptimizer.h>
+
+#include <cmath>
+#include <cstring>
+
 #include "loader.h"
 #include "run_cli.h"
 
@@ -223,6 +228,90 @@ TEST(Compressed, AFallbackBufferIsNeverRead) {
   EXPECT_FALSE(loadText("sphere_meshopt.gltf", text, &s, &e));
   EXPECT_NE(e.message.find("bufferViews[0].buffer: buffers[1] is an EXT_meshopt_compression fallback buffer"),
             std::string::npos) << e.message;
+}
+
+std::string base64(const std::vector<unsigned char>& d) {
+  static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  for (size_t i = 0; i < d.size(); i += 3) {
+    const uint32_t v = uint32_t(d[i]) << 16 | (i + 1 < d.size() ? uint32_t(d[i + 1]) << 8 : 0) |
+                       (i + 2 < d.size() ? uint32_t(d[i + 2]) : 0);
+    out += k[v >> 18 & 63];
+    out += k[v >> 12 & 63];
+    out += i + 1 < d.size() ? k[v >> 6 & 63] : '=';
+    out += i + 2 < d.size() ? k[v & 63] : '=';
+  }
+  return out;
+}
+
+// The filters and the mode gltfpack 0.18 does not write for meshes: POSITION through the
+// EXPONENTIAL filter, TANGENT (normalized shorts) through QUATERNION, indices in INDICES
+// mode, encoded here by libmeshoptimizer's own encoders.
+TEST(Compressed, MeshoptExponentialQuaternionAndIndicesModes) {
+  const float pos[4][3] = {{-1.5f, -1.0f, 0.25f}, {1.5f, -1.0f, 0.25f}, {1.5f, 1.0f, -0.125f}, {-1.5f, 1.0f, 3.0f}};
+  const float s = std::sqrt(0.5f);
+  const float quat[4][4] = {{0, 0, 0, 1}, {s, 0, 0, s}, {0, s, 0, s}, {0.5f, 0.5f, 0.5f, 0.5f}};
+  const uint32_t idx[6] = {0, 1, 2, 0, 2, 3};
+  std::vector<unsigned char> pos_f(4 * 12), tan_f(4 * 8);
+  meshopt_encodeFilterExp(pos_f.data(), 4, 12, 20, &pos[0][0]);
+  meshopt_encodeFilterQuat(tan_f.data(), 4, 8, 16, &quat[0][0]);
+  auto encodeVertices = [](const std::vector<unsigned char>& raw, size_t stride) {
+    std::vector<unsigned char> out(meshopt_encodeVertexBufferBound(raw.size() / stride, stride));
+    out.resize(meshopt_encodeVertexBuffer(out.data(), out.size(), raw.data(), raw.size() / stride, stride));
+    return out;
+  };
+  const auto pos_c = encodeVertices(pos_f, 12), tan_c = encodeVertices(tan_f, 8);
+  std::vector<unsigned char> idx_c(meshopt_encodeIndexSequenceBound(6, 4));
+  idx_c.resize(meshopt_encodeIndexSequence(idx_c.data(), idx_c.size(), idx, 6));
+  std::vector<unsigned char> data;
+  auto append = [&](const std::vector<unsigned char>& part) {
+    const size_t at = data.size();
+    data.insert(data.end(), part.begin(), part.end());
+    while (data.size() % 4) data.push_back(0);
+    return at;
+  };
+  const size_t pos_at = append(pos_c), tan_at = append(tan_c), idx_at = append(idx_c);
+  std::vector<unsigned char> normals(4 * 12);
+  const float up[3] = {0, 0, 1};
+  for (int v = 0; v < 4; ++v) std::memcpy(normals.data() + 12 * v, up, 12);
+  const size_t nrm_at = append(normals);
+  auto ext = [](size_t at, size_t len, int stride, int count, const char* mode, const char* filter) {
+    return "{\"EXT_meshopt_compression\":{\"buffer\":0,\"byteOffset\":" + std::to_string(at) + ",\"byteLength\":" +
+           std::to_string(len) + ",\"byteStride\":" + std::to_string(stride) + ",\"count\":" + std::to_string(count) +
+           ",\"mode\":\"" + mode + "\",\"filter\":\"" + filter + "\"}}";
+  };
+  const std::string gltf =
+      "{\"asset\":{\"version\":\"2.0\"},\"extensionsUsed\":[\"EXT_meshopt_compression\",\"KHR_mesh_quantization\"],"
+      "\"extensionsRequired\":[\"EXT_meshopt_compression\",\"KHR_mesh_quantization\"],"
+      "\"buffers\":[{\"byteLength\":" + std::to_string(data.size()) + ",\"uri\":\"data:application/octet-stream;base64," +
+      base64(data) + "\"},{\"byteLength\":92,\"extensions\":{\"EXT_meshopt_compression\":{\"fallback\":true}}}],"
+      "\"bufferViews\":["
+      "{\"buffer\":1,\"byteOffset\":0,\"byteLength\":48,\"byteStride\":12,\"extensions\":" +
+      ext(pos_at, pos_c.size(), 12, 4, "ATTRIBUTES", "EXPONENTIAL") + "},"
+      "{\"buffer\":1,\"byteOffset\":48,\"byteLength\":32,\"byteStride\":8,\"extensions\":" +
+      ext(tan_at, tan_c.size(), 8, 4, "ATTRIBUTES", "QUATERNION") + "},"
+      "{\"buffer\":1,\"byteOffset\":80,\"byteLength\":12,\"extensions\":" + ext(idx_at, idx_c.size(), 2, 6, "INDICES", "NONE") +
+      "},{\"buffer\":0,\"byteOffset\":" + std::to_string(nrm_at) + ",\"byteLength\":48}],"
+      "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":4,\"type\":\"VEC3\"},"
+      "{\"bufferView\":1,\"componentType\":5122,\"normalized\":true,\"count\":4,\"type\":\"VEC4\"},"
+      "{\"bufferView\":2,\"componentType\":5123,\"count\":6,\"type\":\"SCALAR\"},"
+      "{\"bufferView\":3,\"componentType\":5126,\"count\":4,\"type\":\"VEC3\"}],"
+      "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0,\"TANGENT\":1,\"NORMAL\":3},\"indices\":2}]}],"
+      "\"nodes\":[{\"mesh\":0}],\"scenes\":[{\"nodes\":[0]}]}";
+  Scene scene;
+  LoadError e;
+  ASSERT_TRUE(loadSceneFromMemory("filters.gltf", bytesOf(gltf), {}, LoadOptions(), &scene, &e)) << e.message;
+  const Primitive& p = scene.meshes.at(0).primitives.at(0);
+  ASSERT_EQ(p.positions.size(), 4u);
+  for (int v = 0; v < 4; ++v)
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(p.positions[size_t(v)][c], pos[v][c], 1e-5) << v;  // 20-bit mantissa
+  EXPECT_EQ(p.indices, std::vector<uint32_t>(idx, idx + 6));
+  ASSERT_EQ(p.tangents.size(), 4u);
+  for (int v = 0; v < 4; ++v) {
+    double dot = 0.0;
+    for (int c = 0; c < 4; ++c) dot += double(p.tangents[size_t(v)][c]) * quat[v][c];
+    EXPECT_NEAR(std::abs(dot), 1.0, 1e-3) << v;  // the same rotation, to 16 bits (q or -q)
+  }
 }
 
 }  // namespace
