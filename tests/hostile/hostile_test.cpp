@@ -143,6 +143,11 @@ const Case kCases[] = {
      "bufferViews[4].byteLength: bufferView (offset 64, length 4000) does not fit in buffers[0] (104 bytes)"},
     {"image_too_many_pixels.gltf", LoadStatus::Input,
      "images[0]: image is 10000x9000 pixels, over the pixels limit of 67108864 (raise it with --limit pixels=N)"},
+    // Found by fuzz_loader (docs/fuzzing.md): a mutated Draco stream on which libdraco's
+    // texture-coordinate prediction runs for seconds before it fails; one line, exit 2.
+    {"fuzz_draco_slow_texcoords.glb", LoadStatus::Input,
+     "meshes[0].primitives[0].extensions.KHR_draco_mesh_compression: Draco cannot decode the mesh (Failed to decode "
+     "point attributes.)"},
     // The malformed JPEG that made stb_image read past its Huffman table (libjpeg-turbo's reason).
     {"image_jpeg_bad_huffman.glb", LoadStatus::Input,
      "images[1]: cannot read the header of the jpg image (Bogus Huffman table definition)"},
