@@ -98,6 +98,16 @@ TEST(Compressed, InfoListsEachDecodedObject) {
   EXPECT_NE(d.output.find("\"path\": \"meshes[0].primitives[0]\""), std::string::npos) << d.output;
 }
 
+// The sandboxed worker (Landlock) may read the Draco and WebP modules, as the OpenImageIO one.
+TEST(Compressed, RendersInTheSandbox) {
+  for (const char* f : {"sphere_draco.glb", "checker_webp.gltf", "sphere_meshopt.glb"}) {
+    const auto r = test::runCli("render " + kDir + f + " --sandbox on --size 32 -o " +
+                                    (fs::path(GP_BINARY_DIR) / "compressed-sandbox.png").string(),
+                                "", "2>&1");
+    EXPECT_EQ(r.code, 0) << f << ": " << r.output;
+  }
+}
+
 TEST(Compressed, WebpIsPreferredAndDecodesToThePngPixels) {
   const Scene png = loadOk(kDir + "checker_png.gltf");
   for (const char* f : {"checker_webp.gltf", "checker_webp_only.gltf"}) {

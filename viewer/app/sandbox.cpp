@@ -365,14 +365,16 @@ std::vector<std::string> sandboxSystemReadPaths() {
   std::vector<std::string> p = {"/usr/lib", "/usr/lib64", "/lib", "/lib64", "/etc/ld.so.cache"};
   // The worker's own /proc entries and the CPU topology (thread counts; glibc's get_nprocs).
   p.insert(p.end(), {"/proc/self", "/proc/stat", "/sys/devices/system/cpu", "/sys/devices/system/node"});
-  // loader/image.cpp's places for the OpenImageIO module.
+  // The loader's places for its decoder modules (OpenImageIO, Draco, WebP: loader/module_open.h).
   std::error_code ec;
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) {
-    p.push_back((self.parent_path() / "gltf-preview-oiio.so").string());
+    for (const char* m : {"gltf-preview-oiio.so", "gltf-preview-draco.so", "gltf-preview-webp.so"})
+      p.push_back((self.parent_path() / m).string());
     p.push_back((self.parent_path() / ".." / "lib" / "gltf-preview").string());
   }
-  if (const char* m = std::getenv("GP_OIIO_MODULE"); m && *m) p.push_back(m);
+  for (const char* var : {"GP_OIIO_MODULE", "GP_DRACO_MODULE", "GP_WEBP_MODULE"})
+    if (const char* m = std::getenv(var); m && *m) p.push_back(m);
   // Mesa compiles the project's shaders after the sandbox: this thread may read its cache
   // (Mesa's own cache thread, started with the context, writes it under the start plan).
   if (const std::string cache = mesaShaderCache(); !cache.empty()) p.push_back(cache);
