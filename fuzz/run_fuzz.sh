@@ -3,6 +3,8 @@
 # bounded time over its committed seeds (fuzz/seeds/HARNESS/) plus, for the container and
 # loader harnesses, the small .gltf/.glb files of tests/data and, when installed,
 # assimp-testmodels (those under 20 KB), with the harness's dictionary (fuzz/dict/).
+# Hostile inputs named *_slow_* (a finding whose time is spent inside a library, bounded
+# only by --timeout) are left out, so that the 10 s per-input timeout keeps meaning a hang.
 # Crashes land in $out/HARNESS/crashes/; turn each into a tests/data/hostile/ file, a fix
 # and a test (docs/fuzzing.md). Any crash, leak or sanitizer report fails the script.
 #   fuzz/run_fuzz.sh [SECONDS] [HARNESS...]     (default 600 s each; container loader image)
@@ -22,10 +24,13 @@ CC=clang CXX=clang++ cmake -S "$src" -B "$build" -DGP_FUZZ=ON -DGP_BUILD_TESTS=O
   -DCMAKE_BUILD_TYPE=RelWithDebInfo > "$build.configure.log" 2>&1 || { cat "$build.configure.log"; exit 1; }
 targets=()
 for h in "${harnesses[@]}"; do targets+=(--target "gp_fuzz_$h"); done
-cmake --build "$build" "${targets[@]}" --target gltf-preview-oiio -j "$jobs"
+cmake --build "$build" "${targets[@]}" --target gltf-preview-oiio gltf-preview-draco gltf-preview-webp -j "$jobs"
 
 # HDR and EXR decode through the OpenImageIO module, as in the product.
 export GP_OIIO_MODULE=$build/viewer/gltf-preview-oiio.so
+# Draco and WebP through their modules, likewise (loader/module_open.h).
+export GP_DRACO_MODULE=$build/viewer/gltf-preview-draco.so
+export GP_WEBP_MODULE=$build/viewer/gltf-preview-webp.so
 export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:allocator_may_return_null=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export OPENIMAGEIO_THREADS=1
@@ -37,6 +42,7 @@ for h in "${harnesses[@]}"; do
     image) dict=$src/fuzz/dict/image.dict ;;
     *) dict=$src/fuzz/dict/gltf.dict
        find "$src/tests/data" /usr/share/assimp/models/glTF2 -type f -size -20k \( -name '*.gltf' -o -name '*.glb' \) \
+         ! -name '*_slow_*' \
          2>/dev/null | while read -r f; do cp "$f" "$dir/extra/$(echo "$f" | md5sum | cut -c1-8)-$(basename "$f")"; done ;;
   esac
   echo "run_fuzz.sh: $h: $(ls "$src/fuzz/seeds/$h" | wc -l) committed seeds, $(ls "$dir/extra" | wc -l) extra, $seconds s"
