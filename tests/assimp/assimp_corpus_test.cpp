@@ -27,7 +27,6 @@ const std::map<std::string, Expect> kRefused = {
     // Required extensions the renderer does not implement.
     {"BoxTextured-glTF-techniqueWebGL/BoxTextured.gltf",
      {5, "extensionsRequired: required extension KHR_technique_webgl is not supported"}},
-    {"draco/2CylinderEngine.gltf", {5, "extensionsRequired: required extension KHR_draco_mesh_compression is not supported"}},
     // Points and lines only (modes 0-3): the tool draws triangles.
     {"glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_00.gltf", {5, "points and lines"}},
     {"glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_01.gltf", {5, "points and lines"}},
