@@ -14,10 +14,8 @@ set_target_properties(gltf-preview-oiio PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRE
 target_compile_options(gltf-preview-oiio PRIVATE ${GP_WARNINGS})
 target_include_directories(gltf-preview-oiio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gltf-preview-oiio PRIVATE PkgConfig::OIIO glm::glm)
-set_source_files_properties(image.cpp PROPERTIES COMPILE_DEFINITIONS
-  GP_OIIO_MODULE_BUILD_PATH="${CMAKE_BINARY_DIR}/viewer/gltf-preview-oiio.so")
 add_dependencies(gp_loader gltf-preview-oiio)
-# Looked up as ../lib/gltf-preview/ from the executable (image.cpp).
+# Looked up as ../lib/gltf-preview/ from the executable (module_open.h).
 install(TARGETS gltf-preview-oiio LIBRARY DESTINATION lib/gltf-preview)
 target_compile_definitions(gp_loader PUBLIC GLM_FORCE_XYZW_ONLY)
 

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "module_open.h"
+
 namespace gp::detail {
 
 // ---- Draco (KHR_draco_mesh_compression)
@@ -30,6 +32,11 @@ struct DracoResult {
 };
 
 struct DracoApi {
+  static constexpr int kVersion = 1;
+  static constexpr const char* file = "gltf-preview-draco.so";
+  static constexpr const char* env_var = "GP_DRACO_MODULE";
+  static constexpr const char* symbol = "gp_draco_api";
+  static constexpr const char* name = "Draco";
   int version;
   // Decodes a Draco mesh. Fails (before any output is allocated) when the stream holds more
   // than `max_points` points or `max_faces` triangles, is a point cloud, or lacks a
@@ -37,14 +44,15 @@ struct DracoApi {
   bool (*decode)(const uint8_t* data, size_t size, uint64_t max_points, uint64_t max_faces,
                  const std::vector<DracoRequest>& requests, DracoResult* out, std::string* reason);
 };
-constexpr int kDracoApiVersion = 1;
-
-// nullptr + `err` when the module cannot be opened.
-const DracoApi* dracoApi(std::string* err);
 
 // ---- WebP (EXT_texture_webp)
 
 struct WebpApi {
+  static constexpr int kVersion = 1;
+  static constexpr const char* file = "gltf-preview-webp.so";
+  static constexpr const char* env_var = "GP_WEBP_MODULE";
+  static constexpr const char* symbol = "gp_webp_api";
+  static constexpr const char* name = "WebP";
   int version;
   // The header only: size and whether the image has alpha (4 channels, else 3).
   bool (*header)(const uint8_t* data, size_t size, int* width, int* height, int* channels, std::string* reason);
@@ -53,8 +61,5 @@ struct WebpApi {
   bool (*decode)(const uint8_t* data, size_t size, uint64_t max_pixels, int* width, int* height, int* channels,
                  std::vector<uint8_t>* pixels, std::string* reason);
 };
-constexpr int kWebpApiVersion = 1;
-
-const WebpApi* webpApi(std::string* err);
 
 }  // namespace gp::detail

@@ -115,21 +115,6 @@ bool prepareCompressedJson(const std::vector<unsigned char>& bytes, std::vector<
   return true;
 }
 
-const DracoApi* dracoApi(std::string* err) {
-  static const DracoApi* api = nullptr;
-  static std::string failure;
-  static bool tried = false;
-  if (!tried) {
-    tried = true;
-    using Entry = const DracoApi* (*)();
-    auto entry = reinterpret_cast<Entry>(openModuleEntry("gltf-preview-draco.so", "GP_DRACO_MODULE", "gp_draco_api", &failure));
-    if (entry && entry()->version == kDracoApiVersion) api = entry();
-    else if (entry) failure = "gltf-preview-draco.so is not of this version";
-  }
-  if (!api && err) *err = "cannot load the Draco module (" + failure + ")";
-  return api;
-}
-
 namespace {
 
 const tinygltf::Value* member(const tinygltf::Value& v, const char* key) {
@@ -373,7 +358,7 @@ class Decoder {
     budget(bytes, path);
     const auto& ia = m_.accessors[size_t(p.indices)];
     std::string err;
-    const DracoApi* api = dracoApi(&err);
+    const DracoApi* api = moduleApi<DracoApi>(&err);
     if (!api) fail(path, err);
     DracoResult result;
     std::string reason;

@@ -3,11 +3,8 @@
 // TIFF, comparison) through the OpenImageIO module, opened on first use (image_oiio.h).
 #include "image.h"
 
-#include <dlfcn.h>
-#include <unistd.h>
 
 #include <cerrno>
-#include <climits>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -61,65 +58,10 @@ bool webp(const char* ext) { return std::strcmp(ext, "webp") == 0; }
 
 }  // namespace
 
-const OiioApi* oiioApi(std::string* err) {
-  static const OiioApi* api = nullptr;
-  static std::string failure;
-  static bool tried = false;
-  if (!tried) {
-    tried = true;
-    std::vector<std::string> candidates;
-    if (const char* env = std::getenv("GP_OIIO_MODULE")) candidates.push_back(env);
-    char self[PATH_MAX] = {};
-    const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
-    if (n > 0) {
-      const fs::path dir = fs::path(std::string(self, size_t(n))).parent_path();
-      candidates.push_back((dir / "gltf-preview-oiio.so").string());
-      candidates.push_back((dir / ".." / "lib" / "gltf-preview" / "gltf-preview-oiio.so").string());
-    }
-#ifdef GP_OIIO_MODULE_BUILD_PATH
-    candidates.push_back(GP_OIIO_MODULE_BUILD_PATH);
-#endif
-    for (const auto& c : candidates) {
-      void* handle = dlopen(c.c_str(), RTLD_NOW | RTLD_LOCAL);
-      if (!handle) {
-        failure = dlerror();
-        continue;
-      }
-      using Entry = const OiioApi* (*)();
-      auto entry = reinterpret_cast<Entry>(dlsym(handle, "gp_oiio_api"));
-      if (entry && entry()->version == kOiioApiVersion) {
-        api = entry();
-        break;
-      }
-      failure = c + ": not a gltf-preview OpenImageIO module of this version";
-    }
-    if (!api && failure.empty()) failure = "gltf-preview-oiio.so not found";
-  }
-  if (!api && err) *err = "cannot load the OpenImageIO module (" + failure + ")";
-  return api;
-}
-
-namespace detail {
-const WebpApi* webpApi(std::string* err) {
-  static const WebpApi* api = nullptr;
-  static std::string failure;
-  static bool tried = false;
-  if (!tried) {
-    tried = true;
-    using Entry = const WebpApi* (*)();
-    auto entry = reinterpret_cast<Entry>(openModuleEntry("gltf-preview-webp.so", "GP_WEBP_MODULE", "gp_webp_api", &failure));
-    if (entry && entry()->version == kWebpApiVersion) api = entry();
-    else if (entry) failure = "gltf-preview-webp.so is not of this version";
-  }
-  if (!api && err) *err = "cannot load the WebP module (" + failure + ")";
-  return api;
-}
-}  // namespace detail
-
 namespace {
 // The WebP module (EXT_texture_webp): the header, or the decode after the pixels limit.
 bool webpProbe(const std::vector<uint8_t>& bytes, const std::string& what, ImageProbe* out, std::string* err) {
-  const detail::WebpApi* api = detail::webpApi(err);
+  const detail::WebpApi* api = detail::moduleApi<detail::WebpApi>(err);
   if (!api) {
     *err = what + ": " + *err;
     return false;
@@ -143,7 +85,7 @@ bool webpDecode(const std::vector<uint8_t>& bytes, const std::string& what, Imag
   }
   Image img;
   std::string reason;
-  if (!detail::webpApi(err)->decode(bytes.data(), bytes.size(), max_pixels, &img.width, &img.height, &img.channels,
+  if (!detail::moduleApi<detail::WebpApi>(err)->decode(bytes.data(), bytes.size(), max_pixels, &img.width, &img.height, &img.channels,
                                     &img.pixels8, &reason)) {
     *err = what + ": cannot decode the webp image (" + reason + ")";
     return false;
@@ -155,7 +97,7 @@ bool webpDecode(const std::vector<uint8_t>& bytes, const std::string& what, Imag
 
 // The OpenImageIO module for what the light path lacks; nullptr + `err` (naming `what`).
 const OiioApi* heavy(const std::string& what, std::string* err) {
-  const OiioApi* api = oiioApi(err);
+  const OiioApi* api = detail::moduleApi<OiioApi>(err);
   if (!api) *err = namedMessage(what, *err);
   return api;
 }
@@ -190,7 +132,7 @@ bool decodeImage(const std::vector<uint8_t>& bytes, const std::string& what, Ima
 
 bool decodeImageWithOiio(const std::vector<uint8_t>& bytes, const std::string& what, Image* out, std::string* err) {
   const char* ext = formatExtension(bytes);
-  const OiioApi* api = oiioApi(err);
+  const OiioApi* api = detail::moduleApi<OiioApi>(err);
   if (!ext || !api) return false;
   return api->decode(bytes, ext, what, out, err);
 }
@@ -260,7 +202,7 @@ bool writeImage(const std::string& path, int width, int height, int channels, co
 
 bool compareImageFiles(const std::string& a, const std::string& b, double fail_threshold,
                        const std::string& diff_path, CompareStats* stats, std::string* err) {
-  const OiioApi* api = oiioApi(err);
+  const OiioApi* api = detail::moduleApi<OiioApi>(err);
   return api && api->compare(a, b, fail_threshold, diff_path, stats, err);
 }
 

@@ -13,6 +13,12 @@ namespace gp {
 
 // The module's functions; the same contracts as their namesakes in image.h.
 struct OiioApi {
+  // Opened by detail::moduleApi<OiioApi> (module_open.h) on first use.
+  static constexpr int kVersion = 1;
+  static constexpr const char* file = "gltf-preview-oiio.so";
+  static constexpr const char* env_var = "GP_OIIO_MODULE";
+  static constexpr const char* symbol = "gp_oiio_api";
+  static constexpr const char* name = "OpenImageIO";
   int version;
   bool (*decode)(const std::vector<uint8_t>& bytes, const char* ext, const std::string& what,
                  Image* out, std::string* err);
@@ -24,10 +30,5 @@ struct OiioApi {
                   const std::string& diff_path, CompareStats* stats, std::string* err);
 };
 
-constexpr int kOiioApiVersion = 1;
-
-// Opens the module (GP_OIIO_MODULE, else beside the executable, else the install folder,
-// else the build tree) once. nullptr + `err` when it cannot be loaded.
-const OiioApi* oiioApi(std::string* err);
 
 }  // namespace gp

@@ -10,7 +10,8 @@
 
 namespace gp::detail {
 
-void* openModuleEntry(const char* file, const char* env_var, const char* symbol, std::string* failure) {
+void* openModuleEntry(const char* file, const char* env_var, const char* symbol, bool (*accept)(void* entry),
+                      std::string* failure) {
   namespace fs = std::filesystem;
   std::vector<std::string> candidates;
   if (const char* env = std::getenv(env_var)) candidates.push_back(env);
@@ -31,8 +32,11 @@ void* openModuleEntry(const char* file, const char* env_var, const char* symbol,
       *failure = dlerror();
       continue;
     }
-    if (void* entry = dlsym(handle, symbol)) return entry;
-    *failure = c + ": not a gltf-preview module (no " + symbol + ")";
+    void* entry = dlsym(handle, symbol);
+    if (entry && accept(entry)) return entry;
+    *failure = entry ? c + ": a gltf-preview module of another version"
+                     : c + ": not a gltf-preview module (no " + symbol + ")";
+    dlclose(handle);
   }
   if (failure->empty()) *failure = std::string(file) + " not found";
   return nullptr;

@@ -10,7 +10,30 @@ namespace gp::detail {
 
 // dlopen()s `file` from, in order: the environment variable `env_var` (a full path), the
 // executable's folder, ../lib/gltf-preview/ from it, and the build tree's viewer folder.
-// Returns the entry `symbol` (a function taking nothing) or nullptr with `failure` set.
-void* openModuleEntry(const char* file, const char* env_var, const char* symbol, std::string* failure);
+// Returns the entry `symbol` (a function taking nothing) of the first candidate whose entry
+// `accept` takes, or nullptr with `failure` set (the last candidate's reason).
+void* openModuleEntry(const char* file, const char* env_var, const char* symbol, bool (*accept)(void* entry),
+                      std::string* failure);
+
+// The interface of one module, opened once per process (the first call; thread-safe): its
+// entry `Api::symbol` returns a `const Api*` whose `version` must be `Api::kVersion`, checked
+// per candidate. nullptr + `err` ("cannot load the <Api::name> module (why)") when none fits.
+template <class Api>
+const Api* moduleApi(std::string* err) {
+  struct Opened {
+    const Api* api = nullptr;
+    std::string failure;
+  };
+  using Entry = const Api* (*)();
+  static const Opened opened = [] {
+    Opened o;
+    const auto accept = [](void* entry) { return reinterpret_cast<Entry>(entry)()->version == Api::kVersion; };
+    if (void* entry = openModuleEntry(Api::file, Api::env_var, Api::symbol, accept, &o.failure))
+      o.api = reinterpret_cast<Entry>(entry)();
+    return o;
+  }();
+  if (!opened.api && err) *err = std::string("cannot load the ") + Api::name + " module (" + opened.failure + ")";
+  return opened.api;
+}
 
 }  // namespace gp::detail
