@@ -32,11 +32,7 @@ struct DracoResult {
 };
 
 struct DracoApi {
-  static constexpr int kVersion = 1;
-  static constexpr const char* file = "gltf-preview-draco.so";
-  static constexpr const char* env_var = "GP_DRACO_MODULE";
-  static constexpr const char* symbol = "gp_draco_api";
-  static constexpr const char* name = "Draco";
+  static constexpr ModuleId module{"gltf-preview-draco.so", "GP_DRACO_MODULE", "gp_draco_api", "Draco", 1};
   int version;
   // Decodes a Draco mesh. Fails (before any output is allocated) when the stream holds more
   // than `max_points` points or `max_faces` triangles, is a point cloud, or lacks a
@@ -48,11 +44,7 @@ struct DracoApi {
 // ---- WebP (EXT_texture_webp)
 
 struct WebpApi {
-  static constexpr int kVersion = 1;
-  static constexpr const char* file = "gltf-preview-webp.so";
-  static constexpr const char* env_var = "GP_WEBP_MODULE";
-  static constexpr const char* symbol = "gp_webp_api";
-  static constexpr const char* name = "WebP";
+  static constexpr ModuleId module{"gltf-preview-webp.so", "GP_WEBP_MODULE", "gp_webp_api", "WebP", 1};
   int version;
   // The header only: size and whether the image has alpha (4 channels, else 3).
   bool (*header)(const uint8_t* data, size_t size, int* width, int* height, int* channels, std::string* reason);

@@ -115,6 +115,6 @@ bool decode(const uint8_t* data, size_t size, uint64_t max_points, uint64_t max_
 }  // namespace gp::detail
 
 extern "C" __attribute__((visibility("default"))) const gp::detail::DracoApi* gp_draco_api() {
-  static const gp::detail::DracoApi api = {gp::detail::DracoApi::kVersion, gp::detail::decode};
+  static const gp::detail::DracoApi api = {gp::detail::DracoApi::module.version, gp::detail::decode};
   return &api;
 }

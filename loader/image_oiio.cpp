@@ -149,7 +149,7 @@ extern "C" __attribute__((visibility("default"))) const gp::OiioApi* gp_oiio_api
   // running at exit crash LeakSanitizer's tracer in the sanitizer build.
   static const bool one_thread = OIIO::attribute("threads", 1);
   (void)one_thread;
-  static const gp::OiioApi api = {gp::OiioApi::kVersion, gp::oiioDecode, gp::oiioProbe, gp::oiioWrite,
+  static const gp::OiioApi api = {gp::OiioApi::module.version, gp::oiioDecode, gp::oiioProbe, gp::oiioWrite,
                                   gp::oiioCompare};
   return &api;
 }

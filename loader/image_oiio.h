@@ -8,17 +8,14 @@
 #include <vector>
 
 #include "image.h"
+#include "module_open.h"
 
 namespace gp {
 
 // The module's functions; the same contracts as their namesakes in image.h.
 struct OiioApi {
   // Opened by detail::moduleApi<OiioApi> (module_open.h) on first use.
-  static constexpr int kVersion = 1;
-  static constexpr const char* file = "gltf-preview-oiio.so";
-  static constexpr const char* env_var = "GP_OIIO_MODULE";
-  static constexpr const char* symbol = "gp_oiio_api";
-  static constexpr const char* name = "OpenImageIO";
+  static constexpr detail::ModuleId module{"gltf-preview-oiio.so", "GP_OIIO_MODULE", "gp_oiio_api", "OpenImageIO", 1};
   int version;
   bool (*decode)(const std::vector<uint8_t>& bytes, const char* ext, const std::string& what,
                  Image* out, std::string* err);

@@ -15,9 +15,20 @@ namespace gp::detail {
 void* openModuleEntry(const char* file, const char* env_var, const char* symbol, bool (*accept)(void* entry),
                       std::string* failure);
 
-// The interface of one module, opened once per process (the first call; thread-safe): its
-// entry `Api::symbol` returns a `const Api*` whose `version` must be `Api::kVersion`, checked
-// per candidate. nullptr + `err` ("cannot load the <Api::name> module (why)") when none fits.
+// What names a module: its file, the environment variable that overrides its path, its entry
+// symbol, the library's name for messages and the interface version the entry must report.
+struct ModuleId {
+  const char* file;
+  const char* env_var;
+  const char* symbol;
+  const char* name;
+  int version;
+};
+
+// The interface of one module, opened once per process (the first call; thread-safe): the
+// entry `Api::module.symbol` returns a `const Api*` whose `version` must be
+// `Api::module.version`, checked per candidate. nullptr + `err` ("cannot load the <name>
+// module (why)") when none fits.
 template <class Api>
 const Api* moduleApi(std::string* err) {
   struct Opened {
@@ -27,12 +38,12 @@ const Api* moduleApi(std::string* err) {
   using Entry = const Api* (*)();
   static const Opened opened = [] {
     Opened o;
-    const auto accept = [](void* entry) { return reinterpret_cast<Entry>(entry)()->version == Api::kVersion; };
-    if (void* entry = openModuleEntry(Api::file, Api::env_var, Api::symbol, accept, &o.failure))
+    const auto accept = [](void* entry) { return reinterpret_cast<Entry>(entry)()->version == Api::module.version; };
+    if (void* entry = openModuleEntry(Api::module.file, Api::module.env_var, Api::module.symbol, accept, &o.failure))
       o.api = reinterpret_cast<Entry>(entry)();
     return o;
   }();
-  if (!opened.api && err) *err = std::string("cannot load the ") + Api::name + " module (" + opened.failure + ")";
+  if (!opened.api && err) *err = std::string("cannot load the ") + Api::module.name + " module (" + opened.failure + ")";
   return opened.api;
 }
 

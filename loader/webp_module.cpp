@@ -78,6 +78,6 @@ bool decode(const uint8_t* data, size_t size, uint64_t max_pixels, int* width, i
 }  // namespace gp::detail
 
 extern "C" __attribute__((visibility("default"))) const gp::detail::WebpApi* gp_webp_api() {
-  static const gp::detail::WebpApi api = {gp::detail::WebpApi::kVersion, gp::detail::header, gp::detail::decode};
+  static const gp::detail::WebpApi api = {gp::detail::WebpApi::module.version, gp::detail::header, gp::detail::decode};
   return &api;
 }
