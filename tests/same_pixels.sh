@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Proof that a change moved no pixel: renders every sample and every test asset (the hostile
 # inputs included: their messages and exit codes must not move either) with two gltf-preview
-# binaries, before and after, in every worksheet part (the default and --part 1..4) and under
+# binaries, before and after (and three models of the assimp-testmodels package: a binary
+# glTF, a textured box and a scene with several meshes), in every worksheet part (the default and --part 1..4) and under
 # a few option sets, and requires the same exit code, the same stderr and byte-identical
 # output files. Each option set is one batch per binary (one context, -q). Not a ctest test
 # (it needs a second binary); run by hand:
@@ -23,6 +24,15 @@ done
 [ -n "$out" ] || out=$(mktemp -d)
 root=$(cd "$(dirname "$0")/.." && pwd)
 mapfile -t scenes < <(cd "$root" && find samples tests/data -name '*.gltf' -o -name '*.glb' | sort)
+assimp=/usr/share/assimp/models/glTF2
+for f in BoxTextured-glTF/BoxTextured.gltf 2CylinderEngine-glTF-Binary/2CylinderEngine.glb \
+         BoxBadNormals-glTF-Binary/BoxBadNormals.glb; do
+  if [ ! -f "$assimp/$f" ]; then
+    echo "same_pixels: $assimp/$f is missing (apt-get install assimp-testmodels)" >&2
+    exit 2
+  fi
+  scenes+=("$assimp/$f")
+done
 mapfile -t spheres < <(cd "$root" && ls samples/*/*.gltf tests/data/builtin/*.gltf)
 # Option sets: the parts, then the HDR and environment options, then the CPU reference.
 optsets=("" "--part 1" "--part 2" "--part 3" "--part 4"
