@@ -62,13 +62,35 @@ TEST(Sandbox, ReadingOutsideTheAssetFolderIsRefused) {
   EXPECT_FALSE(fs::exists(d / "t.png"));
 }
 
-TEST(Sandbox, TcpSocketEndsTheWorker) {
-  const fs::path d = scratchDir("sandbox", "tcp");
-  const auto r = thumbnail(d / "t.png", "tcp");
+// A forbidden system call ends the worker with exit 3 and one line naming it, and leaves no
+// output. The filter covers the threads that existed before it (llvmpipe's):
+// SCMP_FLTATR_CTL_TSYNC, hence exec-thread.
+struct Violation {
+  const char* hook;     // GP_TEST_SANDBOX_ESCAPE
+  const char* syscall;  // what the line names
+};
+
+class SandboxViolation : public ::testing::TestWithParam<Violation> {};
+
+TEST_P(SandboxViolation, EndsTheWorker) {
+  const Violation v = GetParam();
+  const fs::path d = scratchDir("sandbox", std::string("violation_") + v.hook);
+  const auto r = thumbnail(d / "t.png", v.hook);
   EXPECT_EQ(r.code, 3) << r.output;
-  EXPECT_EQ(r.output, kSphere + ": sandbox violation: socket\n");
+  EXPECT_EQ(r.output, kSphere + ": sandbox violation: " + v.syscall + "\n");
   EXPECT_FALSE(fs::exists(d / "t.png"));
 }
+
+INSTANTIATE_TEST_SUITE_P(Sandbox, SandboxViolation,
+                         ::testing::Values(Violation{"tcp", "socket"}, Violation{"exec", "execve"},
+                                           Violation{"exec-thread", "execve"},
+                                           Violation{"process_vm_readv", "process_vm_readv"}),
+                         [](const ::testing::TestParamInfo<Violation>& info) {
+                           std::string n = info.param.hook;
+                           for (char& c : n)
+                             if (c == '-') c = '_';
+                           return n;
+                         });
 
 TEST(Sandbox, UnixSocketStaysAllowed) {
   const fs::path d = scratchDir("sandbox", "unix");
@@ -76,21 +98,6 @@ TEST(Sandbox, UnixSocketStaysAllowed) {
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_EQ(r.output, "sandbox test: an AF_UNIX socket was made\n");
   EXPECT_GT(fs::file_size(d / "t.png"), 0u);
-}
-
-TEST(Sandbox, ExecEndsTheWorker) {
-  const fs::path d = scratchDir("sandbox", "exec");
-  const auto r = thumbnail(d / "t.png", "exec");
-  EXPECT_EQ(r.code, 3) << r.output;
-  EXPECT_EQ(r.output, kSphere + ": sandbox violation: execve\n");
-}
-
-// The filter covers the threads that existed before it (llvmpipe's): SCMP_FLTATR_CTL_TSYNC.
-TEST(Sandbox, ExecFromAnEarlierThreadEndsTheWorker) {
-  const fs::path d = scratchDir("sandbox", "exec_thread");
-  const auto r = thumbnail(d / "t.png", "exec-thread");
-  EXPECT_EQ(r.code, 3) << r.output;
-  EXPECT_EQ(r.output, kSphere + ": sandbox violation: execve\n");
 }
 
 // Landlock binds the threads a thread starts after it restricts itself: the start stage,
@@ -118,13 +125,6 @@ TEST(Sandbox, PtraceEndsTheWorker) {
   EXPECT_EQ(r.code, 3) << r.output;
   EXPECT_EQ(r.output, kSphere + ": sandbox violation: ptrace\n");
 #endif
-}
-
-TEST(Sandbox, ProcessVmReadvEndsTheWorker) {
-  const fs::path d = scratchDir("sandbox", "process_vm");
-  const auto r = thumbnail(d / "t.png", "process_vm_readv");
-  EXPECT_EQ(r.code, 3) << r.output;
-  EXPECT_EQ(r.output, kSphere + ": sandbox violation: process_vm_readv\n");
 }
 
 // The same attempts succeed with the sandbox off: the hooks do what they say.
