@@ -52,14 +52,14 @@ install(TARGETS gltf-preview RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The CPU reference renderer, linked into gltf-preview for --renderer cpu.
 add_subdirectory(reference)
 
-# The test build of gltf-preview: the same program with the sandbox's escape attempts
-# (GP_TEST_SANDBOX_ESCAPE, tests/sandbox/) and the kill during an image's encode
-# (GP_TEST_KILL_IN_ENCODE, tests/scale/). Never installed; the shipped binary has no hook.
+# The test build of gltf-preview (GP_TEST_HOOKS): the same program with the sandbox's escape
+# attempts (GP_TEST_SANDBOX_ESCAPE, tests/sandbox/), the kill during an image's encode
+# (GP_TEST_KILL_IN_ENCODE, tests/scale/) and a worker's stall or crash (GP_TEST_STALL_MS,
+# GP_TEST_CRASH, tests/hostile/). Never installed; the shipped binary has no hook.
 if(GP_BUILD_TESTS)
   add_executable(gltf-preview-sandbox-test ${GP_CLI_SOURCES})
   target_compile_options(gltf-preview-sandbox-test PRIVATE ${GP_WARNINGS})
-  target_compile_definitions(gltf-preview-sandbox-test PRIVATE GP_VERSION="${PROJECT_VERSION}" GP_SANDBOX_TEST_HOOKS=1
-                             GP_OUTPUT_TEST_HOOKS=1)
+  target_compile_definitions(gltf-preview-sandbox-test PRIVATE GP_VERSION="${PROJECT_VERSION}" GP_TEST_HOOKS=1)
   target_link_libraries(gltf-preview-sandbox-test PRIVATE $<TARGET_PROPERTY:gltf-preview,LINK_LIBRARIES>)
 endif()
 

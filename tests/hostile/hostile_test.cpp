@@ -281,6 +281,8 @@ TEST(Hostile, Limits) {
 
 using Result = gp::test::CliResult;
 Result run(const std::string& args, const std::string& env = "") { return gp::test::runCli(args, env); }
+// The test build of the command line, whose workers stall or crash on request (GP_TEST_HOOKS).
+Result runHooked(const std::string& args, const std::string& env) { return gp::test::runBinary(GP_TEST_CLI, args, env); }
 
 fs::path scratch(const std::string& name) { return gp::test::scratchDir("hostile-test", name); }
 
@@ -325,8 +327,8 @@ TEST(HostileCli, TimeoutStopsAStuckRenderAndTheBatchGoesOn) {
   const std::string ok = kDir + "texture_ok.gltf", stuck = kDir + "buffer_uri_ok.gltf";
   // The deadline holds for every worker: generous, so that the good file renders in time
   // on a loaded machine or under the sanitizers; the stall is far longer.
-  Result r = run("render " + stuck + " " + ok + " --size 16 -q --timeout 15 --out-dir " + d.string(),
-                 "GP_TEST_MATCH=buffer_uri_ok GP_TEST_STALL_MS=600000");
+  Result r = runHooked("render " + stuck + " " + ok + " --size 16 -q --timeout 15 --out-dir " + d.string(),
+                       "GP_TEST_MATCH=buffer_uri_ok GP_TEST_STALL_MS=600000");
   EXPECT_EQ(r.code, 6);
   EXPECT_EQ(r.output, stuck + ": the render took longer than --timeout 15 s and was stopped\n");
   EXPECT_FALSE(fs::exists(d / "buffer_uri_ok.png"));
@@ -344,13 +346,25 @@ TEST(HostileCli, AWorkerCrashIsExit3AndOutranksTheRest) {
   const fs::path d = scratch("crash");
   const std::string ok = kDir + "texture_ok.gltf", crash = kDir + "buffer_uri_ok.gltf";
   const std::string bad = kDir + "indices_out_of_range.gltf";
-  Result r = run("render " + crash + " " + ok + " " + bad + " --size 16 --timeout 60 --out-dir " + d.string(),
-                 "GP_TEST_MATCH=buffer_uri_ok GP_TEST_CRASH=1");
+  Result r = runHooked("render " + crash + " " + ok + " " + bad + " --size 16 --timeout 60 --out-dir " + d.string(),
+                       "GP_TEST_MATCH=buffer_uri_ok GP_TEST_CRASH=1");
   // cli.md's batch order: 3 before 6, 7, 2, 5, 4, 0.
   EXPECT_EQ(r.code, 3);
   EXPECT_NE(r.output.find(crash + ": the render crashed (signal 6 SIGABRT)\n"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find(bad + ": accessors[3]: index 7"), std::string::npos) << r.output;
   EXPECT_TRUE(fs::exists(d / "texture_ok.png"));
+}
+
+// The shipped binary has none of those hooks: the same variables change nothing there.
+TEST(HostileCli, TheShippedBinaryHasNoWorkerHooks) {
+  const fs::path d = scratch("no_hooks");
+  const std::string ok = kDir + "buffer_uri_ok.gltf";
+  Result r = run("render " + ok + " --size 16 --timeout 60 -o " + (d / "a.png").string(), "GP_TEST_CRASH=1");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(d / "a.png"));
+  r = run("render " + ok + " --size 16 --timeout 30 -o " + (d / "b.png").string(), "GP_TEST_STALL_MS=600000");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(d / "b.png"));
 }
 
 }  // namespace

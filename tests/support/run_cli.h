@@ -17,12 +17,12 @@ struct CliResult {
   std::string output;     // what the redirection sent to the pipe
 };
 
-// Runs `env GP_CLI args redirect`. `env` is prepended as shell variable assignments
+// Runs `env BINARY args redirect`. `env` is prepended as shell variable assignments
 // (e.g. "GP_EGL_LIBRARY=/x"); `redirect` is the shell redirection appended after args.
-inline CliResult runCli(const std::string& args, const std::string& env = "",
-                        const std::string& redirect = "2>&1") {
+inline CliResult runBinary(const std::string& binary, const std::string& args, const std::string& env = "",
+                           const std::string& redirect = "2>&1") {
   CliResult r;
-  const std::string cmd = env + " " + std::string(GP_CLI) + " " + args + " " + redirect;
+  const std::string cmd = env + " " + binary + " " + args + " " + redirect;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;
   std::array<char, 4096> buf;
@@ -32,6 +32,11 @@ inline CliResult runCli(const std::string& args, const std::string& env = "",
   r.signaled = WIFSIGNALED(status);
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   return r;
+}
+
+// runBinary on GP_CLI, the gltf-preview the test is built for.
+inline CliResult runCli(const std::string& args, const std::string& env = "", const std::string& redirect = "2>&1") {
+  return runBinary(GP_CLI, args, env, redirect);
 }
 
 }  // namespace gp::test

@@ -470,7 +470,9 @@ class Headless {
     int code = runSupervised(
         [&] {
           defer_commit_ = !targets.empty();
-          applyTestHooks(input);
+#ifdef GP_TEST_HOOKS
+          stallOrCrash(input);
+#endif
           int c = enterSandbox(input);
           if (c == kOk) c = renderOne(input);
           if (o_.timings) std::cerr << timings_.json() << "\n";
@@ -720,7 +722,7 @@ class Headless {
     // The image goes to a temporary file beside `out` and is renamed into place: here, or
     // by the supervisor after a sandboxed worker (defer_commit_).
     const AtomicTarget target = atomicTarget(out, owner_pid_);
-#ifdef GP_OUTPUT_TEST_HOOKS
+#ifdef GP_TEST_HOOKS
     killDuringEncode(input);
 #endif
     if (!writeImage(target.write, o_.width, o_.height, channels, px.data(), &err)) {
@@ -755,11 +757,25 @@ class Headless {
     }
   }
 
-#ifdef GP_OUTPUT_TEST_HOOKS
+#ifdef GP_TEST_HOOKS
   // Test build only (tests/scale/): GP_TEST_KILL_IN_ENCODE=BYTES lets the encoder write
   // BYTES of the image, then ends the process with SIGKILL in the middle of its next write
   // (RLIMIT_FSIZE raises SIGXFSZ there), for inputs containing GP_TEST_MATCH when it is set.
   static void onFileSizeExceeded(int) { kill(getpid(), SIGKILL); }
+  // Test build only (tests/hostile/, tests/sandbox/): in a worker, GP_TEST_STALL_MS sleeps
+  // that many milliseconds before the work and GP_TEST_CRASH raises SIGABRT (not SIGSEGV:
+  // AddressSanitizer turns a SEGV into its own report), for inputs containing GP_TEST_MATCH
+  // when it is set.
+  static void stallOrCrash(const std::string& input) {
+    const char* match = std::getenv("GP_TEST_MATCH");
+    if (match && *match && input.find(match) == std::string::npos) return;
+    if (const char* v = std::getenv("GP_TEST_STALL_MS")) {
+      char* end = nullptr;
+      const long ms = std::strtol(v, &end, 10);
+      if (*v && *end == '\0' && ms > 0 && ms < 3600 * 1000) std::this_thread::sleep_for(std::chrono::milliseconds(ms));
+    }
+    if (std::getenv("GP_TEST_CRASH")) raise(SIGABRT);
+  }
   static void killDuringEncode(const std::string& input) {
     const char* bytes = std::getenv("GP_TEST_KILL_IN_ENCODE");
     const char* match = std::getenv("GP_TEST_MATCH");

@@ -19,7 +19,7 @@
 
 #include "exit_codes.h"
 
-#ifdef GP_SANDBOX_TEST_HOOKS
+#ifdef GP_TEST_HOOKS
 #include <netinet/in.h>
 #include <sys/ptrace.h>
 #include <sys/uio.h>
@@ -71,7 +71,7 @@ void onSigsys(int, siginfo_t* info, void*) {
   _exit(exit_code::kGl);
 }
 
-#ifdef GP_SANDBOX_TEST_HOOKS
+#ifdef GP_TEST_HOOKS
 // Test build only (tests/sandbox/): GP_TEST_SANDBOX_ESCAPE names what the worker tries once
 // the sandbox is in place (only for inputs containing GP_TEST_MATCH when that is set). A
 // refused open is reported like a denied call; whatever

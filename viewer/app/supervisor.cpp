@@ -113,16 +113,4 @@ int runSupervised(const std::function<int()>& work, double timeout_s, std::strin
   return kSupervisorCrash;
 }
 
-void applyTestHooks(const std::string& input) {
-  const char* match = std::getenv("GP_TEST_MATCH");
-  if (match && *match && input.find(match) == std::string::npos) return;
-  if (const char* v = std::getenv("GP_TEST_STALL_MS")) {
-    char* end = nullptr;
-    const long ms = std::strtol(v, &end, 10);
-    if (*v && *end == '\0' && ms > 0 && ms < 3600 * 1000) std::this_thread::sleep_for(std::chrono::milliseconds(ms));
-  }
-  // SIGABRT, not SIGSEGV: AddressSanitizer turns a SEGV into its own report and exit.
-  if (std::getenv("GP_TEST_CRASH")) raise(SIGABRT);
-}
-
 }  // namespace gp

@@ -27,9 +27,4 @@ int runSupervised(const std::function<int()>& work, double timeout_s, std::strin
 // writes the name of a denied call there); -1 elsewhere.
 int supervisorReportFd();
 
-// Test-only hooks honoured by a worker for `input`: GP_TEST_STALL_MS (milliseconds
-// to sleep before the work) and GP_TEST_CRASH (raise SIGABRT), each limited to inputs
-// whose path contains GP_TEST_MATCH when that is set. Does nothing when unset.
-void applyTestHooks(const std::string& input);
-
 }  // namespace gp
