@@ -31,6 +31,7 @@ namespace {
 constexpr const char* kIbl = "EXT_lights_image_based";
 constexpr const char* kTextureTransform = "KHR_texture_transform";
 constexpr const char* kUnlit = "KHR_materials_unlit";
+constexpr const char* kEmissiveStrength = "KHR_materials_emissive_strength";
 
 // Encoded bytes of each image, kept by the image hook while tinygltf parses;
 // decoding waits until the scene is validated and known to use the image.
@@ -220,6 +221,18 @@ class SceneBuilder {
       mat.normal_texture = textureRef(gm.normalTexture.index, gm.normalTexture.texCoord,
                                       gm.normalTexture.extensions, path + ".normalTexture", false);
       mat.normal_scale = float(gm.normalTexture.scale);
+      mat.metallic_roughness_texture =
+          textureRef(pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.texCoord,
+                     pbr.metallicRoughnessTexture.extensions, path + ".pbrMetallicRoughness.metallicRoughnessTexture", false);
+      mat.occlusion_texture = textureRef(gm.occlusionTexture.index, gm.occlusionTexture.texCoord,
+                                         gm.occlusionTexture.extensions, path + ".occlusionTexture", false);
+      mat.occlusion_strength = float(gm.occlusionTexture.strength);
+      mat.emissive_texture = textureRef(gm.emissiveTexture.index, gm.emissiveTexture.texCoord,
+                                        gm.emissiveTexture.extensions, path + ".emissiveTexture", true);
+      if (gm.emissiveFactor.size() == 3)
+        mat.emissive_factor = glm::vec3(gm.emissiveFactor[0], gm.emissiveFactor[1], gm.emissiveFactor[2]);
+      if (auto es = gm.extensions.find(kEmissiveStrength); es != gm.extensions.end())
+        if (const auto* v = member(es->second, "emissiveStrength")) mat.emissive_strength = float(v->GetNumberAsDouble());
       mat.double_sided = gm.doubleSided;
       if (gm.alphaMode == "MASK") mat.alpha_mode = AlphaMode::Mask;
       else if (gm.alphaMode == "BLEND") mat.alpha_mode = AlphaMode::Blend;
@@ -332,6 +345,7 @@ class SceneBuilder {
     const auto uv = attribute("TEXCOORD_0");
     const auto uv1 = attribute("TEXCOORD_1");
     const auto tan = attribute("TANGENT");
+    const auto col = attribute("COLOR_0");  // VEC3 or VEC4; normalized integers read as [0, 1]
     if (!nrm.empty()) {
       prim->normals.resize(count);
       for (size_t i = 0; i < count; ++i) prim->normals[i] = glm::vec3(nrm[3 * i], nrm[3 * i + 1], nrm[3 * i + 2]);
@@ -348,6 +362,12 @@ class SceneBuilder {
       prim->tangents.resize(count);
       for (size_t i = 0; i < count; ++i)
         prim->tangents[i] = glm::vec4(tan[4 * i], tan[4 * i + 1], tan[4 * i + 2], tan[4 * i + 3]);
+    }
+    if (!col.empty() && count > 0) {
+      const size_t n = col.size() / count;
+      prim->colors0.resize(count);
+      for (size_t i = 0; i < count; ++i)
+        prim->colors0[i] = glm::vec4(col[n * i], col[n * i + 1], col[n * i + 2], n == 4 ? col[n * i + 3] : 1.0);
     }
     std::vector<uint32_t> indices;
     if (gp.indices >= 0) {
@@ -398,6 +418,7 @@ class SceneBuilder {
         if (p->hasTexcoords()) flat.texcoords0.push_back(p->texcoords0[k]);
         if (!p->texcoords1.empty()) flat.texcoords1.push_back(p->texcoords1[k]);
         if (p->hasTangents()) flat.tangents.push_back(p->tangents[k]);
+        if (p->hasColors()) flat.colors0.push_back(p->colors0[k]);
       }
     }
     *p = std::move(flat);
@@ -447,6 +468,12 @@ class SceneBuilder {
       env.rotation = glm::dquat(q[3] / len, q[0] / len, q[1] / len, q[2] / len);
     }
     if (const auto* in = member(l, "intensity")) env.intensity = float(in->GetNumberAsDouble());
+    if (const auto* sh = member(l, "irradianceCoefficients")) {
+      std::array<glm::dvec3, 9> c;
+      for (int k = 0; k < 9; ++k)
+        for (int ch = 0; ch < 3; ++ch) c[size_t(k)][ch] = sh->Get(k).Get(ch).GetNumberAsDouble();
+      env.irradiance_sh = c;
+    }
     const int size = l.Get("specularImageSize").GetNumberAsInt();
     const auto* mips = member(l, "specularImages");
     // Mip 0 is the mirror environment, all the worksheet path reads.
@@ -461,7 +488,8 @@ class SceneBuilder {
     }
     std::string err;
     if (!prepareEnvironmentFaces(&env, lpath, &err)) fail(lpath + ".specularImages[0]", err);
-    if (opt_.env_mips && mips->ArrayLen() > 1) loadLightMips(*mips, size, lpath, &env);
+    // The light's own prefiltered mips: for --roughness, and for the pbr model's specular light.
+    if ((opt_.env_mips || v_.any_pbr) && mips->ArrayLen() > 1) loadLightMips(*mips, size, lpath, &env);
     s_->environment = std::move(env);
     s_->env_kind = EnvKind::Cube;
   }

@@ -29,6 +29,13 @@ struct LoadOptions {
   bool env_mips = false;      // also decode the light's specularImages mips 1.. (--roughness)
   bool decode_normal_maps = true;   // false when no rendered feature reads them
   bool decode_base_color = true;
+  // --shading: which materials the pbr model shades (scene.h pbrShaded, at `part`); their
+  // metallicRoughness, occlusion and emissive maps are decoded when decode_pbr_maps is set,
+  // and the light's own mips when any drawn primitive is pbr. Set by the plan
+  // (viewer/plan/environment_prep.h planLoad), one rule for every front end.
+  Shading shading = Shading::Worksheet;
+  int part = 4;
+  bool decode_pbr_maps = true;
 };
 
 // The exit codes of the command line (exit_codes.h) that a load can end in.

@@ -28,6 +28,12 @@ struct Image {
 
 enum class TangentFrameRequest { Auto, Worksheet, Uv, Gltf };
 
+// --shading (docs/pbr.md): Worksheet is the worksheet's path (Parts 1-4); Pbr is the glTF
+// metallic-roughness model lit by the environment; Auto chooses per material (worksheet for a
+// perfect mirror or extras.tangentFrame = "worksheet", pbr otherwise: worksheetMaterial).
+// The front ends turn Auto into Worksheet when --part is given explicitly.
+enum class Shading { Auto, Worksheet, Pbr };
+
 struct Sampler {
   int min_filter = 0x2703;  // GL_LINEAR_MIPMAP_LINEAR
   int mag_filter = 0x2601;  // GL_LINEAR
@@ -55,6 +61,13 @@ struct Material {
   float normal_scale = 1.0f;
   float metallic_factor = 1.0f;
   float roughness_factor = 1.0f;
+  // The rest of glTF's metallic-roughness model, read by --shading pbr (docs/pbr.md).
+  TextureRef metallic_roughness_texture;  // blue = metal, green = roughness (linear)
+  TextureRef occlusion_texture;           // red (linear)
+  float occlusion_strength = 1.0f;
+  TextureRef emissive_texture;            // sRGB
+  glm::vec3 emissive_factor{0.0f};
+  float emissive_strength = 1.0f;         // KHR_materials_emissive_strength
   // extras.tangentFrame of the material ("worksheet" selects rotate_to_normal).
   TangentFrameRequest tangent_frame = TangentFrameRequest::Auto;
   bool double_sided = false;  // false: back faces culled; true: drawn, normal toward the eye
@@ -63,6 +76,27 @@ struct Material {
   bool unlit = false;         // KHR_materials_unlit: the base colour as is
 };
 
+// --shading auto's rule (docs/pbr.md): a material the worksheet path renders as its author
+// meant it: a perfect mirror (metallic 1, roughness 0, no metallicRoughness texture) or one
+// that asks for the worksheet by extras.tangentFrame = "worksheet". No material (glTF's
+// default material: metallic 1, roughness 1) is not one.
+inline bool worksheetMaterial(float metallic, float roughness, bool metallic_roughness_texture,
+                              TangentFrameRequest extras_tangent_frame) {
+  return (metallic == 1.0f && roughness == 0.0f && !metallic_roughness_texture) ||
+         extras_tangent_frame == TangentFrameRequest::Worksheet;
+}
+inline bool worksheetMaterial(const Material* m) {
+  return m && worksheetMaterial(m->metallic_factor, m->roughness_factor, m->metallic_roughness_texture.present(),
+                                m->tangent_frame);
+}
+
+// Whether a material is shaded by the pbr model under `shading` at `part` (pbr shades
+// Parts 3 and 4; Parts 1 and 2 are unshaded).
+inline bool pbrShaded(const Material* m, Shading shading, int part) {
+  if (part < 3 || shading == Shading::Worksheet) return false;
+  return shading == Shading::Pbr || !worksheetMaterial(m);
+}
+
 // One drawable primitive, already expanded to triangles, attributes as float.
 struct Primitive {
   std::vector<glm::vec3> positions;
@@ -70,6 +104,7 @@ struct Primitive {
   std::vector<glm::vec2> texcoords0;  // empty when absent
   std::vector<glm::vec2> texcoords1;  // TEXCOORD_1; empty when absent
   std::vector<glm::vec4> tangents;    // empty when absent (xyz, w = handedness)
+  std::vector<glm::vec4> colors0;     // COLOR_0 as linear RGBA (a VEC3 gets alpha 1); empty when absent
   // Tangents generated from POSITION, NORMAL and TEXCOORD_0 (loader/tangents.h), the Uv
   // frame; filled when the primitive has TEXCOORD_0 and its material a normal map.
   std::vector<glm::vec4> uv_tangents;
@@ -80,6 +115,7 @@ struct Primitive {
   // Whether TEXCOORD_<set> (0 or 1) is present.
   bool hasTexcoordSet(int set) const { return set == 0 ? !texcoords0.empty() : set == 1 && !texcoords1.empty(); }
   bool hasTangents() const { return !tangents.empty(); }
+  bool hasColors() const { return !colors0.empty(); }
 };
 
 struct Mesh {
@@ -122,6 +158,11 @@ struct Environment {
   // roughness i / (levels - 1), each half the size of the one before, linear float RGB.
   // The light's own specularImages when it has mips, else filled by prefilterEnvironment.
   std::vector<std::array<Image, 6>> rough_levels;
+  // Irradiance E(n) as 9 SH coefficients (conventions.md: Ramamoorthi-Hanrahan order, the
+  // cube's frame, before `intensity`, which the renderer applies as to the faces): the light's
+  // irradianceCoefficients as written, else projected from the faces when pbr needs them
+  // (viewer/plan/environment_prep.h).
+  std::optional<std::array<glm::dvec3, 9>> irradiance_sh;
 };
 
 enum class EnvKind { BuiltIn, Cube, None };

@@ -27,12 +27,19 @@ constexpr const char* kIbl = "EXT_lights_image_based";
 constexpr const char* kQuantization = "KHR_mesh_quantization";
 constexpr const char* kTextureTransform = "KHR_texture_transform";
 constexpr const char* kUnlit = "KHR_materials_unlit";
+constexpr const char* kEmissiveStrength = "KHR_materials_emissive_strength";
 
 // The extensions the tool renders; any other is refused when required and ignored, with
 // one warning, when only used.
 bool implementedExtension(const std::string& e) {
   return e == kIbl || e == kQuantization || e == kTextureTransform || e == kUnlit || e == kMeshopt || e == kDraco ||
-         e == kWebp;
+         e == kWebp || e == kEmissiveStrength;
+}
+
+// The material extensions of glTF's PBR family beyond emissive_strength and unlit: the
+// metallic-roughness model is drawn without them (docs/pbr.md).
+bool unmodelledMaterialExtension(const std::string& e) {
+  return e.rfind("KHR_materials_", 0) == 0 && e != kUnlit && e != kEmissiveStrength;
 }
 
 // Why a required extension is refused: KHR_texture_basisu by name (no Debian package
@@ -40,6 +47,9 @@ bool implementedExtension(const std::string& e) {
 std::string refusedRequired(const std::string& e) {
   if (e == kBasisu)
     return "required extension " + e + " is not supported (KTX2 / Basis Universal textures: no Debian package decodes them)";
+  if (unmodelledMaterialExtension(e))
+    return "required extension " + e + " is not supported (the material model is glTF's metallic-roughness with "
+           "KHR_materials_emissive_strength and KHR_materials_unlit only)";
   return "required extension " + e + " is not supported";
 }
 
@@ -305,6 +315,8 @@ class Validator {
       if (e == kBasisu && warned.insert(e).second)
         warn("extensionsUsed", "extension " + e + " (KTX2) is not decoded (no Debian package decodes Basis Universal); "
                                "textures use their fallback source");
+      else if (unmodelledMaterialExtension(e) && warned.insert(e).second)
+        warn("extensionsUsed", "extension " + e + " is not modelled: its materials render as plain metallic-roughness");
       else if (!implementedExtension(e) && warned.insert(e).second)
         warn("extensionsUsed", "extension " + e + " is not implemented and is ignored");
     }
@@ -413,6 +425,10 @@ class Validator {
     if (name == "TANGENT")
       return quantized_ ? expect(TINYGLTF_TYPE_VEC4, "VEC4", f || ((b || s) && nz), "float or normalized byte or short")
                         : expect(TINYGLTF_TYPE_VEC4, "VEC4", f, "float");
+    if (name == "COLOR_0") {
+      if (a.type != TINYGLTF_TYPE_VEC3 && a.type != TINYGLTF_TYPE_VEC4) return name + " must be VEC3 or VEC4";
+      return expect(a.type, "", f || ((ub || us) && nz), "float or normalized unsigned byte or short");
+    }
     if (name.rfind("TEXCOORD_", 0) == 0)
       return quantized_ ? expect(TINYGLTF_TYPE_VEC2, "VEC2", f || b || ub || s || us, "float, byte or short")
                         : expect(TINYGLTF_TYPE_VEC2, "VEC2", f || ((ub || us) && nz),
@@ -484,7 +500,7 @@ class Validator {
                "index " + str(uint64_t(values[i])) + " at position " + str(i) + " is not below the vertex count " +
                    str(count) + " of " + path);
     }
-    for (const char* name : {"POSITION", "NORMAL", "TEXCOORD_0", "TEXCOORD_1", "TANGENT"}) {
+    for (const char* name : {"POSITION", "NORMAL", "TEXCOORD_0", "TEXCOORD_1", "TANGENT", "COLOR_0"}) {
       auto it = p.attributes.find(name);
       if (it == p.attributes.end() || !checked_values_.insert(it->second).second) continue;
       checkReadable(it->second);
@@ -657,6 +673,19 @@ class Validator {
       checkTextureInfo(mat.normalTexture.index, mat.normalTexture.texCoord, path + ".normalTexture");
       checkTextureInfo(mat.occlusionTexture.index, mat.occlusionTexture.texCoord, path + ".occlusionTexture");
       checkTextureInfo(mat.emissiveTexture.index, mat.emissiveTexture.texCoord, path + ".emissiveTexture");
+      checkTextureTransform(pbr.metallicRoughnessTexture.extensions, path + ".pbrMetallicRoughness.metallicRoughnessTexture");
+      checkTextureTransform(mat.occlusionTexture.extensions, path + ".occlusionTexture");
+      checkTextureTransform(mat.emissiveTexture.extensions, path + ".emissiveTexture");
+      if (mat.emissiveFactor.size() != 3 ||
+          !std::all_of(mat.emissiveFactor.begin(), mat.emissiveFactor.end(), [](double x) { return std::isfinite(x) && x >= 0.0; }))
+        fail(path + ".emissiveFactor", "emissiveFactor must be 3 finite numbers >= 0");
+      if (!std::isfinite(mat.occlusionTexture.strength))
+        fail(path + ".occlusionTexture.strength", "strength must be finite");
+      if (auto es = mat.extensions.find(kEmissiveStrength); es != mat.extensions.end()) {
+        const auto* v = member(es->second, "emissiveStrength");
+        if (v && (!finiteNumber(*v) || !(v->GetNumberAsDouble() >= 0.0)))
+          fail(path + ".extensions." + kEmissiveStrength + ".emissiveStrength", "emissiveStrength must be a finite number >= 0");
+      }
     }
   }
 
@@ -820,8 +849,12 @@ class Validator {
         if (mode < TINYGLTF_MODE_TRIANGLES || !p.attributes.count("POSITION")) continue;
         reached_primitives_.push_back({&p, idx("meshes", size_t(node.mesh)) + ".primitives[" +
                                                str(size_t(&p - m_.meshes[size_t(node.mesh)].primitives.data())) + "]"});
-        if (p.material < 0) continue;
+        if (p.material < 0) {
+          v_.any_pbr = v_.any_pbr || pbrShaded(nullptr, opt_.shading, opt_.part);
+          continue;
+        }
         const auto& mat = m_.materials[size_t(p.material)];
+        v_.any_pbr = v_.any_pbr || pbrMaterial(mat);
         // TEXCOORD_0 and TEXCOORD_1 are read; a normal map needs its set present.
         auto use = [&](int texture, int texcoord, const tinygltf::ExtensionMap& ext, bool needs_set) {
           texcoord = effectiveTexcoord(texcoord, ext);
@@ -834,8 +867,42 @@ class Validator {
         if (opt_.decode_base_color) use(bct.index, bct.texCoord, bct.extensions, false);
         if (opt_.decode_normal_maps)
           use(mat.normalTexture.index, mat.normalTexture.texCoord, mat.normalTexture.extensions, true);
+        // The pbr model's maps, only for a material it shades, and only where they can
+        // change a pixel (an occlusion of strength 0 or an emissive map times black does not).
+        if (opt_.decode_pbr_maps && pbrMaterial(mat) && !mat.extensions.count(kUnlit)) {
+          const auto& mr = mat.pbrMetallicRoughness.metallicRoughnessTexture;
+          use(mr.index, mr.texCoord, mr.extensions, true);
+          if (mat.occlusionTexture.strength != 0.0)
+            use(mat.occlusionTexture.index, mat.occlusionTexture.texCoord, mat.occlusionTexture.extensions, true);
+          if (emissiveStrength(mat) > 0.0 && mat.emissiveFactor.size() == 3 &&
+              (mat.emissiveFactor[0] > 0.0 || mat.emissiveFactor[1] > 0.0 || mat.emissiveFactor[2] > 0.0))
+            use(mat.emissiveTexture.index, mat.emissiveTexture.texCoord, mat.emissiveTexture.extensions, true);
+        }
       }
     }
+  }
+
+  // KHR_materials_emissive_strength's factor, 1 without it.
+  static double emissiveStrength(const tinygltf::Material& mat) {
+    auto es = mat.extensions.find(kEmissiveStrength);
+    if (es == mat.extensions.end()) return 1.0;
+    const auto* v = member(es->second, "emissiveStrength");
+    return v ? v->GetNumberAsDouble() : 1.0;
+  }
+
+  // Whether --shading's rule gives `mat` the pbr model (scene.h pbrShaded), on the glTF
+  // material before it is built; the builder's Material answers the same.
+  bool pbrMaterial(const tinygltf::Material& mat) const {
+    if (opt_.part < 3 || opt_.shading == Shading::Worksheet) return false;
+    if (opt_.shading == Shading::Pbr) return true;
+    const auto& pbr = mat.pbrMetallicRoughness;
+    const auto& mr = pbr.metallicRoughnessTexture;
+    const int mr_set = effectiveTexcoord(mr.texCoord, mr.extensions);
+    const bool mr_map = mr.index >= 0 && m_.textures[size_t(mr.index)].source >= 0 && mr_set >= 0 && mr_set <= 1;
+    TangentFrameRequest frame = TangentFrameRequest::Auto;
+    if (const auto* tf = member(mat.extras, "tangentFrame"); tf && tf->IsString() && tf->Get<std::string>() == "worksheet")
+      frame = TangentFrameRequest::Worksheet;
+    return !worksheetMaterial(float(pbr.metallicFactor), float(pbr.roughnessFactor), mr_map, frame);
   }
 
   // "" when image `i` has bytes that probe well; else why not.

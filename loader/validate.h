@@ -69,6 +69,7 @@ struct Validation {
   int scene_index = -1;               // the chosen scene; -1 when the file has none
   std::vector<int> roots;             // its root nodes
   std::vector<bool> image_used;       // decoded for the chosen scene and options
+  bool any_pbr = false;               // a drawn primitive is shaded by the pbr model (LoadOptions::shading)
   int ibl_light = -1;                 // the scene's EXT_lights_image_based light, -1 = none
   std::vector<std::pair<int, int>> image_sizes;  // each image's header size; 0x0 when unreadable
 };

@@ -101,8 +101,26 @@ INSTANTIATE_TEST_SUITE_P(
         Refused{"--renderer cpu --msaa 4", 5, "--msaa: the CPU reference renderer (--renderer cpu) does not multisample"},
         Refused{"--renderer cpu --msaa 0", 5, "--msaa: the CPU reference renderer"},
         Refused{"--renderer cpu --backend osmesa", 5, "--backend: the CPU reference renderer (--renderer cpu) makes no GL context"},
-        Refused{"--mask sphere", 1, "--mask is an option of compare, not of render"}),
+        Refused{"--mask sphere", 1, "--mask is an option of compare, not of render"},
+        Refused{"--spp 64", 1, "--spp is an option of --renderer cpu (environment samples per ray), not of the GL renderer"},
+        Refused{"--renderer gl --spp 8", 1, "--spp is an option of --renderer cpu"},
+        Refused{"--shading pbr --part 2", 1, "--shading pbr: Part 2 is unshaded"},
+        Refused{"--shading phong", 1, "--shading phong: expected auto, worksheet or pbr"},
+        Refused{"--renderer cpu --spp 0", 1, "--spp needs N"}),
     [](const auto& info) { return "case" + std::to_string(info.index); });
+
+// info and thumbnail (the GL path) refuse --spp by name too.
+TEST(OptionsHonoured, InfoAndThumbnailRefuseSpp) {
+  const std::string scene = gp::test::sourcePath("samples/worksheet/worksheet.gltf");
+  const gp::test::CliResult info = runCli("info " + scene + " --spp 16");
+  EXPECT_EQ(info.code, 1) << info.output;
+  EXPECT_NE(info.output.find("--spp is an option of --renderer cpu"), std::string::npos) << info.output;
+  const fs::path d = scratch("thumbnail-spp");
+  const gp::test::CliResult thumb = runCli("thumbnail -s 16 " + scene + " " + (d / "a.png").string() + " --spp 16");
+  EXPECT_EQ(thumb.code, 1) << thumb.output;
+  EXPECT_NE(thumb.output.find("--spp is an option of --renderer cpu"), std::string::npos) << thumb.output;
+  EXPECT_FALSE(fs::exists(d / "a.png"));
+}
 
 // thumbnail writes its OUTPUT argument; a -o beside it is refused, not dropped.
 TEST(OptionsHonoured, ThumbnailRefusesDashO) {

@@ -60,8 +60,9 @@ Usage:
   gltf-preview view SCENE [options] [--screenshot FILE --frames N]
   gltf-preview thumbnail -s SIZE INPUT OUTPUT
   gltf-preview compare A.png B.png [--tolerance L,P] [--mask sphere|background|band:N]
-  gltf-preview info SCENE [--scene N] [--part 1..4] [--tangent-frame F] [--env DIR|none]
-                          [--background B] [--exposure EV] [--tonemap T] [--roughness]
+  gltf-preview info SCENE [--scene N] [--part 1..4] [--shading S] [--tangent-frame F]
+                          [--env DIR|none] [--background B] [--exposure EV] [--tonemap T]
+                          [--roughness]
                           counts, image sizes, extensions, world bounds, each primitive's
                           tangent frame and full shader variant (every define the renderer
                           compiles for these options) and the background quad's, and the
@@ -81,6 +82,16 @@ Options:
                           (default: the scene's first camera node, else auto)
   --part 1..4             worksheet part: 1 cube lookup by normal, 2 plus background,
                           3 mirror reflection, 4 bump-mapped mirror (default 4)
+  --shading auto|worksheet|pbr
+                          worksheet: the worksheet's mirror path (Parts 1-4); pbr: glTF
+                          metallic-roughness lit by the environment (diffuse from 9 SH irradiance
+                          coefficients, specular from the prefiltered environment and a split-sum
+                          table; occlusion, emission, COLOR_0); auto (default): per material,
+                          worksheet for a perfect mirror (metallic 1, roughness 0, no
+                          metallicRoughness texture) or extras.tangentFrame "worksheet", else pbr.
+                          An explicit --part N means worksheet; pbr shades Parts 3 and 4 only
+  --spp N                 --renderer cpu only: environment samples per ray of its pbr integrator
+                          (refused by the GL renderer, info and the window, exit 1)
   --tangent-frame auto|worksheet|uv|gltf
                           bump-mapping frame (default auto: the material's extras.tangentFrame,
                           else TANGENT when present, else UV-generated)
@@ -96,8 +107,9 @@ Options:
   --tonemap none|clamp|neutral
                           before the sRGB encode: none (the encode's clamp), clamp, or Khronos
                           PBR Neutral (default none)
-  --roughness             rough metals: a material with roughness > 0 reflects a GGX-prefiltered
-                          environment (default off: every surface is a perfect mirror)
+  --roughness             worksheet path: a material with roughness > 0 reflects a GGX-prefiltered
+                          environment (default off: every worksheet surface is a perfect mirror;
+                          pbr always uses the material's roughness)
   --no-cache              do not read or write the prefilter cache
                           ($XDG_CACHE_HOME/gltf-preview, else ~/.cache/gltf-preview)
   --background env|none|#rrggbb
@@ -942,6 +954,12 @@ int main(int argc, char** argv) {
   if (cmd != "render" && (o.shard.active() || o.skip_unchanged)) {
     std::cerr << "gltf-preview: " << (o.shard.active() ? "--shard" : "--skip-unchanged") << " is for render, not "
               << cmd << " (see --help)\n";
+    return kUsage;
+  }
+  // --spp is the CPU reference's environment samples per ray: the GL path has no use for it.
+  if (!refusedOption(o, {"--spp"}).empty() && (cmd == "compare" || cmd == "info" || o.renderer != "cpu")) {
+    std::cerr << "gltf-preview: --spp is an option of --renderer cpu (environment samples per ray), not of "
+              << (cmd == "compare" || cmd == "info" ? cmd : std::string("the GL renderer")) << " (see --help)\n";
     return kUsage;
   }
   if (cmd == "compare") return compareCommand(o);

@@ -60,6 +60,8 @@ std::string parseLimits(const std::string& spec, LoadLimits* limits) {
 
 }  // namespace
 
+bool partGiven(const Options& o) { return !refusedOption(o, {"--part"}).empty(); }
+
 double failThreshold(double level) { return (level + 0.5) / 255.0; }
 
 // docs/error-vs-time.md: supersampling 2 x 2 cuts the error by 20-57 % for 0-33 % more
@@ -76,6 +78,9 @@ RenderSettings renderSettings(const Options& o) {
   rs.tone_map = o.tone_map;
   rs.env_rotate_deg = o.env_rotate;
   rs.roughness = o.roughness;
+  // An explicit --part N asks for the worksheet's part: the worksheet path (cli.md).
+  rs.shading = o.shading == Shading::Auto && partGiven(o) ? Shading::Worksheet : o.shading;
+  rs.spp = o.spp;
   return rs;
 }
 
@@ -156,6 +161,15 @@ std::string parseOptions(const std::vector<std::string>& args, Options* o, bool 
       else return "--tonemap " + v + ": expected none, clamp or neutral";
     } else if (a == "--roughness") {
       o->roughness = true;
+    } else if (a == "--shading") {
+      if (!value(&v)) return "--shading needs auto, worksheet or pbr";
+      if (v == "auto") o->shading = Shading::Auto;
+      else if (v == "worksheet") o->shading = Shading::Worksheet;
+      else if (v == "pbr") o->shading = Shading::Pbr;
+      else return "--shading " + v + ": expected auto, worksheet or pbr";
+    } else if (a == "--spp") {
+      if (!value(&v) || !toInt(v, &o->spp) || o->spp < 1 || o->spp > 1048576)
+        return "--spp needs N, environment samples per ray from 1 to 1048576";
     } else if (a == "--no-cache") {
       o->no_cache = true;
     } else if (a == "--background") {
@@ -233,6 +247,10 @@ std::string parseOptions(const std::vector<std::string>& args, Options* o, bool 
       o->inputs.push_back(a);
     }
   }
+  // Parts 1 and 2 are unshaded (the environment by the normal): there is no material model
+  // for pbr to change there.
+  if (o->shading == Shading::Pbr && o->part < 3)
+    return "--shading pbr: Part " + std::to_string(o->part) + " is unshaded (the worksheet path); pbr shades Parts 3 and 4";
   return "";
 }
 

@@ -49,6 +49,8 @@ struct Options {
   ToneMap tone_map = ToneMap::None;  // --tonemap none|clamp|neutral
   bool roughness = false;            // --roughness: rough metals read a prefiltered environment
   bool no_cache = false;             // --no-cache: no prefilter cache on disk
+  Shading shading = Shading::Auto;   // --shading auto|worksheet|pbr (an explicit --part: worksheet)
+  int spp = 0;                       // --spp N: CPU reference environment samples per ray; 0 = default
   int verbosity = 1;  // 0 = -q, 1 = warnings, 2 = -v
   // view only
   std::string screenshot;
@@ -73,6 +75,9 @@ std::string cpuUnsupportedOption(const Options& options);
 // The render settings of the parsed options: the one translation for every front end (render,
 // thumbnail, the window, the CPU reference).
 RenderSettings renderSettings(const Options& options);
+
+// Whether --part was given on the command line (an explicit part means the worksheet path).
+bool partGiven(const Options& options);
 
 // The background actually used for a part: --background, else the part's default.
 Background resolvedBackground(const Options& options);

@@ -698,7 +698,7 @@ int Viewer::run() {
 // batch and worker control, the headless backend and the CPU reference.
 const std::vector<std::string> kNotForTheWindow = {
     "-o", "--output", "--out-dir", "--reference", "--tolerance", "-j", "--jobs", "--report", "--timeout",
-    "--sandbox", "--backend", "--renderer", "--mask"};
+    "--sandbox", "--backend", "--renderer", "--mask", "--spp"};
 
 // Takes the view-only scripting options that the shared parser does not know.
 std::string takeViewOptions(std::vector<std::string>* args, ViewScript* script) {

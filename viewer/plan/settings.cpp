@@ -16,7 +16,7 @@ TangentFrame tangentFrameFor(const Primitive& prim, const Material* mat, Tangent
 }
 
 ShaderKey shaderKeyFor(const Primitive& prim, const Material* mat, EnvKind env, int part,
-                       TangentFrameRequest req) {
+                       TangentFrameRequest req, Shading shading) {
   ShaderKey k;
   k.env = env;
   const TangentFrame frame = part >= 4 ? tangentFrameFor(prim, mat, req) : TangentFrame::None;
@@ -34,6 +34,28 @@ ShaderKey shaderKeyFor(const Primitive& prim, const Material* mat, EnvKind env, 
   k.texcoord = (k.normal_map && !k.normal_uv1) || (k.base_color_map && !k.base_color_uv1);
   k.texcoord1 = k.normal_uv1 || k.base_color_uv1;
   k.double_sided = mat && mat->double_sided;
+  // pbrShaded: Parts 3 and 4 only; the worksheet path reads none of these.
+  k.pbr = pbrShaded(mat, shading, part);
+  // KHR_materials_unlit reads the base colour (and COLOR_0) alone: none of the maps below.
+  const bool lit = !(mat && mat->unlit);
+  k.vertex_color = k.pbr && prim.hasColors();
+  if (k.pbr && lit) {
+    auto usable = [&](const TextureRef& t) { return t.present() && prim.hasTexcoordSet(t.texcoord); };
+    k.metallic_roughness_map = mat && usable(mat->metallic_roughness_texture);
+    k.metallic_roughness_uv1 = k.metallic_roughness_map && mat->metallic_roughness_texture.texcoord == 1;
+    k.metallic_roughness_uv_transform = k.metallic_roughness_map && mat->metallic_roughness_texture.has_uv_transform;
+    k.occlusion_map = mat && mat->occlusion_strength != 0.0f && usable(mat->occlusion_texture);
+    k.occlusion_uv1 = k.occlusion_map && mat->occlusion_texture.texcoord == 1;
+    k.occlusion_uv_transform = k.occlusion_map && mat->occlusion_texture.has_uv_transform;
+    const glm::vec3 e = mat ? mat->emissive_factor * mat->emissive_strength : glm::vec3(0.0f);
+    k.emissive = e.x > 0.0f || e.y > 0.0f || e.z > 0.0f;
+    k.emissive_map = k.emissive && usable(mat->emissive_texture);
+    k.emissive_uv1 = k.emissive_map && mat->emissive_texture.texcoord == 1;
+    k.emissive_uv_transform = k.emissive_map && mat->emissive_texture.has_uv_transform;
+    k.texcoord = k.texcoord || (k.metallic_roughness_map && !k.metallic_roughness_uv1) ||
+                 (k.occlusion_map && !k.occlusion_uv1) || (k.emissive_map && !k.emissive_uv1);
+    k.texcoord1 = k.texcoord1 || k.metallic_roughness_uv1 || k.occlusion_uv1 || k.emissive_uv1;
+  }
   // The material's alpha and unlit flag act where the material's colour is read (Parts 3, 4).
   k.alpha_mode = part >= 3 && mat ? mat->alpha_mode : AlphaMode::Opaque;
   k.unlit = part >= 3 && mat && mat->unlit;
@@ -71,18 +93,31 @@ std::string ShaderKey::defines() const {
   if (exposure) d += "#define EXPOSURE\n";
   if (tone_map == ToneMap::Clamp) d += "#define TONEMAP_CLAMP\n";
   if (tone_map == ToneMap::Neutral) d += "#define TONEMAP_NEUTRAL\n";
+  if (pbr) d += "#define PBR\n";
+  if (metallic_roughness_map) d += "#define METALLIC_ROUGHNESS_MAP\n";
+  if (metallic_roughness_uv1) d += "#define MR_UV1\n";
+  if (metallic_roughness_uv_transform) d += "#define MR_UV_TRANSFORM\n";
+  if (occlusion_map) d += "#define OCCLUSION_MAP\n";
+  if (occlusion_uv1) d += "#define OCCLUSION_UV1\n";
+  if (occlusion_uv_transform) d += "#define OCCLUSION_UV_TRANSFORM\n";
+  if (emissive) d += "#define EMISSIVE\n";
+  if (emissive_map) d += "#define EMISSIVE_MAP\n";
+  if (emissive_uv1) d += "#define EMISSIVE_UV1\n";
+  if (emissive_uv_transform) d += "#define EMISSIVE_UV_TRANSFORM\n";
+  if (vertex_color) d += "#define VERTEX_COLOR\n";
   return d;
 }
 
 ShaderKey primitiveShaderKey(const Primitive& prim, const Material* mat, EnvKind env,
                              const RenderSettings& settings, bool rough_environment) {
-  ShaderKey k = shaderKeyFor(prim, mat, env, settings.part, settings.tangent_frame);
+  ShaderKey k = shaderKeyFor(prim, mat, env, settings.part, settings.tangent_frame, settings.shading);
   k.audit = settings.audit;
   k.audit_unguarded = settings.audit_unguarded;
   k.exposure = settings.exposure != 0.0f;
   k.tone_map = settings.tone_map;
-  // Roughness 0 keeps the mirror variant: the worksheet's lookup, unchanged.
-  k.env_rough = rough_environment && settings.part >= 3 && mat && mat->roughness_factor > 0.0f && !k.unlit;
+  // Roughness 0 keeps the mirror variant: the worksheet's lookup, unchanged. (pbr reads the
+  // prefiltered cube whenever it is lit: pbrLit.)
+  k.env_rough = !k.pbr && settings.roughness && rough_environment && settings.part >= 3 && mat && mat->roughness_factor > 0.0f && !k.unlit;
   return k;
 }
 
@@ -102,6 +137,26 @@ bool backgroundPass(EnvKind env, const RenderSettings& settings) {
 
 bool roughEnvironment(const Scene& scene, const RenderSettings& settings) {
   return settings.roughness && scene.env_kind == EnvKind::Cube && scene.environment.has_value();
+}
+
+bool pbrLit(const ShaderKey& k) { return k.pbr && !k.unlit; }
+
+EnvironmentNeeds environmentNeeds(const Scene& scene, const RenderSettings& settings) {
+  EnvironmentNeeds n;
+  const bool rough = roughEnvironment(scene, settings);
+  const bool lit_env = scene.env_kind == EnvKind::BuiltIn || (scene.env_kind == EnvKind::Cube && scene.environment);
+  for (const MeshInstance& inst : scene.instances)
+    for (const Primitive& prim : scene.meshes[size_t(inst.mesh)].primitives) {
+      const Material* mat = prim.material >= 0 ? &scene.materials[size_t(prim.material)] : nullptr;
+      const ShaderKey k = primitiveShaderKey(prim, mat, scene.env_kind, settings, rough);
+      if (k.env_rough) n.prefiltered = true;
+      if (pbrLit(k)) {
+        n.brdf_table = true;
+        if (lit_env) n.irradiance_sh = n.prefiltered = true;
+      }
+    }
+  n.builtin_cube = scene.env_kind == EnvKind::BuiltIn && n.prefiltered;
+  return n;
 }
 
 }  // namespace gp

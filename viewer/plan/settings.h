@@ -42,6 +42,10 @@ struct RenderSettings {
   double env_rotate_deg = 0.0;       // --env-rotate: about +Y, counter-clockwise from above
   // --roughness: materials with roughness > 0 read Environment::rough_levels (Cube only).
   bool roughness = false;
+  Shading shading = Shading::Auto;  // --shading auto|worksheet|pbr
+  // --spp N: environment samples per ray of the CPU reference's pbr integrator (the GL path
+  // refuses the option); 0 = the reference's default.
+  int spp = 0;
 };
 
 // The shader variant of one draw: derived from the scene and the settings by
@@ -68,6 +72,19 @@ struct ShaderKey {
   bool exposure = false;             // EXPOSURE: --exposure is not 0
   ToneMap tone_map = ToneMap::None;  // TONEMAP_CLAMP / TONEMAP_NEUTRAL
   bool env_rough = false;            // ENV_ROUGH: --roughness and a material roughness > 0
+  // The pbr model (--shading, docs/pbr.md): PBR, and only what the material uses.
+  bool pbr = false;                       // PBR: glTF metallic-roughness lit by the environment
+  bool metallic_roughness_map = false;    // METALLIC_ROUGHNESS_MAP (unit 4)
+  bool metallic_roughness_uv1 = false;    // MR_UV1
+  bool metallic_roughness_uv_transform = false;  // MR_UV_TRANSFORM
+  bool occlusion_map = false;             // OCCLUSION_MAP (unit 5; strength != 0)
+  bool occlusion_uv1 = false;             // OCCLUSION_UV1
+  bool occlusion_uv_transform = false;    // OCCLUSION_UV_TRANSFORM
+  bool emissive = false;                  // EMISSIVE: factor x strength is not black
+  bool emissive_map = false;              // EMISSIVE_MAP (unit 6)
+  bool emissive_uv1 = false;              // EMISSIVE_UV1
+  bool emissive_uv_transform = false;     // EMISSIVE_UV_TRANSFORM
+  bool vertex_color = false;              // VERTEX_COLOR: COLOR_0 multiplies the base colour
   auto operator<=>(const ShaderKey&) const = default;
   std::string defines() const;  // the #define lines of this variant
 };
@@ -80,7 +97,10 @@ TangentFrame tangentFrameFor(const Primitive& prim, const Material* mat, Tangent
 // The material part of a mesh primitive's variant for `part` and the scene's environment
 // kind (no settings-wide defines: primitiveShaderKey adds those).
 ShaderKey shaderKeyFor(const Primitive& prim, const Material* mat, EnvKind env, int part,
-                       TangentFrameRequest req);
+                       TangentFrameRequest req, Shading shading = Shading::Worksheet);
+
+// A pbr variant that reads the light (not KHR_materials_unlit).
+bool pbrLit(const ShaderKey& key);
 
 // The full variant of a mesh primitive: shaderKeyFor plus the audit output, EXPOSURE, the
 // tone curve and ENV_ROUGH. `rough_environment`: the prefiltered cube is there to read
@@ -101,5 +121,17 @@ bool backgroundPass(EnvKind env, const RenderSettings& settings);
 // Whether `render` reads a prefiltered cube for `scene`: --roughness and a cube environment
 // (the front ends prefilter it before the upload: the light's mips, the cache or computed).
 bool roughEnvironment(const Scene& scene, const RenderSettings& settings);
+
+// The environment data a scene's variants read (decided here once, for the renderer, the
+// front ends' preparation and `info`): the 9 SH irradiance coefficients (uniforms), the
+// split-sum BRDF table (a 2D texture) and the prefiltered cube (the --roughness levels),
+// each only where some drawn primitive's variant reads it.
+struct EnvironmentNeeds {
+  bool irradiance_sh = false;  // a lit pbr primitive under a cube or the built-in sky
+  bool brdf_table = false;     // a lit pbr primitive
+  bool prefiltered = false;    // --roughness on a rough worksheet metal, or a lit pbr primitive (cube or built-in)
+  bool builtin_cube = false;   // the built-in sky baked into a cube for the above (EnvKind::BuiltIn)
+};
+EnvironmentNeeds environmentNeeds(const Scene& scene, const RenderSettings& settings);
 
 }  // namespace gp

@@ -128,7 +128,7 @@ glm::dvec3 pbrNeutral(glm::dvec3 color) {
 }
 
 // Everything a ray needs, prepared once per image.
-struct Shading {
+struct RefShading {
   const Scene* scene = nullptr;
   int part = 4;
   double exposure_scale = 1.0;        // --exposure: 2^EV
@@ -152,7 +152,7 @@ struct Shading {
   glm::dvec3 center_object{0.0};
 };
 
-glm::dvec3 environmentOf(const Shading& sh, const glm::dvec3& d) {
+glm::dvec3 environmentOf(const RefShading& sh, const glm::dvec3& d) {
   const Scene& scene = *sh.scene;
   if (scene.env_kind == EnvKind::Cube && scene.environment) {
     const glm::dvec3 c = sh.env_rotation_t * glm::dvec3(-d.x, d.y, d.z);
@@ -168,25 +168,25 @@ glm::dvec3 environmentOf(const Shading& sh, const glm::dvec3& d) {
 
 // The shader's last steps before its sRGB encode (shaders/preview.frag, main): exposure,
 // then the tone curve. The clamp of the encode follows per ray in renderReference.
-glm::dvec3 finish(const Shading& sh, glm::dvec3 c) {
+glm::dvec3 finish(const RefShading& sh, glm::dvec3 c) {
   c *= sh.exposure_scale;
   if (sh.tone_map == ToneMap::Neutral) return pbrNeutral(c);
   if (sh.tone_map == ToneMap::Clamp) return glm::clamp(c, 0.0, 1.0);
   return c;
 }
 
-glm::dvec3 shadeRay(const Shading& sh, const SphereFit& sphere, const glm::dvec3& origin, const glm::dvec3& dir,
+glm::dvec3 shadeRay(const RefShading& sh, const SphereFit& sphere, const glm::dvec3& origin, const glm::dvec3& dir,
                     bool* hit);
 
 // Linear colour of one ray and whether it hit the sphere: what the shader writes before its
 // encode, or the clear colour as is where no shader runs (a miss without the background pass).
-glm::dvec3 traceRay(const Shading& sh, const SphereFit& sphere, const glm::dvec3& origin, const glm::dvec3& dir,
+glm::dvec3 traceRay(const RefShading& sh, const SphereFit& sphere, const glm::dvec3& origin, const glm::dvec3& dir,
                     bool* hit) {
   const glm::dvec3 c = shadeRay(sh, sphere, origin, dir, hit);
   return *hit || sh.env_background ? finish(sh, c) : c;
 }
 
-glm::dvec3 shadeRay(const Shading& sh, const SphereFit& sphere, const glm::dvec3& origin,
+glm::dvec3 shadeRay(const RefShading& sh, const SphereFit& sphere, const glm::dvec3& origin,
                     const glm::dvec3& dir, bool* hit) {
   const glm::dvec3 oc = origin - sphere.center;
   const double b = glm::dot(oc, dir);
@@ -414,7 +414,7 @@ bool renderReference(const Scene& scene, const SphereFit& sphere, const RenderSe
     *err = scene.file + ": --roughness: the reference renderer does not model rough metals";
     return false;
   }
-  Shading sh;
+  RefShading sh;
   sh.scene = &scene;
   sh.part = settings.part;
   sh.exposure_scale = std::exp2(double(settings.exposure));
