@@ -9,6 +9,7 @@
 
 #include <unistd.h>
 
+#include "brdf.h"
 #include "panorama.h"
 #include "srgb.h"
 
@@ -90,14 +91,8 @@ Cube resample(const Cube& src, int size) {
   return out;
 }
 
-double radicalInverse(uint32_t b) {
-  b = (b << 16u) | (b >> 16u);
-  b = ((b & 0x55555555u) << 1u) | ((b & 0xAAAAAAAAu) >> 1u);
-  b = ((b & 0x33333333u) << 2u) | ((b & 0xCCCCCCCCu) >> 2u);
-  b = ((b & 0x0F0F0F0Fu) << 4u) | ((b & 0xF0F0F0F0u) >> 4u);
-  b = ((b & 0x00FF00FFu) << 8u) | ((b & 0xFF00FF00u) >> 8u);
-  return double(b) * 2.3283064365386963e-10;
-}
+// The Hammersley set's second coordinate: the one definition in brdf.h.
+using brdf::radicalInverse;
 
 // One GGX level (Karis 2013, with N = V = R), importance-sampled from a box-filtered pyramid
 // of the source at the level that matches each sample's solid angle (Krivanek and Colbert
