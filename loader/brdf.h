@@ -75,6 +75,37 @@ inline double pdfGGXReflected(double NdotH, double VdotH, double alpha) {
   return VdotH > 0.0 ? pdfGGXHalf(NdotH, alpha) / (4.0 * VdotH) : 0.0;
 }
 
+// Smith's masking G1 of GGX for one direction: 2 n.v / (n.v + sqrt(alpha^2 + (1 - alpha^2) (n.v)^2)).
+inline double G1_SmithGGX(double NdotV, double alpha) {
+  const double a2 = alpha * alpha;
+  const double denom = NdotV + std::sqrt(a2 + (1.0 - a2) * NdotV * NdotV);
+  return denom > 0.0 ? 2.0 * NdotV / denom : 0.0;
+}
+
+// A half vector distributed as the normals visible from v (v in the +Z tangent frame,
+// v.z > 0): density G1(v) max(0, v.h) D(h) / (n.v) (Heitz 2018, "Sampling the GGX
+// Distribution of Visible Normals"). The reflected direction's weight f (n.l) / pdf is then
+// F G2 / G1 <= F: far less variance than importanceSampleGGX for a Monte Carlo integral.
+inline glm::dvec3 sampleGGXVisibleNormal(const glm::dvec3& v, double u1, double u2, double alpha) {
+  const glm::dvec3 vh = glm::normalize(glm::dvec3(alpha * v.x, alpha * v.y, v.z));
+  const double lensq = vh.x * vh.x + vh.y * vh.y;
+  const glm::dvec3 t1 = lensq > 0.0 ? glm::dvec3(-vh.y, vh.x, 0.0) / std::sqrt(lensq) : glm::dvec3(1.0, 0.0, 0.0);
+  const glm::dvec3 t2 = glm::cross(vh, t1);
+  const double r = std::sqrt(std::clamp(u1, 0.0, 1.0)), phi = 2.0 * kPi * u2;
+  const double p1 = r * std::cos(phi), s = 0.5 * (1.0 + vh.z);
+  const double p2 = (1.0 - s) * std::sqrt(std::max(0.0, 1.0 - p1 * p1)) + s * r * std::sin(phi);
+  const glm::dvec3 nh = p1 * t1 + p2 * t2 + std::sqrt(std::max(0.0, 1.0 - p1 * p1 - p2 * p2)) * vh;
+  const glm::dvec3 ne(alpha * nh.x, alpha * nh.y, std::max(0.0, nh.z));
+  const double len = glm::length(ne);
+  return len > 0.0 ? ne / len : glm::dvec3(0.0, 0.0, 1.0);
+}
+
+// The density (per solid angle) of l = reflect(-v, h) for sampleGGXVisibleNormal's h:
+// G1(v) D(h) / (4 n.v).
+inline double pdfGGXVisibleReflected(double NdotV, double NdotH, double alpha) {
+  return NdotV > 0.0 ? G1_SmithGGX(NdotV, alpha) * D_GGX(NdotH, alpha) / (4.0 * NdotV) : 0.0;
+}
+
 // A direction distributed with density cos(theta) / pi over the +Z hemisphere (Malley).
 inline glm::dvec3 cosineSampleHemisphere(double u1, double u2) {
   const double r = std::sqrt(std::clamp(u1, 0.0, 1.0));

@@ -2,7 +2,11 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
+#include <thread>
+
+#include "brdf.h"
 
 namespace gp {
 namespace {
@@ -226,6 +230,123 @@ glm::dvec3 shadeRay(const Shading& sh, const SphereFit& sphere, const glm::dvec3
 }
 
 }  // namespace
+
+// ---------------------------------------------------------------- glTF metallic-roughness
+
+namespace {
+
+// splitmix64: a per-ray hash for the sample sets' offsets.
+uint64_t mix64(uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+double unitOf(uint64_t x) { return double(x >> 11) * (1.0 / 9007199254740992.0); }
+double fract(double x) { return x - std::floor(x); }
+
+// An orthonormal frame whose third axis is n (Duff et al. 2017).
+void frameOf(const glm::dvec3& n, glm::dvec3* t, glm::dvec3* b) {
+  const double sign = std::copysign(1.0, n.z);
+  const double a = -1.0 / (sign + n.z);
+  const double c = n.x * n.y * a;
+  *t = glm::dvec3(1.0 + sign * n.x * n.x * a, sign * c, -sign * n.x);
+  *b = glm::dvec3(c, sign + n.y * n.y * a, -n.y);
+}
+
+double schlickWeight(double VdotH) {
+  const double c = 1.0 - std::clamp(std::abs(VdotH), 0.0, 1.0);
+  const double c2 = c * c;
+  return c2 * c2 * c;
+}
+
+// The specular reflectance of the exact mixing at Schlick weight s: (1 - m) Fd + m Fm, with
+// Fd = 0.04 + 0.96 s (fresnel_mix, ior 1.5) and Fm = baseColor + (1 - baseColor) s
+// (conductor_fresnel).
+glm::dvec3 specularFresnel(const PbrPoint& m, double s) {
+  const glm::dvec3 fm = m.base_color + (glm::dvec3(1.0) - m.base_color) * s;
+  return (1.0 - m.metallic) * (0.04 + 0.96 * s) + m.metallic * fm;
+}
+
+// The diffuse part of the exact mixing without 1 / pi: (1 - m) (1 - Fd) baseColor.
+glm::dvec3 diffuseAlbedo(const PbrPoint& m, double s) {
+  return (1.0 - m.metallic) * (1.0 - (0.04 + 0.96 * s)) * m.base_color;
+}
+
+template <class Radiance>
+glm::dvec3 integratePbrT(const Radiance& radiance, const glm::dvec3& n, glm::dvec3 v, const PbrPoint& m,
+                         int spp, uint64_t seed) {
+  spp = std::max(spp, 1);
+  const double alpha = m.roughness * m.roughness;
+  const bool delta = alpha <= 0.0;
+  const double NdotV = std::max(glm::dot(n, v), 1e-6);
+  // A view below the horizon of a normal-mapped normal: the same view at grazing (n.v = 1e-6).
+  if (glm::dot(n, v) < 1e-6) v = glm::normalize(v - n * (glm::dot(n, v) - 1e-6));
+  int n_ggx = delta ? 0 : int(std::lround(spp * (1.0 + m.metallic) / 2.0));
+  if (!delta) n_ggx = std::clamp(n_ggx, 1, spp);
+  int n_cos = spp - n_ggx;
+  if (m.metallic >= 1.0) n_cos = 0;
+  glm::dvec3 t, b;
+  frameOf(n, &t, &b);
+  glm::dvec3 sum(0.0);
+  if (delta) {
+    // The mirror: D V (n.l) integrates to 1 over the delta at l = reflect(-v, n), v.h = n.v.
+    const glm::dvec3 r = 2.0 * glm::dot(n, v) * n - v;
+    sum += specularFresnel(m, schlickWeight(NdotV)) * radiance(r);
+  }
+  if (n_ggx + n_cos == 0) return sum;
+  // f (n.l) L / (N_ggx p_ggx + N_cos p_cos) for one direction l (the balance heuristic).
+  auto contribution = [&](const glm::dvec3& l) -> glm::dvec3 {
+    const double NdotL = glm::dot(n, l);
+    if (!(NdotL > 0.0)) return glm::dvec3(0.0);
+    const glm::dvec3 h = glm::normalize(v + l);
+    const double VdotH = glm::dot(v, h), NdotH = std::max(glm::dot(n, h), 0.0);
+    const double s = schlickWeight(VdotH);
+    glm::dvec3 f = diffuseAlbedo(m, s) * (1.0 / kPi);
+    double p = n_cos * brdf::pdfCosine(NdotL);
+    if (!delta) {
+      f += specularFresnel(m, s) * (brdf::D_GGX(NdotH, alpha) * brdf::V_SmithGGXCorrelated(NdotV, NdotL, alpha));
+      p += n_ggx * brdf::pdfGGXVisibleReflected(NdotV, NdotH, alpha);
+    }
+    if (!(p > 0.0)) return glm::dvec3(0.0);
+    return f * (NdotL / p) * radiance(l);
+  };
+  const uint64_t h0 = mix64(seed), h1 = mix64(h0), h2 = mix64(h1), h3 = mix64(h2);
+  const double g1 = unitOf(h0), g2 = unitOf(h1), c1 = unitOf(h2), c2 = unitOf(h3);
+  const glm::dvec3 v_local(glm::dot(v, t), glm::dot(v, b), NdotV);
+  for (int i = 0; i < n_ggx; ++i) {
+    const glm::dvec3 hl = brdf::sampleGGXVisibleNormal(
+        v_local, fract((i + 0.5) / n_ggx + g1), fract(brdf::radicalInverse(uint32_t(i)) + g2), alpha);
+    const glm::dvec3 h = t * hl.x + b * hl.y + n * hl.z;
+    const double VdotH = glm::dot(v, h);
+    if (!(VdotH > 0.0)) continue;
+    sum += contribution(2.0 * VdotH * h - v);
+  }
+  for (int i = 0; i < n_cos; ++i) {
+    const glm::dvec3 ll = brdf::cosineSampleHemisphere(fract((i + 0.5) / n_cos + c1), fract(brdf::radicalInverse(uint32_t(i)) + c2));
+    sum += contribution(t * ll.x + b * ll.y + n * ll.z);
+  }
+  return sum;
+}
+
+}  // namespace
+
+glm::dvec3 pbrBrdf(const glm::dvec3& n, const glm::dvec3& v, const glm::dvec3& l, const PbrPoint& m) {
+  const double NdotL = glm::dot(n, l), NdotV = glm::dot(n, v);
+  if (!(NdotL > 0.0) || !(NdotV > 0.0)) return glm::dvec3(0.0);
+  const glm::dvec3 h = glm::normalize(v + l);
+  const double s = schlickWeight(glm::dot(v, h));
+  const double alpha = m.roughness * m.roughness;
+  glm::dvec3 f = diffuseAlbedo(m, s) * (1.0 / kPi);
+  if (alpha > 0.0)
+    f += specularFresnel(m, s) * (brdf::D_GGX(std::max(glm::dot(n, h), 0.0), alpha) * brdf::V_SmithGGXCorrelated(NdotV, NdotL, alpha));
+  return f;
+}
+
+glm::dvec3 integratePbr(const std::function<glm::dvec3(const glm::dvec3&)>& radiance, const glm::dvec3& n,
+                        const glm::dvec3& v, const PbrPoint& m, int spp, uint64_t seed) {
+  return integratePbrT(radiance, n, v, m, spp, seed);
+}
 
 glm::dvec3 builtinEnvironmentReference(const glm::dvec3& d) {
   const glm::dvec3 zenith(0.10, 0.25, 0.65), horizon(0.80, 0.82, 0.85), ground(0.22, 0.16, 0.10);

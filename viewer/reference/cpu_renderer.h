@@ -5,6 +5,8 @@
 // the GLSL path and needs no GL context.
 #pragma once
 
+#include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -58,5 +60,34 @@ glm::dvec3 sampleCubeReference(const Environment& env, const glm::dvec3& c);
 // transpose(R(q)) * (-d.x, d.y, d.z) times intensity, the built-in sky, or `background_linear`.
 glm::dvec3 environmentReference(const Scene& scene, const glm::dvec3& d,
                                 const glm::dvec3& background_linear);
+
+// The glTF metallic-roughness material at one surface point, as the reference integrates it.
+struct PbrPoint {
+  glm::dvec3 base_color{1.0};  // linear
+  double metallic = 1.0;
+  double roughness = 1.0;      // perceptual; alpha = roughness^2
+};
+
+// The default of --spp: environment samples per ray for --shading pbr.
+constexpr int kDefaultPbrSpp = 256;
+
+// f(v, l) of glTF 2.0 Appendix B with its exact mixing: mix(fresnel_mix(0.04, diffuse,
+// specular), conductor_fresnel(baseColor, specular), metallic), specular = D V with GGX D and
+// the height-correlated Smith V, diffuse = baseColor / pi, Schlick's Fresnel at v.h. Unit
+// vectors; 0 below either horizon. roughness 0 has no specular density (a delta): this is
+// then the diffuse part alone (integratePbr adds the mirror term).
+glm::dvec3 pbrBrdf(const glm::dvec3& n, const glm::dvec3& v, const glm::dvec3& l, const PbrPoint& m);
+
+// The radiance reflected toward v (unit, surface to eye) at the unit normal n: the integral
+// of f(v, l) (n.l) radiance(l) over the hemisphere of n, estimated with `spp` directions:
+// round(spp (1 + metallic) / 2) GGX half-vector samples (at least 1, none for roughness 0)
+// and the rest cosine-weighted (none for metallic 1), each set a Hammersley set shifted by
+// a per-ray offset from `seed` (Cranley-Patterson: stratified and decorrelated between rays),
+// combined by multiple importance sampling with the balance heuristic (Veach 1997's
+// multi-sample form: each sample weighted by 1 / (N_ggx p_ggx(l) + N_cos p_cos(l))).
+// Roughness 0 adds the mirror term F(n.v) radiance(reflect(-v, n)) exactly. n.v is taken at
+// least 1e-6 (a normal-mapped normal may face away). Deterministic for a given seed.
+glm::dvec3 integratePbr(const std::function<glm::dvec3(const glm::dvec3&)>& radiance, const glm::dvec3& n,
+                        const glm::dvec3& v, const PbrPoint& m, int spp, uint64_t seed);
 
 }  // namespace gp
