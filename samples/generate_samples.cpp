@@ -410,8 +410,8 @@ Vec3 cubeDirection(int face, double s, double t) {
 
 double areaElement(double x, double y) { return std::atan2(x * y, std::sqrt(x * x + y * y + 1)); }
 
-// Babylon.js's real SH basis (its SphericalHarmonics class, same order, signs
-// and constants): L00, L1-1, L10, L11, L2-2, L2-1, L20, L21, L22.
+// The real SH basis of Ramamoorthi and Hanrahan 2001 (conventions.md), no Condon-Shortley
+// phase, in the order Y00, Y1-1, Y10, Y11, Y2-2, Y2-1, Y20, Y21, Y22.
 std::array<double, 9> shBasis(Vec3 d) {
     const double c0 = std::sqrt(1.0 / (4 * kPi));
     const double c1 = std::sqrt(3.0 / (4 * kPi));
@@ -419,19 +419,20 @@ std::array<double, 9> shBasis(Vec3 d) {
     const double c20 = std::sqrt(5.0 / (16 * kPi));
     const double c22 = std::sqrt(15.0 / (16 * kPi));
     return {c0,
-            -c1 * d.y,
+            c1 * d.y,
             c1 * d.z,
-            -c1 * d.x,
+            c1 * d.x,
             c2 * d.x * d.y,
-            -c2 * d.y * d.z,
+            c2 * d.y * d.z,
             c20 * (3 * d.z * d.z - 1),
-            -c2 * d.x * d.z,
+            c2 * d.x * d.z,
             c22 * (d.x * d.x - d.y * d.y)};
 }
 
 // Irradiance SH coefficients E_lm = A_l * integral(L(c) Y_lm(c) dw), with the
-// clamped-cosine kernel A = (pi, 2pi/3, pi/4) (what Babylon.js stores after
-// convertIncidentRadianceToIrradiance and reads from irradianceCoefficients).
+// clamped-cosine kernel A = (pi, 2pi/3, pi/4): E(n) = integral of L(w) max(0, n.w) dw in the
+// cube's own frame c, before the light's intensity (conventions.md; loader/sh9.cpp computes
+// the same, and tests/unit/pbr_samples_test.cpp checks every sample file against it).
 // L is the linear radiance of the sRGB faces; each texel is weighted by its
 // exact solid angle.
 std::array<std::array<double, 3>, 9> irradianceSh(const std::array<Image, 6>& faces) {
@@ -853,7 +854,7 @@ std::vector<float> makeSkyPanorama(int width, int height) {
 
 // Babylon.js's RGBD (its toRGBD): rgb = pow(c * D, 1/2.2), a = D, D = floor(255 / max) / 255
 // clamped to [1/255, 1], so that decoding pow(rgb, 2.2) / a gives c back.
-std::vector<uint8_t> encodeRgbdPng(const std::vector<float>& rgb, int size) {
+std::vector<uint8_t> encodeRgbd(const std::vector<float>& rgb, int size) {
     std::vector<uint8_t> rgba(static_cast<size_t>(size) * size * 4);
     for (size_t p = 0; p < static_cast<size_t>(size) * size; ++p) {
         const double mx = std::max({rgb[3 * p], rgb[3 * p + 1], rgb[3 * p + 2], 1e-6f});
@@ -861,10 +862,26 @@ std::vector<uint8_t> encodeRgbdPng(const std::vector<float>& rgb, int size) {
         for (int c = 0; c < 3; ++c) rgba[4 * p + c] = toByte(std::pow(rgb[3 * p + c] * d, 1.0 / 2.2));
         rgba[4 * p + 3] = toByte(d);
     }
+    return rgba;
+}
+
+std::vector<uint8_t> encodeRgbdPng(const std::vector<uint8_t>& rgba, int size) {
     std::vector<uint8_t> out;
     if (!stbi_write_png_to_func(appendToVector, &out, size, size, 4, rgba.data(), size * 4))
         throw Error{"PNG encoding failed."};
     return out;
+}
+
+// The linear radiance a reader decodes from RGBD bytes (conventions.md): pow(rgb, 2.2) / a,
+// 0 where a = 0; in float, as the loader stores it.
+std::vector<float> decodeRgbd(const std::vector<uint8_t>& rgba) {
+    std::vector<float> rgb(rgba.size() / 4 * 3);
+    for (size_t p = 0; p < rgba.size() / 4; ++p) {
+        const float a = rgba[4 * p + 3] / 255.0f;
+        for (int c = 0; c < 3; ++c)
+            rgb[3 * p + c] = a > 0.0f ? std::pow(rgba[4 * p + c] / 255.0f, 2.2f) / a : 0.0f;
+    }
+    return rgb;
 }
 
 // Irradiance SH as irradianceSh, from linear float faces.
@@ -940,7 +957,9 @@ void writeRough(const fs::path& dir, const SphereMesh& mesh, const BufferLayout&
                 p[2] = static_cast<float>(sum.z / (kSuper * kSuper));
             }
         const std::string uri = std::string("sky_") + kFaceNames[f] + ".png";
-        writeBytes(dir / uri, encodeRgbdPng(faces[f], kSize));
+        const std::vector<uint8_t> rgbd = encodeRgbd(faces[f], kSize);
+        writeBytes(dir / uri, encodeRgbdPng(rgbd, kSize));
+        faces[f] = decodeRgbd(rgbd);  // the SH of what a reader decodes
         spec.face_uris.push_back(uri);
     }
     spec.light_name = "procedural_sky_rgbd";
@@ -973,6 +992,118 @@ void writeRough(const fs::path& dir, const SphereMesh& mesh, const BufferLayout&
     std::cout << "wrote " << (dir / "rough.gltf").string() << "\n";
 }
 
+// ---------------------------------------------------------------- metallic-roughness spheres
+
+// A soft studio: a grey gradient from a dark floor to a brighter ceiling, a warm key light up
+// and to the right in front (toward the camera's side, +Z), a cool rim light behind on the
+// left and a faint green glow on the +X horizon (it shows the orientation). Every feature is
+// a smooth Gaussian lobe: nothing small and bright, so that the sampled ground truth of
+// samples/pbr converges with a modest sample count. Linear radiance for a world direction d.
+Vec3 studioRadiance(Vec3 d) {
+    const double y = std::clamp(d.y, -1.0, 1.0);
+    const double t = 0.5 + 0.5 * y;
+    Vec3 c = {0.18 + 0.62 * t * t, 0.17 + 0.63 * t * t, 0.16 + 0.68 * t * t};
+    auto lobe = [&](Vec3 axis, double sigma_deg, Vec3 peak) {
+        const double a = std::acos(std::clamp(dot(d, normalize(axis)), -1.0, 1.0));
+        const double sigma = sigma_deg * kPi / 180.0;
+        const double w = std::exp(-0.5 * a * a / (sigma * sigma));
+        c = {c.x + peak.x * w, c.y + peak.y * w, c.z + peak.z * w};
+    };
+    lobe({0.6, 0.55, 0.6}, 14.0, {6.0, 5.2, 4.2});
+    lobe({-0.7, 0.3, -0.65}, 10.0, {2.6, 3.2, 4.4});
+    lobe({1.0, 0.0, 0.0}, 20.0, {0.0, 0.35, 0.05});
+    return c;
+}
+
+// samples/pbr: one sphere per file (the CPU reference draws one sphere) at roughness 0, 0.25,
+// 0.5, 0.75 and 1 for a dielectric and a metal, and all ten in one scene, under the studio as
+// an EXT_lights_image_based light with six 128-pixel RGBD faces (mip 0 only).
+void writePbr(const fs::path& dir, const SphereMesh& mesh, const BufferLayout& layout) {
+    fs::create_directories(dir);
+    constexpr int kSize = 128, kSuper = 4;
+    std::array<std::vector<float>, 6> faces;
+    SceneSpec spec;
+    for (int f = 0; f < 6; ++f) {
+        faces[f].resize(static_cast<size_t>(kSize) * kSize * 3);
+        for (int y = 0; y < kSize; ++y)
+            for (int x = 0; x < kSize; ++x) {
+                Vec3 sum;
+                for (int sy = 0; sy < kSuper; ++sy)
+                    for (int sx = 0; sx < kSuper; ++sx) {
+                        const double s = -1.0 + (x + (sx + 0.5) / kSuper) * 2.0 / kSize;
+                        const double t = -1.0 + (y + (sy + 0.5) / kSuper) * 2.0 / kSize;
+                        const Vec3 c = normalize(cubeDirection(f, s, t));
+                        const Vec3 r = studioRadiance({-c.x, c.y, c.z});  // the lookup rule
+                        sum = {sum.x + r.x, sum.y + r.y, sum.z + r.z};
+                    }
+                float* p = &faces[f][(static_cast<size_t>(y) * kSize + x) * 3];
+                p[0] = static_cast<float>(sum.x / (kSuper * kSuper));
+                p[1] = static_cast<float>(sum.y / (kSuper * kSuper));
+                p[2] = static_cast<float>(sum.z / (kSuper * kSuper));
+            }
+        const std::string uri = std::string("studio_") + kFaceNames[f] + ".png";
+        const std::vector<uint8_t> rgbd = encodeRgbd(faces[f], kSize);
+        writeBytes(dir / uri, encodeRgbdPng(rgbd, kSize));
+        faces[f] = decodeRgbd(rgbd);
+        spec.face_uris.push_back(uri);
+    }
+    spec.light_name = "procedural_studio_rgbd";
+    spec.face_mime = "image/png";
+    spec.face_size = kSize;
+    spec.sh = irradianceShLinear(faces, kSize);
+    spec.camera = true;
+    writeBytes(dir / "sphere.bin", layout.bytes);
+    const Json base = buildGltf(mesh, layout, spec);
+    const double roughness[5] = {0.0, 0.25, 0.5, 0.75, 1.0};
+    const char* suffix[5] = {"000", "025", "050", "075", "100"};
+    struct Kind {
+        const char* name;
+        double metallic;
+        std::array<double, 3> color;
+    };
+    // Linear base colours: a red plastic and copper (Filament's table of metals).
+    const Kind kinds[2] = {{"dielectric", 0.0, {0.80, 0.18, 0.12}}, {"metal", 1.0, {0.955, 0.638, 0.538}}};
+    auto material = [&](const Kind& k, int i) {
+        return Json{{"name", std::string(k.name) + "_r" + suffix[i]},
+                    {"pbrMetallicRoughness",
+                     {{"baseColorFactor", Json::array({k.color[0], k.color[1], k.color[2], 1.0})},
+                      {"metallicFactor", k.metallic},
+                      {"roughnessFactor", roughness[i]}}}};
+    };
+    for (const Kind& k : kinds)
+        for (int i = 0; i < 5; ++i) {
+            Json gltf = base;
+            gltf["materials"] = Json::array({material(k, i)});
+            const std::string name = std::string("pbr_") + k.name + "_r" + suffix[i] + ".gltf";
+            writeText(dir / name, formatJson(gltf));
+            std::cout << "wrote " << (dir / name).string() << "\n";
+        }
+    // All ten: dielectrics in the top row, metals below, roughness rising to the right; no
+    // camera (the auto camera frames them).
+    Json gltf = base;
+    const Json primitive = gltf["meshes"][0]["primitives"][0];
+    Json nodes = Json::array(), meshes = Json::array(), materials = Json::array(), scene_nodes = Json::array();
+    for (int k = 0; k < 2; ++k)
+        for (int i = 0; i < 5; ++i) {
+            const int index = k * 5 + i;
+            Json p = primitive;
+            p["material"] = index;
+            meshes.push_back({{"name", "uv_sphere_64x32"}, {"primitives", Json::array({p})}});
+            materials.push_back(material(kinds[k], i));
+            nodes.push_back({{"name", std::string(kinds[k].name) + "_r" + suffix[i]},
+                             {"mesh", index},
+                             {"translation", Json::array({2.25 * (i - 2), k == 0 ? 1.125 : -1.125, 0.0})}});
+            scene_nodes.push_back(index);
+        }
+    gltf["nodes"] = nodes;
+    gltf["meshes"] = meshes;
+    gltf["materials"] = materials;
+    gltf.erase("cameras");
+    gltf["scenes"][0]["nodes"] = scene_nodes;
+    writeText(dir / "pbr_spheres.gltf", formatJson(gltf));
+    std::cout << "wrote " << (dir / "pbr_spheres.gltf").string() << "\n";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -991,6 +1122,7 @@ int main(int argc, char** argv) {
         writeNissiBeach(out / "nissibeach", assets, mesh, layout, normal_png);
         writeHdr(out / "hdr", mesh, layout);
         writeRough(out / "rough", mesh, layout);
+        writePbr(out / "pbr", mesh, layout);
         if (argc == 4) writeOrientation(fs::path(argv[3]) / "orientation", mesh, layout);
     } catch (const Error& e) {
         std::cerr << "gltf-preview-gen-samples: " << e.message << "\n";
