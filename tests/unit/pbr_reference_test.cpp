@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 
 #include "brdf.h"
 #include "reference/cpu_renderer.h"
@@ -143,6 +145,58 @@ TEST(PbrReference, FiniteEverywhere) {
         for (int c = 0; c < 3; ++c) ASSERT_TRUE(std::isfinite(e[c])) << metallic << " " << r;
         EXPECT_EQ(integratePbr(black, {0, 0, 1}, v, m, 16, 7), glm::dvec3(0.0));
       }
+}
+
+}  // namespace
+}  // namespace gp
+
+// The command line: --renderer cpu --shading pbr renders the samples; --spp is refused by
+// name (exit 5) where the reference draws the worksheet path (an explicit --part, --shading
+// worksheet, or auto on a perfect mirror); what the reference does not model in pbr is refused
+// by name too.
+#include "run_cli.h"
+
+namespace gp {
+namespace {
+
+using test::CliResult;
+using test::runCli;
+
+std::string sample(const std::string& name) { return std::string(GP_SOURCE_DIR) + "/samples/pbr/" + name; }
+std::string outPng(const std::string& name) { return std::string(GP_BINARY_DIR) + "/pbr-reference-" + name + ".png"; }
+
+TEST(PbrReferenceCli, RendersAndRefusesSppWhereItCannotApply) {
+  CliResult r = runCli("render " + sample("pbr_metal_r050.gltf") + " --renderer cpu --shading pbr --spp 16 --size 24 --ssaa 1 -o " +
+                       outPng("ok"));
+  EXPECT_EQ(r.code, 0) << r.output;
+  for (const std::string& opts : {std::string("--shading worksheet"), std::string("--part 3"), std::string("")}) {
+    const std::string scene = opts.empty() ? "pbr_metal_r000.gltf" : "pbr_metal_r050.gltf";  // auto: a mirror
+    r = runCli("render " + sample(scene) + " --renderer cpu " + opts + " --spp 16 --size 24 --ssaa 1 -o " + outPng("spp"));
+    EXPECT_EQ(r.code, 5) << opts << ": " << r.output;
+    EXPECT_NE(r.output.find("--spp"), std::string::npos) << r.output;
+  }
+}
+
+TEST(PbrReferenceCli, RefusesWhatItDoesNotModelByName) {
+  const std::string dir = std::string(GP_BINARY_DIR) + "/pbr-reference-textured";
+  std::filesystem::create_directories(dir);
+  // The metal sample with an occlusion texture (any image: the refusal comes first).
+  std::ifstream in(sample("pbr_metal_r050.gltf"));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string key = "\"materials\": [";
+  const size_t at = text.find(key);
+  ASSERT_NE(at, std::string::npos);
+  text.insert(text.find('{', at) + 1, "\"occlusionTexture\": {\"index\": 0},");
+  const size_t images = text.find("\"images\"");
+  ASSERT_NE(images, std::string::npos);
+  text.insert(images, "\"textures\": [{\"source\": 0}],\n  ");
+  for (const char* f : {"sphere.bin", "studio_px.png", "studio_nx.png", "studio_py.png", "studio_ny.png", "studio_pz.png",
+                        "studio_nz.png"})
+    std::filesystem::copy_file(sample(f), dir + "/" + f, std::filesystem::copy_options::overwrite_existing);
+  std::ofstream(dir + "/occluded.gltf") << text;
+  const CliResult r = runCli("render " + dir + "/occluded.gltf --renderer cpu --shading pbr --size 24 --ssaa 1 -o " + outPng("occ"));
+  EXPECT_EQ(r.code, 5) << r.output;
+  EXPECT_NE(r.output.find("materials[0].occlusionTexture"), std::string::npos) << r.output;
 }
 
 }  // namespace

@@ -154,7 +154,17 @@ struct RefShading {
   double normal_scale = 1.0;
   glm::dmat4 world{1.0}, world_inv{1.0};
   glm::dvec3 center_object{0.0};
+  // --shading pbr (pbrShaded): the metallic-roughness integral with spp samples per ray.
+  bool pbr = false;
+  double metallic = 1.0, roughness = 1.0;
+  glm::dvec3 emissive{0.0};  // emissiveFactor x KHR_materials_emissive_strength
+  bool unlit = false;
+  int spp = kDefaultPbrSpp;
 };
+
+template <class Radiance>
+glm::dvec3 integratePbrT(const Radiance& radiance, const glm::dvec3& n, glm::dvec3 v, const PbrPoint& m,
+                         int spp, uint64_t seed);
 
 glm::dvec3 environmentOf(const RefShading& sh, const glm::dvec3& d) {
   const Scene& scene = *sh.scene;
@@ -180,18 +190,18 @@ glm::dvec3 finish(const RefShading& sh, glm::dvec3 c) {
 }
 
 glm::dvec3 shadeRay(const RefShading& sh, const SphereFit& sphere, const glm::dvec3& origin, const glm::dvec3& dir,
-                    bool* hit);
+                    uint64_t seed, bool* hit);
 
 // Linear colour of one ray and whether it hit the sphere: what the shader writes before its
 // encode, or the clear colour as is where no shader runs (a miss without the background pass).
 glm::dvec3 traceRay(const RefShading& sh, const SphereFit& sphere, const glm::dvec3& origin, const glm::dvec3& dir,
-                    bool* hit) {
-  const glm::dvec3 c = shadeRay(sh, sphere, origin, dir, hit);
+                    uint64_t seed, bool* hit) {
+  const glm::dvec3 c = shadeRay(sh, sphere, origin, dir, seed, hit);
   return *hit || sh.env_background ? finish(sh, c) : c;
 }
 
 glm::dvec3 shadeRay(const RefShading& sh, const SphereFit& sphere, const glm::dvec3& origin,
-                    const glm::dvec3& dir, bool* hit) {
+                    const glm::dvec3& dir, uint64_t seed, bool* hit) {
   const glm::dvec3 oc = origin - sphere.center;
   const double b = glm::dot(oc, dir);
   const double c = glm::dot(oc, oc) - sphere.radius * sphere.radius;
@@ -224,6 +234,12 @@ glm::dvec3 shadeRay(const RefShading& sh, const SphereFit& sphere, const glm::dv
         n = glm::normalize(tg * tn.x + bt * tn.y + n * tn.z);
       }
     }
+  }
+  if (sh.pbr) {
+    if (sh.unlit) return base;
+    const PbrPoint m{base, sh.metallic, sh.roughness};
+    return integratePbrT([&](const glm::dvec3& l) { return environmentOf(sh, l); }, n, -dir, m, sh.spp, seed) +
+           sh.emissive;
   }
   const glm::dvec3 r = dir - 2.0 * glm::dot(dir, n) * n;
   return environmentOf(sh, r) * base;
@@ -578,6 +594,34 @@ bool renderReference(const Scene& scene, const SphereFit& sphere, const RenderSe
       sh.base_sampler = mat->base_color_texture.sampler;
     }
   }
+  // --shading: per material, the same rule as the GL path (pbrShaded).
+  sh.pbr = pbrShaded(mat, settings.shading, settings.part);
+  if (settings.spp > 0 && !sh.pbr) {
+    *err = scene.file + ": --spp: the reference integrates the environment for --shading pbr only, and " +
+           (mat ? "materials[" + std::to_string(prim.material) + "]" : std::string("the default material")) +
+           " is drawn with the worksheet path here (see --shading)";
+    return false;
+  }
+  if (sh.pbr) {
+    const Material def;  // glTF's default material: metallic 1, roughness 1
+    const Material& m = mat ? *mat : def;
+    const std::string where = mat ? "materials[" + std::to_string(prim.material) + "]" : "the default material";
+    auto refuse = [&](const std::string& what) {
+      *err = scene.file + ": " + what + ": the reference renderer does not model it for --shading pbr";
+      return false;
+    };
+    if (m.metallic_roughness_texture.present())
+      return refuse(where + ".pbrMetallicRoughness.metallicRoughnessTexture");
+    if (m.occlusion_texture.present()) return refuse(where + ".occlusionTexture");
+    if (m.emissive_texture.present()) return refuse(where + ".emissiveTexture");
+    if (prim.hasColors()) return refuse(prim.path + ".attributes.COLOR_0");
+    sh.base_factor = glm::dvec3(m.base_color_factor);
+    sh.metallic = std::clamp(double(m.metallic_factor), 0.0, 1.0);
+    sh.roughness = std::clamp(double(m.roughness_factor), 0.0, 1.0);
+    sh.emissive = glm::dvec3(m.emissive_factor) * double(m.emissive_strength);
+    sh.unlit = m.unlit;
+    sh.spp = settings.spp > 0 ? settings.spp : kDefaultPbrSpp;
+  }
   if (settings.part >= 4) {
     sh.frame = tangentFrameFor(prim, mat, settings.tangent_frame);
     if (sh.frame == TangentFrame::Gltf) {
@@ -606,37 +650,48 @@ bool renderReference(const Scene& scene, const SphereFit& sphere, const RenderSe
   out->height = height;
   out->rgba.assign(size_t(width) * size_t(height) * 4, 0);
   out->coverage.assign(size_t(width) * size_t(height), 0);
-  for (int y = 0; y < height; ++y)
-    for (int x = 0; x < width; ++x) {
-      glm::dvec3 sum(0.0);
-      int hits = 0;
-      for (int j = 0; j < k; ++j)
-        for (int i = 0; i < k; ++i) {
-          const double sx = x + (i + 0.5) / k, sy = y + (j + 0.5) / k;
-          const glm::dvec4 clip(2.0 * sx / width - 1.0, 1.0 - 2.0 * sy / height, 0.5, 1.0);
-          glm::dvec4 t = cam.mtex * clip;
-          glm::dvec3 dir = glm::normalize(t.w < 0.0 ? -glm::dvec3(t) : glm::dvec3(t));
-          glm::dvec3 origin = cam.eye;
-          if (ortho) {
-            // From the near plane (clip z = 1 with reversed-Z), along the forward axis.
-            glm::dvec4 c = proj_inv * glm::dvec4(clip.x, clip.y, 1.0, 1.0);
-            origin = glm::dvec3(pose.world * glm::dvec4(glm::dvec3(c) / c.w, 1.0));
+  // Rows in parallel (the pbr integral is costly); each ray's samples depend only on its pixel
+  // and sub-pixel index, so the image does not depend on the thread count.
+  std::atomic<int> next_row{0};
+  auto rows = [&] {
+    for (int y = next_row++; y < height; y = next_row++)
+      for (int x = 0; x < width; ++x) {
+        glm::dvec3 sum(0.0);
+        int hits = 0;
+        for (int j = 0; j < k; ++j)
+          for (int i = 0; i < k; ++i) {
+            const double sx = x + (i + 0.5) / k, sy = y + (j + 0.5) / k;
+            const glm::dvec4 clip(2.0 * sx / width - 1.0, 1.0 - 2.0 * sy / height, 0.5, 1.0);
+            glm::dvec4 t = cam.mtex * clip;
+            glm::dvec3 dir = glm::normalize(t.w < 0.0 ? -glm::dvec3(t) : glm::dvec3(t));
+            glm::dvec3 origin = cam.eye;
+            if (ortho) {
+              // From the near plane (clip z = 1 with reversed-Z), along the forward axis.
+              glm::dvec4 c = proj_inv * glm::dvec4(clip.x, clip.y, 1.0, 1.0);
+              origin = glm::dvec3(pose.world * glm::dvec4(glm::dvec3(c) / c.w, 1.0));
+            }
+            bool hit = false;
+            const uint64_t seed = ((uint64_t(y) * uint64_t(width) + uint64_t(x)) * uint64_t(k * k)) + uint64_t(j * k + i);
+            const glm::dvec3 c = traceRay(sh, sphere, origin, dir, seed, &hit);
+            // Clamped per ray, as the GL path clamps every sample before its sRGB encode.
+            if (hit || !sh.transparent) sum += glm::clamp(c, 0.0, 1.0);
+            hits += hit;
           }
-          bool hit = false;
-          const glm::dvec3 c = traceRay(sh, sphere, origin, dir, &hit);
-          // Clamped per ray, as the GL path clamps every sample before its sRGB encode.
-          if (hit || !sh.transparent) sum += glm::clamp(c, 0.0, 1.0);
-          hits += hit;
-        }
-      const size_t p = size_t(y) * size_t(width) + size_t(x);
-      const int samples = k * k;
-      const int counted = sh.transparent ? hits : samples;
-      uint8_t* o = &out->rgba[p * 4];
-      for (int c = 0; c < 3; ++c)
-        o[c] = counted ? uint8_t(std::lround(linearToSrgb(sum[c] / counted) * 255.0)) : 0;
-      o[3] = sh.transparent ? uint8_t(std::lround(255.0 * hits / samples)) : 255;
-      out->coverage[p] = uint8_t(std::lround(255.0 * hits / samples));
-    }
+        const size_t p = size_t(y) * size_t(width) + size_t(x);
+        const int samples = k * k;
+        const int counted = sh.transparent ? hits : samples;
+        uint8_t* o = &out->rgba[p * 4];
+        for (int c = 0; c < 3; ++c)
+          o[c] = counted ? uint8_t(std::lround(linearToSrgb(sum[c] / counted) * 255.0)) : 0;
+        o[3] = sh.transparent ? uint8_t(std::lround(255.0 * hits / samples)) : 255;
+        out->coverage[p] = uint8_t(std::lround(255.0 * hits / samples));
+      }
+  };
+  const int threads = sh.pbr ? int(std::clamp(std::thread::hardware_concurrency(), 1u, 64u)) : 1;
+  std::vector<std::thread> pool;
+  for (int i = 1; i < threads; ++i) pool.emplace_back(rows);
+  rows();
+  for (std::thread& th : pool) th.join();
   return true;
 }
 

@@ -42,8 +42,11 @@ struct ReferenceImage {
 
 // Renders `scene` (its sphere from fitSphere) through `pose` at width x height with ssaa x
 // ssaa rays per pixel (1 = through the pixel centre), for settings.part and .background as
-// the GL path does. False + `err` for a tangent frame the reference cannot compute (a glTF
-// TANGENT attribute).
+// the GL path does. A material that pbrShaded(material, settings.shading, settings.part)
+// chooses is shaded by integratePbr with settings.spp samples per ray (0: kDefaultPbrSpp),
+// rows in parallel. False + `err` (exit 5) for a tangent frame the reference cannot compute
+// (a glTF TANGENT attribute), for --spp where the material takes the worksheet path, and, in
+// pbr, for a metallicRoughness, occlusion or emissive texture or COLOR_0, each by its glTF path.
 bool renderReference(const Scene& scene, const SphereFit& sphere, const RenderSettings& settings,
                      const CameraPose& pose, int width, int height, int ssaa, ReferenceImage* out,
                      std::string* err);
