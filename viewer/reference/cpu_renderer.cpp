@@ -2,7 +2,11 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
+#include <thread>
+
+#include "brdf.h"
 
 namespace gp {
 namespace {
@@ -128,7 +132,7 @@ glm::dvec3 pbrNeutral(glm::dvec3 color) {
 }
 
 // Everything a ray needs, prepared once per image.
-struct Shading {
+struct RefShading {
   const Scene* scene = nullptr;
   int part = 4;
   double exposure_scale = 1.0;        // --exposure: 2^EV
@@ -150,9 +154,19 @@ struct Shading {
   double normal_scale = 1.0;
   glm::dmat4 world{1.0}, world_inv{1.0};
   glm::dvec3 center_object{0.0};
+  // --shading pbr (pbrShaded): the metallic-roughness integral with spp samples per ray.
+  bool pbr = false;
+  double metallic = 1.0, roughness = 1.0;
+  glm::dvec3 emissive{0.0};  // emissiveFactor x KHR_materials_emissive_strength
+  bool unlit = false;
+  int spp = kDefaultPbrSpp;
 };
 
-glm::dvec3 environmentOf(const Shading& sh, const glm::dvec3& d) {
+template <class Radiance>
+glm::dvec3 integratePbrT(const Radiance& radiance, const glm::dvec3& n, glm::dvec3 v, const PbrPoint& m,
+                         int spp, uint64_t seed);
+
+glm::dvec3 environmentOf(const RefShading& sh, const glm::dvec3& d) {
   const Scene& scene = *sh.scene;
   if (scene.env_kind == EnvKind::Cube && scene.environment) {
     const glm::dvec3 c = sh.env_rotation_t * glm::dvec3(-d.x, d.y, d.z);
@@ -168,26 +182,26 @@ glm::dvec3 environmentOf(const Shading& sh, const glm::dvec3& d) {
 
 // The shader's last steps before its sRGB encode (shaders/preview.frag, main): exposure,
 // then the tone curve. The clamp of the encode follows per ray in renderReference.
-glm::dvec3 finish(const Shading& sh, glm::dvec3 c) {
+glm::dvec3 finish(const RefShading& sh, glm::dvec3 c) {
   c *= sh.exposure_scale;
   if (sh.tone_map == ToneMap::Neutral) return pbrNeutral(c);
   if (sh.tone_map == ToneMap::Clamp) return glm::clamp(c, 0.0, 1.0);
   return c;
 }
 
-glm::dvec3 shadeRay(const Shading& sh, const SphereFit& sphere, const glm::dvec3& origin, const glm::dvec3& dir,
-                    bool* hit);
+glm::dvec3 shadeRay(const RefShading& sh, const SphereFit& sphere, const glm::dvec3& origin, const glm::dvec3& dir,
+                    uint64_t seed, bool* hit);
 
 // Linear colour of one ray and whether it hit the sphere: what the shader writes before its
 // encode, or the clear colour as is where no shader runs (a miss without the background pass).
-glm::dvec3 traceRay(const Shading& sh, const SphereFit& sphere, const glm::dvec3& origin, const glm::dvec3& dir,
-                    bool* hit) {
-  const glm::dvec3 c = shadeRay(sh, sphere, origin, dir, hit);
+glm::dvec3 traceRay(const RefShading& sh, const SphereFit& sphere, const glm::dvec3& origin, const glm::dvec3& dir,
+                    uint64_t seed, bool* hit) {
+  const glm::dvec3 c = shadeRay(sh, sphere, origin, dir, seed, hit);
   return *hit || sh.env_background ? finish(sh, c) : c;
 }
 
-glm::dvec3 shadeRay(const Shading& sh, const SphereFit& sphere, const glm::dvec3& origin,
-                    const glm::dvec3& dir, bool* hit) {
+glm::dvec3 shadeRay(const RefShading& sh, const SphereFit& sphere, const glm::dvec3& origin,
+                    const glm::dvec3& dir, uint64_t seed, bool* hit) {
   const glm::dvec3 oc = origin - sphere.center;
   const double b = glm::dot(oc, dir);
   const double c = glm::dot(oc, oc) - sphere.radius * sphere.radius;
@@ -221,11 +235,134 @@ glm::dvec3 shadeRay(const Shading& sh, const SphereFit& sphere, const glm::dvec3
       }
     }
   }
+  if (sh.pbr) {
+    if (sh.unlit) return base;
+    const PbrPoint m{base, sh.metallic, sh.roughness};
+    return integratePbrT([&](const glm::dvec3& l) { return environmentOf(sh, l); }, n, -dir, m, sh.spp, seed) +
+           sh.emissive;
+  }
   const glm::dvec3 r = dir - 2.0 * glm::dot(dir, n) * n;
   return environmentOf(sh, r) * base;
 }
 
 }  // namespace
+
+// ---------------------------------------------------------------- glTF metallic-roughness
+
+namespace {
+
+// splitmix64: a per-ray hash for the sample sets' offsets.
+uint64_t mix64(uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+double unitOf(uint64_t x) { return double(x >> 11) * (1.0 / 9007199254740992.0); }
+double fract(double x) { return x - std::floor(x); }
+
+// An orthonormal frame whose third axis is n (Duff et al. 2017).
+void frameOf(const glm::dvec3& n, glm::dvec3* t, glm::dvec3* b) {
+  const double sign = std::copysign(1.0, n.z);
+  const double a = -1.0 / (sign + n.z);
+  const double c = n.x * n.y * a;
+  *t = glm::dvec3(1.0 + sign * n.x * n.x * a, sign * c, -sign * n.x);
+  *b = glm::dvec3(c, sign + n.y * n.y * a, -n.y);
+}
+
+double schlickWeight(double VdotH) {
+  const double c = 1.0 - std::clamp(std::abs(VdotH), 0.0, 1.0);
+  const double c2 = c * c;
+  return c2 * c2 * c;
+}
+
+// The specular reflectance of the exact mixing at Schlick weight s: (1 - m) Fd + m Fm, with
+// Fd = 0.04 + 0.96 s (fresnel_mix, ior 1.5) and Fm = baseColor + (1 - baseColor) s
+// (conductor_fresnel).
+glm::dvec3 specularFresnel(const PbrPoint& m, double s) {
+  const glm::dvec3 fm = m.base_color + (glm::dvec3(1.0) - m.base_color) * s;
+  return (1.0 - m.metallic) * (0.04 + 0.96 * s) + m.metallic * fm;
+}
+
+// The diffuse part of the exact mixing without 1 / pi: (1 - m) (1 - Fd) baseColor.
+glm::dvec3 diffuseAlbedo(const PbrPoint& m, double s) {
+  return (1.0 - m.metallic) * (1.0 - (0.04 + 0.96 * s)) * m.base_color;
+}
+
+template <class Radiance>
+glm::dvec3 integratePbrT(const Radiance& radiance, const glm::dvec3& n, glm::dvec3 v, const PbrPoint& m,
+                         int spp, uint64_t seed) {
+  spp = std::max(spp, 1);
+  const double alpha = m.roughness * m.roughness;
+  const bool delta = alpha <= 0.0;
+  const double NdotV = std::max(glm::dot(n, v), 1e-6);
+  // A view below the horizon of a normal-mapped normal: the same view at grazing (n.v = 1e-6).
+  if (glm::dot(n, v) < 1e-6) v = glm::normalize(v - n * (glm::dot(n, v) - 1e-6));
+  int n_ggx = delta ? 0 : int(std::lround(spp * (1.0 + m.metallic) / 2.0));
+  if (!delta) n_ggx = std::clamp(n_ggx, 1, spp);
+  int n_cos = spp - n_ggx;
+  if (m.metallic >= 1.0) n_cos = 0;
+  glm::dvec3 t, b;
+  frameOf(n, &t, &b);
+  glm::dvec3 sum(0.0);
+  if (delta) {
+    // The mirror: D V (n.l) integrates to 1 over the delta at l = reflect(-v, n), v.h = n.v.
+    const glm::dvec3 r = 2.0 * glm::dot(n, v) * n - v;
+    sum += specularFresnel(m, schlickWeight(NdotV)) * radiance(r);
+  }
+  if (n_ggx + n_cos == 0) return sum;
+  // f (n.l) L / (N_ggx p_ggx + N_cos p_cos) for one direction l (the balance heuristic).
+  auto contribution = [&](const glm::dvec3& l) -> glm::dvec3 {
+    const double NdotL = glm::dot(n, l);
+    if (!(NdotL > 0.0)) return glm::dvec3(0.0);
+    const glm::dvec3 h = glm::normalize(v + l);
+    const double VdotH = glm::dot(v, h), NdotH = std::max(glm::dot(n, h), 0.0);
+    const double s = schlickWeight(VdotH);
+    glm::dvec3 f = diffuseAlbedo(m, s) * (1.0 / kPi);
+    double p = n_cos * brdf::pdfCosine(NdotL);
+    if (!delta) {
+      f += specularFresnel(m, s) * (brdf::D_GGX(NdotH, alpha) * brdf::V_SmithGGXCorrelated(NdotV, NdotL, alpha));
+      p += n_ggx * brdf::pdfGGXVisibleReflected(NdotV, NdotH, alpha);
+    }
+    if (!(p > 0.0)) return glm::dvec3(0.0);
+    return f * (NdotL / p) * radiance(l);
+  };
+  const uint64_t h0 = mix64(seed), h1 = mix64(h0), h2 = mix64(h1), h3 = mix64(h2);
+  const double g1 = unitOf(h0), g2 = unitOf(h1), c1 = unitOf(h2), c2 = unitOf(h3);
+  const glm::dvec3 v_local(glm::dot(v, t), glm::dot(v, b), NdotV);
+  for (int i = 0; i < n_ggx; ++i) {
+    const glm::dvec3 hl = brdf::sampleGGXVisibleNormal(
+        v_local, fract((i + 0.5) / n_ggx + g1), fract(brdf::radicalInverse(uint32_t(i)) + g2), alpha);
+    const glm::dvec3 h = t * hl.x + b * hl.y + n * hl.z;
+    const double VdotH = glm::dot(v, h);
+    if (!(VdotH > 0.0)) continue;
+    sum += contribution(2.0 * VdotH * h - v);
+  }
+  for (int i = 0; i < n_cos; ++i) {
+    const glm::dvec3 ll = brdf::cosineSampleHemisphere(fract((i + 0.5) / n_cos + c1), fract(brdf::radicalInverse(uint32_t(i)) + c2));
+    sum += contribution(t * ll.x + b * ll.y + n * ll.z);
+  }
+  return sum;
+}
+
+}  // namespace
+
+glm::dvec3 pbrBrdf(const glm::dvec3& n, const glm::dvec3& v, const glm::dvec3& l, const PbrPoint& m) {
+  const double NdotL = glm::dot(n, l), NdotV = glm::dot(n, v);
+  if (!(NdotL > 0.0) || !(NdotV > 0.0)) return glm::dvec3(0.0);
+  const glm::dvec3 h = glm::normalize(v + l);
+  const double s = schlickWeight(glm::dot(v, h));
+  const double alpha = m.roughness * m.roughness;
+  glm::dvec3 f = diffuseAlbedo(m, s) * (1.0 / kPi);
+  if (alpha > 0.0)
+    f += specularFresnel(m, s) * (brdf::D_GGX(std::max(glm::dot(n, h), 0.0), alpha) * brdf::V_SmithGGXCorrelated(NdotV, NdotL, alpha));
+  return f;
+}
+
+glm::dvec3 integratePbr(const std::function<glm::dvec3(const glm::dvec3&)>& radiance, const glm::dvec3& n,
+                        const glm::dvec3& v, const PbrPoint& m, int spp, uint64_t seed) {
+  return integratePbrT(radiance, n, v, m, spp, seed);
+}
 
 glm::dvec3 builtinEnvironmentReference(const glm::dvec3& d) {
   const glm::dvec3 zenith(0.10, 0.25, 0.65), horizon(0.80, 0.82, 0.85), ground(0.22, 0.16, 0.10);
@@ -414,7 +551,7 @@ bool renderReference(const Scene& scene, const SphereFit& sphere, const RenderSe
     *err = scene.file + ": --roughness: the reference renderer does not model rough metals";
     return false;
   }
-  Shading sh;
+  RefShading sh;
   sh.scene = &scene;
   sh.part = settings.part;
   sh.exposure_scale = std::exp2(double(settings.exposure));
@@ -457,6 +594,34 @@ bool renderReference(const Scene& scene, const SphereFit& sphere, const RenderSe
       sh.base_sampler = mat->base_color_texture.sampler;
     }
   }
+  // --shading: per material, the same rule as the GL path (pbrShaded).
+  sh.pbr = pbrShaded(mat, settings.shading, settings.part);
+  if (settings.spp > 0 && !sh.pbr) {
+    *err = scene.file + ": --spp: the reference integrates the environment for --shading pbr only, and " +
+           (mat ? "materials[" + std::to_string(prim.material) + "]" : std::string("the default material")) +
+           " is drawn with the worksheet path here (see --shading)";
+    return false;
+  }
+  if (sh.pbr) {
+    const Material def;  // glTF's default material: metallic 1, roughness 1
+    const Material& m = mat ? *mat : def;
+    const std::string where = mat ? "materials[" + std::to_string(prim.material) + "]" : "the default material";
+    auto refuse = [&](const std::string& what) {
+      *err = scene.file + ": " + what + ": the reference renderer does not model it for --shading pbr";
+      return false;
+    };
+    if (m.metallic_roughness_texture.present())
+      return refuse(where + ".pbrMetallicRoughness.metallicRoughnessTexture");
+    if (m.occlusion_texture.present()) return refuse(where + ".occlusionTexture");
+    if (m.emissive_texture.present()) return refuse(where + ".emissiveTexture");
+    if (prim.hasColors()) return refuse(prim.path + ".attributes.COLOR_0");
+    sh.base_factor = glm::dvec3(m.base_color_factor);
+    sh.metallic = std::clamp(double(m.metallic_factor), 0.0, 1.0);
+    sh.roughness = std::clamp(double(m.roughness_factor), 0.0, 1.0);
+    sh.emissive = glm::dvec3(m.emissive_factor) * double(m.emissive_strength);
+    sh.unlit = m.unlit;
+    sh.spp = settings.spp > 0 ? settings.spp : kDefaultPbrSpp;
+  }
   if (settings.part >= 4) {
     sh.frame = tangentFrameFor(prim, mat, settings.tangent_frame);
     if (sh.frame == TangentFrame::Gltf) {
@@ -485,37 +650,48 @@ bool renderReference(const Scene& scene, const SphereFit& sphere, const RenderSe
   out->height = height;
   out->rgba.assign(size_t(width) * size_t(height) * 4, 0);
   out->coverage.assign(size_t(width) * size_t(height), 0);
-  for (int y = 0; y < height; ++y)
-    for (int x = 0; x < width; ++x) {
-      glm::dvec3 sum(0.0);
-      int hits = 0;
-      for (int j = 0; j < k; ++j)
-        for (int i = 0; i < k; ++i) {
-          const double sx = x + (i + 0.5) / k, sy = y + (j + 0.5) / k;
-          const glm::dvec4 clip(2.0 * sx / width - 1.0, 1.0 - 2.0 * sy / height, 0.5, 1.0);
-          glm::dvec4 t = cam.mtex * clip;
-          glm::dvec3 dir = glm::normalize(t.w < 0.0 ? -glm::dvec3(t) : glm::dvec3(t));
-          glm::dvec3 origin = cam.eye;
-          if (ortho) {
-            // From the near plane (clip z = 1 with reversed-Z), along the forward axis.
-            glm::dvec4 c = proj_inv * glm::dvec4(clip.x, clip.y, 1.0, 1.0);
-            origin = glm::dvec3(pose.world * glm::dvec4(glm::dvec3(c) / c.w, 1.0));
+  // Rows in parallel (the pbr integral is costly); each ray's samples depend only on its pixel
+  // and sub-pixel index, so the image does not depend on the thread count.
+  std::atomic<int> next_row{0};
+  auto rows = [&] {
+    for (int y = next_row++; y < height; y = next_row++)
+      for (int x = 0; x < width; ++x) {
+        glm::dvec3 sum(0.0);
+        int hits = 0;
+        for (int j = 0; j < k; ++j)
+          for (int i = 0; i < k; ++i) {
+            const double sx = x + (i + 0.5) / k, sy = y + (j + 0.5) / k;
+            const glm::dvec4 clip(2.0 * sx / width - 1.0, 1.0 - 2.0 * sy / height, 0.5, 1.0);
+            glm::dvec4 t = cam.mtex * clip;
+            glm::dvec3 dir = glm::normalize(t.w < 0.0 ? -glm::dvec3(t) : glm::dvec3(t));
+            glm::dvec3 origin = cam.eye;
+            if (ortho) {
+              // From the near plane (clip z = 1 with reversed-Z), along the forward axis.
+              glm::dvec4 c = proj_inv * glm::dvec4(clip.x, clip.y, 1.0, 1.0);
+              origin = glm::dvec3(pose.world * glm::dvec4(glm::dvec3(c) / c.w, 1.0));
+            }
+            bool hit = false;
+            const uint64_t seed = ((uint64_t(y) * uint64_t(width) + uint64_t(x)) * uint64_t(k * k)) + uint64_t(j * k + i);
+            const glm::dvec3 c = traceRay(sh, sphere, origin, dir, seed, &hit);
+            // Clamped per ray, as the GL path clamps every sample before its sRGB encode.
+            if (hit || !sh.transparent) sum += glm::clamp(c, 0.0, 1.0);
+            hits += hit;
           }
-          bool hit = false;
-          const glm::dvec3 c = traceRay(sh, sphere, origin, dir, &hit);
-          // Clamped per ray, as the GL path clamps every sample before its sRGB encode.
-          if (hit || !sh.transparent) sum += glm::clamp(c, 0.0, 1.0);
-          hits += hit;
-        }
-      const size_t p = size_t(y) * size_t(width) + size_t(x);
-      const int samples = k * k;
-      const int counted = sh.transparent ? hits : samples;
-      uint8_t* o = &out->rgba[p * 4];
-      for (int c = 0; c < 3; ++c)
-        o[c] = counted ? uint8_t(std::lround(linearToSrgb(sum[c] / counted) * 255.0)) : 0;
-      o[3] = sh.transparent ? uint8_t(std::lround(255.0 * hits / samples)) : 255;
-      out->coverage[p] = uint8_t(std::lround(255.0 * hits / samples));
-    }
+        const size_t p = size_t(y) * size_t(width) + size_t(x);
+        const int samples = k * k;
+        const int counted = sh.transparent ? hits : samples;
+        uint8_t* o = &out->rgba[p * 4];
+        for (int c = 0; c < 3; ++c)
+          o[c] = counted ? uint8_t(std::lround(linearToSrgb(sum[c] / counted) * 255.0)) : 0;
+        o[3] = sh.transparent ? uint8_t(std::lround(255.0 * hits / samples)) : 255;
+        out->coverage[p] = uint8_t(std::lround(255.0 * hits / samples));
+      }
+  };
+  const int threads = sh.pbr ? int(std::clamp(std::thread::hardware_concurrency(), 1u, 64u)) : 1;
+  std::vector<std::thread> pool;
+  for (int i = 1; i < threads; ++i) pool.emplace_back(rows);
+  rows();
+  for (std::thread& th : pool) th.join();
   return true;
 }
 
