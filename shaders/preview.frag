@@ -26,6 +26,16 @@
 //                                      a test can plant a NaN and see the audit catch it
 //   BENCH_PER_VERTEX_NORMALS           benchmark only (bench/sweep_*): the normal is normalised
 //                                      in the vertex shader and not again here
+//   PBR                                glTF metallic-roughness lit by the environment (docs/pbr.md):
+//                                      diffuse from the 9 SH coefficients u_sh (cube or built-in),
+//                                      specular from the prefiltered levels (unit 3) and the
+//                                      split-sum table (unit 7); ENV_NONE: a uniform light of the
+//                                      background colour
+//   METALLIC_ROUGHNESS_MAP, MR_UV1, MR_UV_TRANSFORM      unit 4: blue = metal, green = roughness
+//   OCCLUSION_MAP, OCCLUSION_UV1, OCCLUSION_UV_TRANSFORM unit 5: red, on the indirect light
+//   EMISSIVE, EMISSIVE_MAP, EMISSIVE_UV1, EMISSIVE_UV_TRANSFORM
+//                                      u_emissive (factor x strength), times unit 6 (sRGB)
+//   VERTEX_COLOR                       COLOR_0 (v_color) multiplies the base colour (pbr only)
 in vec3 v_texdir;
 in vec3 v_position;
 #ifdef HAS_TEXCOORD
@@ -46,6 +56,41 @@ uniform mat3 u_normal_uv_transform;
 #ifdef ALPHA_MASK
 uniform float u_alpha_cutoff;
 #endif
+#ifdef VERTEX_COLOR
+in vec4 v_color;
+#endif
+#ifdef PBR
+uniform float u_metallic;
+uniform sampler2D u_brdf_lut;  // unit 7: (A, B) by (n.v, roughness)
+#if !defined(ENV_NONE)
+#define PBR_IBL
+uniform vec3 u_sh[9];            // irradiance E(n), the cube's frame, before intensity
+uniform mat3 u_ibl_rotation_t;   // the lookup rule's matrix of the prefiltered cube
+uniform float u_ibl_intensity;
+#endif
+#endif
+#ifdef METALLIC_ROUGHNESS_MAP
+uniform sampler2D u_metallic_roughness_map;  // unit 4
+#endif
+#ifdef MR_UV_TRANSFORM
+uniform mat3 u_metallic_roughness_uv_transform;
+#endif
+#ifdef OCCLUSION_MAP
+uniform sampler2D u_occlusion_map;  // unit 5
+uniform float u_occlusion_strength;
+#endif
+#ifdef OCCLUSION_UV_TRANSFORM
+uniform mat3 u_occlusion_uv_transform;
+#endif
+#ifdef EMISSIVE
+uniform vec3 u_emissive;  // emissiveFactor x emissiveStrength, linear
+#endif
+#ifdef EMISSIVE_MAP
+uniform sampler2D u_emissive_map;  // unit 6
+#endif
+#ifdef EMISSIVE_UV_TRANSFORM
+uniform mat3 u_emissive_uv_transform;
+#endif
 
 uniform bool u_reflective;      // mirror (Parts 3, 4) or texture coordinate as is
 uniform vec3 u_eye;             // eye position in the camera-relative world (the origin)
@@ -56,9 +101,11 @@ uniform samplerCube u_env;      // unit 0
 uniform mat3 u_env_rotation_t;  // transpose(R(q)) of the light's rotation
 uniform float u_env_intensity;
 #endif
-#ifdef ENV_ROUGH
+#if defined(ENV_ROUGH) || defined(PBR_IBL)
 uniform samplerCube u_env_rough;  // unit 3: level i serves roughness i / u_env_rough_max_lod
 uniform float u_env_rough_max_lod;
+#endif
+#if defined(ENV_ROUGH) || defined(PBR)
 uniform float u_roughness;
 #endif
 #ifdef EXPOSURE
@@ -108,6 +155,48 @@ vec2 normalUv() {
 }
 #endif
 
+#ifdef METALLIC_ROUGHNESS_MAP
+vec2 metallicRoughnessUv() {
+#ifdef MR_UV1
+  vec2 uv = v_texcoord1;
+#else
+  vec2 uv = v_texcoord0;
+#endif
+#ifdef MR_UV_TRANSFORM
+  uv = (u_metallic_roughness_uv_transform * vec3(uv, 1.0)).xy;
+#endif
+  return uv;
+}
+#endif
+
+#ifdef OCCLUSION_MAP
+vec2 occlusionUv() {
+#ifdef OCCLUSION_UV1
+  vec2 uv = v_texcoord1;
+#else
+  vec2 uv = v_texcoord0;
+#endif
+#ifdef OCCLUSION_UV_TRANSFORM
+  uv = (u_occlusion_uv_transform * vec3(uv, 1.0)).xy;
+#endif
+  return uv;
+}
+#endif
+
+#ifdef EMISSIVE_MAP
+vec2 emissiveUv() {
+#ifdef EMISSIVE_UV1
+  vec2 uv = v_texcoord1;
+#else
+  vec2 uv = v_texcoord0;
+#endif
+#ifdef EMISSIVE_UV_TRANSFORM
+  uv = (u_emissive_uv_transform * vec3(uv, 1.0)).xy;
+#endif
+  return uv;
+}
+#endif
+
 #ifdef ENV_BUILTIN
 // The built-in default environment, computed here with no texture: a blue sky fading to a
 // pale horizon, a brown ground with a checker of 22.5-degree cells, and a small sun toward
@@ -147,6 +236,46 @@ vec3 environment(vec3 d) {
 vec3 environmentRough(vec3 d) {
   vec3 c = u_env_rotation_t * vec3(-d.x, d.y, d.z);
   return u_env_intensity * textureLod(u_env_rough, c, u_roughness * u_env_rough_max_lod).rgb;
+}
+#endif
+
+#ifdef PBR
+// Irradiance E(n) of the environment (before its intensity): the nine coefficients of
+// conventions.md (Ramamoorthi and Hanrahan's real basis, no Condon-Shortley phase) at the
+// direction the lookup rule gives n in the cube's frame. ENV_NONE: a uniform light of the
+// background colour, E = pi * colour.
+vec3 irradiance(vec3 n) {
+#ifdef PBR_IBL
+  vec3 c = u_ibl_rotation_t * vec3(-n.x, n.y, n.z);
+  vec3 e = u_sh[0] * 0.282094792
+         + u_sh[1] * (0.488602512 * c.y) + u_sh[2] * (0.488602512 * c.z) + u_sh[3] * (0.488602512 * c.x)
+         + u_sh[4] * (1.092548431 * c.x * c.y) + u_sh[5] * (1.092548431 * c.y * c.z)
+         + u_sh[6] * (0.315391565 * (3.0 * c.z * c.z - 1.0)) + u_sh[7] * (1.092548431 * c.x * c.z)
+         + u_sh[8] * (0.546274215 * (c.x * c.x - c.y * c.y));
+  return u_ibl_intensity * max(e, vec3(0.0));  // nine terms ring below 0 behind a bright light
+#else
+  return 3.14159265358979 * u_background_linear;
+#endif
+}
+
+// The specular light arriving along `dir` for roughness r: the environment itself at r = 0
+// (the worksheet's mirror lookup, so that a white metal mirror is Part 3), else the prefiltered
+// levels, read with the same lookup rule.
+vec3 specularLight(vec3 dir, float r) {
+#ifdef PBR_IBL
+  vec3 rough = u_ibl_intensity *
+      textureLod(u_env_rough, u_ibl_rotation_t * vec3(-dir.x, dir.y, dir.z), r * u_env_rough_max_lod).rgb;
+#ifdef METALLIC_ROUGHNESS_MAP
+  // r varies per texel: both read outside any branch (implicit derivatives need uniform flow).
+  vec3 mirror = environment(dir);
+  return r > 0.0 ? rough : mirror;
+#else
+  if (u_roughness > 0.0) return rough;  // a uniform: one lookup
+  return environment(dir);
+#endif
+#else
+  return environment(dir);
+#endif
 }
 #endif
 
@@ -239,6 +368,9 @@ void main() {
 #ifdef HAS_BASE_COLOR_MAP
     base *= texture(u_base_color_map, baseColorUv());
 #endif
+#ifdef VERTEX_COLOR
+    base *= v_color;
+#endif
 #if defined(ALPHA_MASK)
     if (base.a < u_alpha_cutoff) discard;
 #elif defined(ALPHA_BLEND)
@@ -247,6 +379,33 @@ void main() {
     dir = reflect(v, n);
 #ifdef UNLIT
     color = base.rgb;  // linear; the one encode below
+#elif defined(PBR)
+    // glTF 2.0 Appendix B under image-based light, split sum (docs/pbr.md).
+    float metallic = u_metallic, roughness = u_roughness;
+#ifdef METALLIC_ROUGHNESS_MAP
+    vec4 mr = texture(u_metallic_roughness_map, metallicRoughnessUv());
+    metallic *= mr.b;
+    roughness *= mr.g;
+#endif
+    metallic = clamp(metallic, 0.0, 1.0);
+    roughness = clamp(roughness, 0.0, 1.0);
+    float n_v = clamp(dot(n, -v), 0.0, 1.0);
+    vec2 ab = texture(u_brdf_lut, vec2(n_v, roughness)).rg;
+    vec3 f0 = mix(vec3(0.04), base.rgb, metallic);
+    vec3 specular = specularLight(dir, roughness) * (f0 * ab.x + ab.y);
+    // The dielectric's diffuse takes what its Fresnel term leaves (1 - F); the metal has none.
+    vec3 diffuse = base.rgb * (1.0 - metallic) * (1.0 - (0.04 * ab.x + ab.y)) * irradiance(n) / 3.14159265358979;
+    color = diffuse + specular;
+#ifdef OCCLUSION_MAP
+    color *= 1.0 + u_occlusion_strength * (texture(u_occlusion_map, occlusionUv()).r - 1.0);
+#endif
+#ifdef EMISSIVE
+    vec3 emissive = u_emissive;
+#ifdef EMISSIVE_MAP
+    emissive *= texture(u_emissive_map, emissiveUv()).rgb;
+#endif
+    color += emissive;
+#endif
 #elif defined(ENV_ROUGH)
     color = environmentRough(dir) * base.rgb;
 #else

@@ -1,6 +1,6 @@
 // preview.vert: the one vertex shader of the mesh and the background quad.
 // Defines honoured: HAS_TEXCOORD (a_texcoord0 is read), HAS_TEXCOORD1 (a_texcoord1 is read),
-// HAS_TANGENT (a_tangent is read), BENCH_PER_VERTEX_NORMALS (benchmark only: the normal is
+// HAS_TANGENT (a_tangent is read), VERTEX_COLOR (a_color, COLOR_0, is read), BENCH_PER_VERTEX_NORMALS (benchmark only: the normal is
 // normalised here instead of per fragment).
 // World positions are camera-relative (the eye is subtracted on the CPU in double).
 layout(location = 0) in vec3 a_position;
@@ -16,6 +16,10 @@ out vec4 v_tangent;
 #ifdef HAS_TEXCOORD1
 layout(location = 4) in vec2 a_texcoord1;
 out vec2 v_texcoord1;
+#endif
+#ifdef VERTEX_COLOR
+layout(location = 5) in vec4 a_color;
+out vec4 v_color;
 #endif
 
 uniform mat4 u_model;          // object to camera-relative world (identity for the quad)
@@ -47,5 +51,8 @@ void main() {
 #endif
 #ifdef HAS_TEXCOORD1
   v_texcoord1 = a_texcoord1;
+#endif
+#ifdef VERTEX_COLOR
+  v_color = a_color;
 #endif
 }

@@ -11,7 +11,7 @@ set_target_properties(gp_glad PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The plan: render settings and shader variants from the options and the scene. No GL header:
 # the CPU-only code (options, info, the CPU reference) includes this, not the renderer.
-add_library(gp_plan STATIC plan/settings.cpp)
+add_library(gp_plan STATIC plan/settings.cpp plan/environment_prep.cpp)
 target_include_directories(gp_plan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(gp_plan PRIVATE ${GP_WARNINGS})
 target_link_libraries(gp_plan PUBLIC gp_loader glm::glm)

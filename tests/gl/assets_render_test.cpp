@@ -33,7 +33,7 @@ CameraPose poseOf(const Scene& s) {
 }
 
 RenderSettings settings(int part, BackgroundMode bg = BackgroundMode::Env, glm::vec3 color = glm::vec3(0.0f)) {
-  RenderSettings rs;
+  RenderSettings rs = test::worksheetSettings();
   rs.part = part;
   rs.background = {bg, color};
   return rs;

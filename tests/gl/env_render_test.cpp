@@ -64,7 +64,7 @@ class EnvRender : public ::testing::Test {
     background_only_.instances.clear();
   }
   int backgroundFace(glm::dvec3 dir, double rotate_deg) {
-    RenderSettings s;
+    RenderSettings s = test::worksheetSettings();
     s.part = 2;
     s.env_rotate_deg = rotate_deg;
     return faceOf(centrePixel(background_only_, s, lookAlong(dir)).data());
@@ -87,7 +87,7 @@ TEST_F(EnvRender, EnvRotateSense) {
 // The background and the mirror turn together: the sphere's centre, seen from +Z, reflects
 // +Z (pz) before and, after --env-rotate 90, what was toward -X (px).
 TEST_F(EnvRender, ReflectionsTurnWithTheBackground) {
-  RenderSettings s;
+  RenderSettings s = test::worksheetSettings();
   s.part = 3;
   EXPECT_EQ(faceOf(centrePixel(scene_, s, fromPlusZ()).data()), 4);
   s.env_rotate_deg = 90.0;
@@ -108,7 +108,7 @@ TEST_F(EnvRender, EnvRotateComposesWithTheLightRotation) {
 // The fixture's full-value red (upper half of px, seen toward -X slightly up) is linear 1.0.
 TEST_F(EnvRender, ExposureAndToneMapActBeforeTheEncode) {
   const CameraPose pose = lookAlong(glm::normalize(glm::dvec3(-1, 0.2, 0)));
-  RenderSettings s;
+  RenderSettings s = test::worksheetSettings();
   s.part = 2;
   const auto plain = centrePixel(background_only_, s, pose);
   EXPECT_GE(plain[0], 254);
@@ -158,7 +158,7 @@ Environment solidLevels(Environment env, int levels, glm::vec3 rough_colour) {
 TEST_F(EnvRender, RoughMetalsReadThePrefilteredLevels) {
   Scene rough = scene_;
   rough.environment = solidLevels(*scene_.environment, 5, {0.0f, 0.5f, 0.0f});
-  RenderSettings s;
+  RenderSettings s = test::worksheetSettings();
   s.part = 3;
   std::string err;
   const test::Pixels mirror = test::render(rough, s, fromPlusZ(), 32, 32, &err);
@@ -191,7 +191,7 @@ TEST_F(EnvRender, EightBitLightMipsAreUsable) {
     rough.environment->rough_levels.push_back(std::move(level));
   }
   rough.materials[0].roughness_factor = 1.0f;
-  RenderSettings s;
+  RenderSettings s = test::worksheetSettings();
   s.part = 3;
   s.roughness = true;
   const auto grey = centrePixel(rough, s, fromPlusZ());
@@ -219,7 +219,7 @@ TEST(EnvPanoramaRender, PanoramaFileFeedsTheLookup) {
   EXPECT_EQ(scene.environment->faces[0].width, w / 4) << "default face size: width / 4";
   EXPECT_TRUE(scene.environment->faces[0].isFloat());
   scene.instances.clear();
-  RenderSettings s;
+  RenderSettings s = test::worksheetSettings();
   s.part = 2;
   const auto minus_z = centrePixel(scene, s, lookAlong({0, 0, -1}));
   EXPECT_GE(minus_z[0], 250);

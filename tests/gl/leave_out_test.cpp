@@ -22,7 +22,7 @@ void renderOnce(const Scene& scene, int part, Frame* s) {
   ASSERT_TRUE(test::ensureContext());
   std::string err;
   ASSERT_TRUE(s->renderer.init(&err)) << err;
-  RenderSettings rs;
+  RenderSettings rs = test::worksheetSettings();
   rs.part = part;
   ASSERT_TRUE(s->renderer.setScene(scene, rs, &err)) << err;
   OffscreenTarget target;

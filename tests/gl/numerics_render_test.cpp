@@ -17,6 +17,7 @@
 
 #include "gl_support.h"
 #include "loader.h"
+#include "plan/environment_prep.h"
 #include "render/offscreen.h"
 
 namespace gp {
@@ -70,7 +71,7 @@ Audit renderAudit(const Scene& scene, RenderSettings settings, const CameraPose&
 constexpr const char* kNtm = "tests/data/NormalTangentMirrorTest/NormalTangentMirrorTest.glb";
 
 RenderSettings mirrorSettings(TangentFrameRequest frame = TangentFrameRequest::Auto) {
-  RenderSettings s;
+  RenderSettings s = test::worksheetSettings();
   s.part = 4;
   s.background.mode = BackgroundMode::Transparent;  // alpha 0 marks uncovered pixels
   s.tangent_frame = frame;
@@ -447,7 +448,7 @@ TEST(NumericsBackground, SameBackgroundForAnEyeAt1e7) {
   for (const char* file : {"tests/data/orientation/orientation.gltf", "samples/worksheet/worksheet.gltf"}) {
     Scene scene = test::loadSource(file);
     scene.instances.clear();
-    RenderSettings s;
+    RenderSettings s = test::worksheetSettings();
     s.part = 2;
     CameraPose near_origin = lookAt({0, 0, 0}, {0.3, -0.2, -1}, {0, 1, 0}, 70.0, 0.1, 100.0);
     CameraPose far_away = near_origin;
@@ -489,7 +490,7 @@ Scene twoSpheres(glm::dvec3 ca, double ra, glm::dvec3 cb, double rb) {
 // test on it would hide everything.)
 TEST(NumericsBackground, QuadNeverHidesGeometry) {
   Scene scene = twoSpheres({0, 0, -90}, 5, {0, 100, 0}, 1);
-  RenderSettings s;
+  RenderSettings s = test::worksheetSettings();
   s.part = 3;
   const CameraPose pose = lookAt({0, 0, 0}, {0, 0, -1}, {0, 1, 0}, 30.0, 0.1, 100.0);
   const Audit a = renderAudit(scene, s, pose, 32, 32, AuditOutput::LinearColor);
@@ -502,7 +503,7 @@ TEST(NumericsBackground, QuadNeverHidesGeometry) {
 // Reversed-Z with a 32F depth buffer: near 1e-6, far 1e9. An object at 100 renders, a nearer
 // one hides a farther one 0.5 units behind it, and an object next to the far plane renders.
 TEST(NumericsDepth, NearOneMillionthFarOneBillion) {
-  RenderSettings s;
+  RenderSettings s = test::worksheetSettings();
   s.part = 3;
   s.background.mode = BackgroundMode::Transparent;
   const CameraPose pose = lookAt({0, 0, 0}, {0, 0, -1}, {0, 1, 0}, 2.0, 1e-6, 1e9);
@@ -623,7 +624,7 @@ TEST(NumericsTextures, NormalMapIsLinearAndEnvironmentTrilinear) {
   Scene scene = test::loadSource("samples/worksheet/worksheet.gltf");
   Renderer r;
   std::string err;
-  ASSERT_TRUE(r.init(&err) && r.setScene(scene, RenderSettings{}, &err)) << err;
+  ASSERT_TRUE(r.init(&err) && r.setScene(scene, test::worksheetSettings(), &err)) << err;
   const int image = scene.materials[0].normal_texture.image;
   ASSERT_NE(r.textureId(image), 0u);
   glBindTexture(GL_TEXTURE_2D, r.textureId(image));
@@ -689,7 +690,7 @@ TEST(NumericsTextures, HalfTexelsGiveNoNan) {
 TEST(NumericsTextures, SeamlessCubeMapAtAFaceEdge) {
   Scene scene = test::loadSource("tests/data/orientation/orientation.gltf");
   scene.instances.clear();
-  RenderSettings s;
+  RenderSettings s = test::worksheetSettings();
   s.part = 2;
   const CameraPose pose = lookAt({0, 0, 0}, glm::normalize(glm::dvec3(-1, 0.3, 1)), {0, 1, 0}, 4.0, 0.1, 10.0);
   const Audit a = renderAudit(scene, s, pose, 64, 64, AuditOutput::LinearColor);
@@ -779,7 +780,7 @@ TEST(NumericsNanAudit, SamplesAndExtremesHaveNoNanOrInf) {
                                     TangentFrameRequest::Gltf})
         for (AuditOutput out : {AuditOutput::LinearColor, AuditOutput::Reflection}) {
           if (part < 4 && f != TangentFrameRequest::Auto) continue;
-          RenderSettings s;
+          RenderSettings s = test::worksheetSettings();
           s.part = part;
           s.tangent_frame = f;
           const Audit a = renderAudit(scene, s, poses[0].pose, 64, 64, out);
@@ -796,7 +797,7 @@ TEST(NumericsNanAudit, SamplesAndExtremesHaveNoNanOrInf) {
   for (const Cam& c : cams)
     for (AuditOutput out : {AuditOutput::LinearColor, AuditOutput::Reflection}) {
       const CameraPose pose = lookAt({0.3, 0.2, 3}, {0, 0, 0}, {0, 1, 0}, c.fov, c.znear, c.zfar);
-      const Audit a = renderAudit(ws, RenderSettings{}, pose, c.w, c.h, out);
+      const Audit a = renderAudit(ws, test::worksheetSettings(), pose, c.w, c.h, out);
       ++renders;
       EXPECT_EQ(a.nonFinite(), 0) << "fov " << c.fov << " near " << c.znear << " far " << c.zfar;
     }
@@ -843,6 +844,17 @@ TEST(NumericsNanAudit, EveryLoadableTestSceneHasNoNanOrInf) {
   namespace fs = std::filesystem;
   const std::set<std::string> drawn = {
       "samples/hdr/hdr.gltf", "samples/nissibeach/nissibeach.gltf", "samples/rough/rough.gltf",
+      "samples/pbr/pbr_dielectric_r000.gltf",
+      "samples/pbr/pbr_dielectric_r025.gltf",
+      "samples/pbr/pbr_dielectric_r050.gltf",
+      "samples/pbr/pbr_dielectric_r075.gltf",
+      "samples/pbr/pbr_dielectric_r100.gltf",
+      "samples/pbr/pbr_metal_r000.gltf",
+      "samples/pbr/pbr_metal_r025.gltf",
+      "samples/pbr/pbr_metal_r050.gltf",
+      "samples/pbr/pbr_metal_r075.gltf",
+      "samples/pbr/pbr_metal_r100.gltf",
+      "samples/pbr/pbr_spheres.gltf",
       "samples/worksheet/worksheet.gltf", "tests/data/assets/alpha.gltf", "tests/data/assets/double_sided.gltf",
       "tests/data/assets/mirrored.gltf", "tests/data/assets/no_scenes.gltf", "tests/data/assets/ortho_camera.gltf",
       "tests/data/assets/points_lines.gltf", "tests/data/assets/quad_modes.gltf",
@@ -866,7 +878,9 @@ TEST(NumericsNanAudit, EveryLoadableTestSceneHasNoNanOrInf) {
         << "a scene this test does not name: add it to one of its lists";
     Scene scene;
     LoadError e;
-    const bool loaded = loadScene(std::string(GP_SOURCE_DIR) + "/" + file, LoadOptions{}, &scene, &e);
+    LoadOptions lo;
+    lo.shading = Shading::Pbr;  // decodes the pbr maps too, for the pbr passes below
+    const bool loaded = loadScene(std::string(GP_SOURCE_DIR) + "/" + file, lo, &scene, &e);
     if (refused.count(file)) {
       EXPECT_FALSE(loaded);
       continue;
@@ -877,11 +891,19 @@ TEST(NumericsNanAudit, EveryLoadableTestSceneHasNoNanOrInf) {
     ASSERT_FALSE(scene.instances.empty());
     ASSERT_TRUE(selectCameras(scene, "", 1.0, &poses, &err)) << err;
     ++scenes;
-    for (int part : {2, 4})
+    // The worksheet path in Parts 2 and 4, and the pbr shading (docs/pbr.md) in Parts 3 and 4
+    // with its environment prepared as the front ends do.
+    Scene pbr_scene = scene;
+    RenderSettings pbr = test::worksheetSettings();
+    pbr.shading = Shading::Pbr;
+    PrepareInfo prep;
+    prepareEnvironment(&pbr_scene, pbr, PrepareOptions{}, &prep);
+    for (int pass : {2, 4, -3, -4})
       for (AuditOutput out : {AuditOutput::LinearColor, AuditOutput::Reflection}) {
-        RenderSettings s;
+        const int part = pass < 0 ? -pass : pass;
+        RenderSettings s = pass < 0 ? pbr : test::worksheetSettings();
         s.part = part;
-        const Audit a = renderAudit(scene, s, poses[0].pose, 48, 48, out);
+        const Audit a = renderAudit(pass < 0 ? pbr_scene : scene, s, poses[0].pose, 48, 48, out);
         ++renders;
         EXPECT_EQ(a.nonFinite(), 0) << file << " part " << part << " audit " << int(out);
       }

@@ -38,7 +38,7 @@ class Orientation : public ::testing::Test {
     scene_.instances.clear();  // background only: the sphere would cover the view
   }
   int background(glm::dvec3 dir, glm::dvec3 up, bool* upper, int* r = nullptr) {
-    RenderSettings s;
+    RenderSettings s = test::worksheetSettings();
     s.part = 2;
     std::string err;
     test::Pixels px = test::render(scene_, s, lookAlong(dir, up), 16, 16, &err);
@@ -103,7 +103,7 @@ TEST(OrientationMirror, CentreReflectsBehindTheCamera) {
     pose.camera.znear = 0.1;
     pose.camera.zfar = 100.0;
     pose.world = glm::inverse(glm::lookAt(glm::dvec3(0, 0, 4.0 * side), glm::dvec3(0.0), glm::dvec3(0, 1, 0)));
-    RenderSettings s;
+    RenderSettings s = test::worksheetSettings();
     s.part = 3;
     std::string err;
     test::Pixels px = test::render(scene, s, pose, 64, 64, &err);

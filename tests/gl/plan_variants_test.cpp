@@ -16,7 +16,7 @@
 #include "gl_support.h"
 #include "loader.h"
 #include "options.h"
-#include "prefilter.h"
+#include "plan/environment_prep.h"
 #include "render/renderer.h"
 #include "run_cli.h"
 
@@ -80,24 +80,24 @@ bool compiledVariants(const std::string& scene, const std::string& args, std::se
   a.push_back(scene);
   Options o;
   EXPECT_EQ(parseOptions(a, &o, false), "");
+  const RenderSettings rs = renderSettings(o);
   LoadOptions lo;
   lo.scene = o.scene;
   lo.env = o.env;
   lo.env_size = o.env_size;
-  lo.env_mips = o.roughness;
+  planLoad(rs, &lo);
   Scene s;
   LoadError le;
   if (!loadScene(scene, lo, &s, &le)) return false;
-  if (o.roughness && s.env_kind == EnvKind::Cube && s.environment) {
-    PrefilterOptions po;
-    po.cache_dir = std::string(GP_BINARY_DIR) + "/plan-variants-prefilter";
-    PrefilterInfo info;
-    prefilterEnvironment(&*s.environment, po, &info);
-  }
+  // As every front end: the prefiltered levels, irradiance and BRDF table that the plan asks for.
+  PrepareOptions po;
+  po.cache_dir = std::string(GP_BINARY_DIR) + "/plan-variants-prefilter";
+  PrepareInfo info;
+  prepareEnvironment(&s, rs, po, &info);
   Renderer renderer;  // a fresh one: compiledKeys() lists every variant it ever compiled
   std::string err;
   EXPECT_TRUE(renderer.init(&err)) << err;
-  EXPECT_TRUE(renderer.setScene(s, renderSettings(o), &err)) << scene << ": " << err;
+  EXPECT_TRUE(renderer.setScene(s, rs, &err)) << scene << ": " << err;
   for (const ShaderKey& k : renderer.compiledKeys()) out->insert(joined(k));
   return true;
 }
@@ -124,7 +124,9 @@ INSTANTIATE_TEST_SUITE_P(Options, PlanVariants,
                          ::testing::Values("", "--part 1", "--part 2", "--part 3", "--part 4 --tangent-frame worksheet",
                                            "--part 4 --tangent-frame uv", "--exposure 1 --tonemap neutral",
                                            "--tonemap clamp --background none", "--part 1 --background env",
-                                           "--roughness", "--roughness --part 2 --exposure -1", "--env none"),
+                                           "--roughness", "--roughness --part 2 --exposure -1", "--env none",
+                                           "--shading worksheet", "--shading pbr", "--shading pbr --part 3",
+                                           "--shading pbr --env none", "--shading pbr --roughness --exposure 1"),
                          [](const auto& info) { return "options" + std::to_string(info.index); });
 
 }  // namespace

@@ -32,7 +32,7 @@ TEST(ReferenceAgreement, BuiltinSkyMatchesTheShader) {
   scene.env_kind = EnvKind::BuiltIn;
   scene.environment.reset();
   scene.instances.clear();
-  RenderSettings s;
+  RenderSettings s = test::worksheetSettings();
   s.part = 2;
   int checked = 0;
   const glm::dvec3 sun = glm::normalize(glm::dvec3(0.5, 0.6, 0.62));
@@ -83,7 +83,7 @@ TEST_P(Agreement, GlMatchesTheReferenceAtTheStatedTolerance) {
   std::vector<NamedPose> poses;
   std::string err;
   ASSERT_TRUE(selectCameras(scene, "", 1.0, &poses, &err)) << err;
-  RenderSettings s;
+  RenderSettings s = test::worksheetSettings();
   s.part = c.part;
   s.background.mode = c.part == 1 ? BackgroundMode::Color : BackgroundMode::Env;
   s.exposure = c.exposure;

@@ -24,6 +24,14 @@ struct Pixels {
 Pixels render(const Scene& scene, const RenderSettings& settings, const CameraPose& pose, int width,
               int height, std::string* err);
 
+// The worksheet path's settings (--shading worksheet): what the tests of Parts 1-4 pin, since
+// --shading auto would shade their non-mirror materials with the pbr model.
+inline RenderSettings worksheetSettings() {
+  RenderSettings s;
+  s.shading = Shading::Worksheet;
+  return s;
+}
+
 // Loads a file relative to the source tree; fails the calling test on an error.
 Scene loadSource(const std::string& relative_path, const std::string& env = "");
 

@@ -112,11 +112,20 @@ std::string sceneInfoJson(const Scene& scene, const Options& options) {
       e["alpha_mode"] = alphaName(mat ? mat->alpha_mode : AlphaMode::Opaque);
       e["double_sided"] = mat && mat->double_sided;
       e["tangent_frame"] = frameName(frame);
+      e["shading"] = key.pbr ? "pbr" : "worksheet";
       e["shader_defines"] = defineList(key.defines());
       prims.push_back(e);
     }
   j["part"] = options.part;
+  j["shading"] = settings.shading == Shading::Pbr ? "pbr" : settings.shading == Shading::Worksheet ? "worksheet" : "auto";
   j["primitives"] = prims;
+  // What the variants read of the environment (environmentNeeds): uploaded or computed only
+  // where true.
+  const EnvironmentNeeds needs = environmentNeeds(scene, settings);
+  j["environment_data"] = {{"irradiance_sh", needs.irradiance_sh},
+                           {"brdf_table", needs.brdf_table},
+                           {"prefiltered_cube", needs.prefiltered},
+                           {"builtin_sky_baked", needs.builtin_cube}};
   j["background_shader_defines"] = backgroundPass(scene.env_kind, settings)
                                        ? defineList(backgroundShaderKey(scene.env_kind, settings).defines())
                                        : Json(nullptr);

@@ -33,6 +33,7 @@
 #include "sandbox.h"
 #include "supervisor.h"
 #include "platform/headless_context.h"
+#include "plan/environment_prep.h"
 #include "prefilter.h"
 #include "reference/cpu_renderer.h"
 #include "render/offscreen.h"
@@ -442,7 +443,8 @@ class Headless {
     plan.read = {in.string(), fs::weakly_canonical(in, ec).parent_path().string()};
     if (!o_.env.empty() && o_.env != "none") plan.read.push_back(o_.env);
     if (!o_.reference.empty()) plan.read.push_back(o_.reference);
-    if (!o_.no_cache && o_.roughness) plan.read.push_back(defaultCacheDir());
+    if (!o_.no_cache && (o_.roughness || renderSettings(o_).shading != Shading::Worksheet))
+      plan.read.push_back(defaultCacheDir());
     for (const std::string& p : sandboxSystemReadPaths()) plan.read.push_back(p);
     plan.write = workerOutputs(input);
     plan.input = input;
@@ -515,13 +517,13 @@ class Headless {
   }
 
   int renderOne(const std::string& input) {
+    const RenderSettings rs = renderSettings(o_);
     LoadOptions lo;
     lo.scene = o_.scene;
     lo.env = o_.env;
     lo.env_size = o_.env_size;
-    lo.env_mips = o_.roughness;
-    lo.decode_normal_maps = o_.part >= 4;
-    lo.decode_base_color = o_.part >= 3;
+    // The decode flags from the plan (environment_prep.h): what the chosen shading reads.
+    planLoad(rs, &lo);
     lo.limits = o_.limits;
     Scene scene;
     LoadError le;
@@ -542,13 +544,12 @@ class Headless {
                 << scene.environment->faces[0].width << "x" << scene.environment->faces[0].height << "\n";
     // The CPU reference never creates a GL context.
     if (o_.renderer == "cpu") return renderCpu(input, scene);
-    if (o_.roughness) prefilter(input, &scene);
+    prepare(input, &scene, rs);
     std::string err;
     if (!ensureContext(&err)) {
       std::cerr << input << ": " << err << "\n";
       return kGl;
     }
-    const RenderSettings rs = renderSettings(o_);
     t = Clock::now();
     if (!renderer_.setScene(scene, rs, &err)) {
       std::cerr << input << ": " << err << "\n";
@@ -579,26 +580,39 @@ class Headless {
     return o_.camera == "all" ? withSuffix(out, ".cam" + std::to_string(std::max(np.index, 0))) : out;
   }
 
-  // --roughness: the light's own mips, the cache, or a GGX prefilter computed here.
-  void prefilter(const std::string& input, Scene* scene) {
-    if (scene->env_kind != EnvKind::Cube || !scene->environment) {
-      if (o_.verbosity >= 1 && scene->env_kind == EnvKind::BuiltIn)
-        std::cerr << "warning: " << input << ": --roughness needs a cube environment; the built-in sky stays a mirror\n";
-      return;
-    }
-    PrefilterOptions po;
+  // What the variants read of the environment (the plan's environmentNeeds): the prefiltered
+  // levels (the light's own mips, the cache, or a GGX prefilter computed here), the irradiance
+  // coefficients and the BRDF table, all in prepareEnvironment (environment_prep.h).
+  void prepare(const std::string& input, Scene* scene, const RenderSettings& rs) {
+    if (o_.roughness && scene->env_kind == EnvKind::BuiltIn && o_.verbosity >= 1)
+      std::cerr << "warning: " << input << ": --roughness needs a cube environment; the built-in sky stays a mirror\n";
+    PrepareOptions po;
     if (!o_.no_cache) po.cache_dir = defaultCacheDir();
-    PrefilterInfo info;
-    const auto t = Clock::now();
-    prefilterEnvironment(&*scene->environment, po, &info);
-    timings_.add("prefilter", msSince(t));
-    if (o_.verbosity >= 2)
+    PrepareInfo info;
+    prepareEnvironment(scene, rs, po, &info);
+    // One key for the whole preparation of the light (prefilter, irradiance, BRDF table).
+    if (info.needs.prefiltered || info.needs.irradiance_sh || info.needs.brdf_table)
+      timings_.add("prefilter", info.prefilter_ms + info.irradiance_ms + info.brdf_ms);
+    if (o_.verbosity < 2) return;
+    const PrefilterInfo& pi = info.prefilter;
+    if (info.prefiltered)
       std::cerr << "gltf-preview: prefiltered environment: "
-                << (info.from_cache ? "read from " + info.cache_file
-                                    : info.computed ? (info.cache_file.empty() ? std::string("computed, not cached")
-                                                                               : "computed, cached in " + info.cache_file)
-                                                    : std::string("the light's own mips"))
+                << (info.builtin_baked ? std::string("the built-in sky baked into 128-pixel faces, ") : std::string())
+                << (pi.from_cache ? "read from " + pi.cache_file
+                                  : pi.computed ? (pi.cache_file.empty() ? std::string("computed, not cached")
+                                                                         : "computed, cached in " + pi.cache_file)
+                                                : std::string("the light's own mips"))
                 << "\n";
+    if (*info.irradiance)
+      std::cerr << "gltf-preview: irradiance coefficients: "
+                << (std::string(info.irradiance) == "light" ? std::string("the light's irradianceCoefficients")
+                    : std::string(info.irradiance) == "cache" ? "read from " + info.irradiance_cache_file
+                    : info.irradiance_cache_file.empty()       ? std::string("projected from the faces, not cached")
+                                                               : "projected from the faces, cached in " + info.irradiance_cache_file)
+                << "\n";
+    if (info.needs.brdf_table)
+      std::cerr << "gltf-preview: BRDF table " << kBrdfTableSize << "x" << kBrdfTableSize << ", " << kBrdfTableSamples
+                << " samples: " << (info.brdf_from_cache ? "read from the cache" : "computed") << "\n";
   }
 
   std::string outputPath(const std::string& input) const {

@@ -128,7 +128,9 @@ std::string pixelOptionsHash(const Options& o, const std::string& version) {
                               {"backend", o.backend}, {"renderer", o.renderer},
                               {"env_size", o.env_size}, {"env_rotate", o.env_rotate},
                               {"exposure", o.exposure}, {"tonemap", int(o.tone_map)},
-                              {"roughness", o.roughness}};
+                              {"roughness", o.roughness},
+                              // --shading as it resolves (an explicit --part means worksheet).
+                              {"shading", int(renderSettings(o).shading)}, {"spp", o.spp}};
   return hex(stableHash(key.dump()));
 }
 

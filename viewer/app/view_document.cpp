@@ -86,6 +86,12 @@ std::vector<std::string> sceneDependencies(const std::string& path) {
   return out;
 }
 
+void ViewDocument::prepare(const RenderSettings& settings, const PrepareOptions& options) {
+  if (!current_) return;
+  PrepareInfo info;
+  prepareEnvironment(current_.get(), settings, options, &info);
+}
+
 bool ViewDocument::load(const std::string& path, const std::string& env) {
   if (path.empty()) {
     error_ = "no scene file";

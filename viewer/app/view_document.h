@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "loader.h"
+#include "plan/environment_prep.h"
 #include "prefilter.h"
 
 namespace gp {
@@ -41,6 +42,11 @@ class ViewDocument {
     prefilter_ = true;
     prefilter_options_ = options;
   }
+
+  // The environment data the current scene's variants read under `settings` (the plan's
+  // environmentNeeds: prefiltered levels, irradiance coefficients, the BRDF table), prepared as
+  // `render` does (prepareEnvironment); a no-op for what is already there.
+  void prepare(const RenderSettings& settings, const PrepareOptions& options);
 
   // Loads `path` with environment `env` ("" = the file's own, "none", or a folder). On success
   // the new scene replaces the current one (which is kept as previous()) and error() is cleared;

@@ -43,8 +43,8 @@ Usage:
   gltf-preview view SCENE [options] [--screenshot FILE --frames N] [--resize WxH]
 
 Takes the shared options of `gltf-preview render` (--size, --scene, --camera, --part,
---tangent-frame, --env, --env-size, --env-rotate, --exposure, --tonemap, --roughness,
---no-cache, --background, --ssaa, --msaa, --limit, --timings, -q, -v), with its defaults; the
+--shading, --tangent-frame, --env, --env-size, --env-rotate, --exposure, --tonemap,
+--roughness, --no-cache, --background, --ssaa, --msaa, --limit, --timings, -q, -v), with its defaults; the
 others (the outputs, --reference, the batch and worker options, --backend, --renderer) are
 refused by name (exit 1).
 While the camera moves (or the scene reloads, or a key changes the picture) the window draws
@@ -71,7 +71,8 @@ const char* kKeysText = R"(Keys and mouse:
   F                   frame the scene (keep the direction)
   R                   reset to the current camera's own pose
   C                   next camera: the scene's glTF cameras, then the auto camera
-  1 2 3 4             worksheet part
+  1 2 3 4             worksheet part (with shading auto: the worksheet path, as --part N)
+  P                   shading: auto -> worksheet -> pbr (--shading)
   B                   background on / off (environment or the background colour)
   N                   bump mapping on / off (Part 4 <-> Part 3)
   T                   tangent frame: auto -> worksheet -> uv -> gltf
@@ -126,6 +127,7 @@ class Viewer {
       if (!o.no_cache) po.cache_dir = defaultCacheDir();
       doc_.prefilterWith(po);
     }
+    if (!o.no_cache) prepare_.cache_dir = defaultCacheDir();
   }
 
   int run();
@@ -137,9 +139,12 @@ class Viewer {
     lo.limits = o.limits;
     lo.env_size = o.env_size;
     lo.env_mips = o.roughness;
-    // Every part can be chosen with a key, so decode what any part reads.
+    // Every part and shading can be chosen with a key, so decode what any of them reads.
     lo.decode_normal_maps = true;
     lo.decode_base_color = true;
+    lo.shading = Shading::Pbr;
+    lo.part = 4;
+    lo.decode_pbr_maps = true;
     return lo;
   }
   bool scripted() const { return o_.frames > 0 || script_.until_reloads > 0; }
@@ -209,6 +214,7 @@ class Viewer {
   bool front_readable_ = false;
   int exit_code_ = kOk;
   std::string error_;  // the last error, shown in the title
+  PrepareOptions prepare_;  // the cache of the environment's preparation (--no-cache: none)
 };
 
 // Anything that changes the picture: back to one sample per pixel until it is still again.
@@ -228,6 +234,7 @@ void Viewer::updateSettings() {
   settings_.background = resolvedBackground(tmp);
   if (!doc_.hasScene()) return;
   std::string err;
+  doc_.prepare(settings_, prepare_);
   renderer_has_scene_ = renderer_.setScene(doc_.scene(), settings_, &err);
   if (!renderer_has_scene_) showError(doc_.path() + ": " + err);
   updateTitle();
@@ -240,9 +247,11 @@ bool Viewer::commitScene(bool first) {
   for (const auto& w : doc_.scene().warnings)
     if (o_.verbosity >= 1) std::cerr << "warning: " << doc_.path() << ": " << w << "\n";
   std::string err;
+  doc_.prepare(settings_, prepare_);
   if (!renderer_.setScene(doc_.scene(), settings_, &err)) {
     const std::string why = doc_.path() + ": " + err;
     doc_.revert(why);
+    doc_.prepare(settings_, prepare_);
     renderer_has_scene_ = doc_.hasScene() && renderer_.setScene(doc_.scene(), settings_, &err);
     showError(why);
     return false;
@@ -299,7 +308,8 @@ void Viewer::updateTitle() {
   std::ostringstream t;
   t << "gltf-preview - " << (doc_.path().empty() ? "(no scene)" : fs::path(doc_.path()).filename().string())
     << " - part " << settings_.part << " - " << camera_.label() << " - tangents "
-    << tangentName(settings_.tangent_frame);
+    << tangentName(settings_.tangent_frame) << " - shading "
+    << (settings_.shading == Shading::Pbr ? "pbr" : settings_.shading == Shading::Worksheet ? "worksheet" : "auto");
   // Which picture is shown, and the time of the last frame of that kind.
   char q[96];
   if (still_)
@@ -468,6 +478,14 @@ void Viewer::onKey(int key) {
   switch (key) {
     case GLFW_KEY_1: case GLFW_KEY_2: case GLFW_KEY_3: case GLFW_KEY_4:
       settings_.part = key - GLFW_KEY_0;
+      // A part chosen explicitly is the worksheet's, as --part N on the command line.
+      if (settings_.shading == Shading::Auto) settings_.shading = Shading::Worksheet;
+      updateSettings();
+      break;
+    case GLFW_KEY_P:
+      settings_.shading = settings_.shading == Shading::Auto        ? Shading::Worksheet
+                          : settings_.shading == Shading::Worksheet ? Shading::Pbr
+                                                                    : Shading::Auto;
       updateSettings();
       break;
     case GLFW_KEY_B: {
@@ -485,6 +503,7 @@ void Viewer::onKey(int key) {
     }
     case GLFW_KEY_N:
       settings_.part = settings_.part == 4 ? 3 : 4;
+      if (settings_.shading == Shading::Auto) settings_.shading = Shading::Worksheet;
       updateSettings();
       break;
     case GLFW_KEY_T:
@@ -721,8 +740,8 @@ std::string takeViewOptions(std::vector<std::string>* args, ViewScript* script) 
       script->drops.push_back(v);
     } else {
       for (const char c : v)
-        if (!std::strchr("1234bntfrcshBNTFRCSH", c))
-          return "--keys " + v + ": '" + std::string(1, c) + "' is not one of 1 2 3 4 B N T F R C S H";
+        if (!std::strchr("1234bntfrcshpBNTFRCSHP", c))
+          return "--keys " + v + ": '" + std::string(1, c) + "' is not one of 1 2 3 4 B N T P F R C S H";
       script->keys += v;
     }
     args->erase(args->begin() + long(i), args->begin() + long(i) + 2);

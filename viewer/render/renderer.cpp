@@ -8,6 +8,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "embedded_shaders.h"
+#include "plan/environment_prep.h"
 #include "srgb.h"
 #include "tangents.h"
 
@@ -132,11 +133,28 @@ Renderer::Program* Renderer::program(const ShaderKey& key, std::string* err) {
   prog.u_env_rough_max_lod = loc("u_env_rough_max_lod");
   prog.u_roughness = loc("u_roughness");
   prog.u_exposure_scale = loc("u_exposure_scale");
+  prog.u_metallic = loc("u_metallic");
+  prog.u_brdf_lut = loc("u_brdf_lut");
+  prog.u_sh = loc("u_sh");
+  prog.u_ibl_rotation_t = loc("u_ibl_rotation_t");
+  prog.u_ibl_intensity = loc("u_ibl_intensity");
+  prog.u_metallic_roughness_map = loc("u_metallic_roughness_map");
+  prog.u_metallic_roughness_uv_transform = loc("u_metallic_roughness_uv_transform");
+  prog.u_occlusion_map = loc("u_occlusion_map");
+  prog.u_occlusion_strength = loc("u_occlusion_strength");
+  prog.u_occlusion_uv_transform = loc("u_occlusion_uv_transform");
+  prog.u_emissive = loc("u_emissive");
+  prog.u_emissive_map = loc("u_emissive_map");
+  prog.u_emissive_uv_transform = loc("u_emissive_uv_transform");
   glUseProgram(p);
   if (prog.u_env >= 0) glUniform1i(prog.u_env, 0);
   if (prog.u_normal_map >= 0) glUniform1i(prog.u_normal_map, 1);
   if (prog.u_base_color_map >= 0) glUniform1i(prog.u_base_color_map, 2);
   if (prog.u_env_rough >= 0) glUniform1i(prog.u_env_rough, 3);
+  if (prog.u_metallic_roughness_map >= 0) glUniform1i(prog.u_metallic_roughness_map, 4);
+  if (prog.u_occlusion_map >= 0) glUniform1i(prog.u_occlusion_map, 5);
+  if (prog.u_emissive_map >= 0) glUniform1i(prog.u_emissive_map, 6);
+  if (prog.u_brdf_lut >= 0) glUniform1i(prog.u_brdf_lut, 7);
   glUseProgram(0);
   shader_compile_ms_ +=
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - compile_start).count();
@@ -246,6 +264,26 @@ bool Renderer::uploadRoughEnvironment(const Environment& env, std::string* err) 
   return true;
 }
 
+bool Renderer::uploadBrdfTable(std::string* err) {
+  // The process's table (environment_prep.h): prepareEnvironment read or computed it with
+  // the front end's cache folder; computed here, uncached, when nothing prepared it.
+  const BrdfTable& t = brdfTable("");
+  brdf_lut_ = gl::makeTexture();
+  glBindTexture(GL_TEXTURE_2D, brdf_lut_.id());
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RG16F, t.size, t.size, 0, GL_RG, GL_FLOAT, t.ab.data());
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  const GLenum e = glGetError();
+  if (e != GL_NO_ERROR) {
+    *err = "GL error " + std::to_string(e) + " while uploading the BRDF table";
+    return false;
+  }
+  return true;
+}
+
 bool Renderer::setScene(const Scene& scene, const RenderSettings& settings, std::string* err) {
   scene_ = &scene;
   settings_ = settings;
@@ -254,15 +292,32 @@ bool Renderer::setScene(const Scene& scene, const RenderSettings& settings, std:
   textures_.clear();
   env_cube_.reset();
   env_rough_.reset();
+  brdf_lut_.reset();
+  // What the variants read, decided by the plan (settings.h) for the renderer, the front
+  // ends' prepareEnvironment and `info` alike.
+  needs_ = gp::environmentNeeds(scene, settings);
   // The built-in sky reads world directions unflipped: --env-rotate alone, as transpose(Ry).
   env_rotation_t_ = glm::transpose(cubeLookupMatrix(glm::dquat(1.0, 0.0, 0.0, 0.0), settings.env_rotate_deg));
+  // Its baked cube (pbr) is read with the lookup rule of an unrotated light.
+  ibl_rotation_t_ = cubeLookupMatrix(glm::dquat(1.0, 0.0, 0.0, 0.0), settings.env_rotate_deg);
+  ibl_intensity_ = 1.0f;
   if (scene.env_kind == EnvKind::Cube && scene.environment) {
     if (!uploadEnvironment(*scene.environment, err)) return false;
     env_rotation_t_ = cubeLookupMatrix(scene.environment->rotation, settings.env_rotate_deg);
-    if (settings.roughness && !scene.environment->rough_levels.empty() &&
-        !uploadRoughEnvironment(*scene.environment, err))
-      return false;
+    ibl_rotation_t_ = env_rotation_t_;
+    ibl_intensity_ = scene.environment->intensity;
   }
+  if (needs_.prefiltered && scene.environment && !scene.environment->rough_levels.empty() &&
+      !uploadRoughEnvironment(*scene.environment, err))
+    return false;
+  const bool pbr_ibl = needs_.irradiance_sh;
+  if (pbr_ibl && (!scene.environment || scene.environment->rough_levels.empty() || !scene.environment->irradiance_sh)) {
+    *err = "the pbr shading's environment was not prepared (prepareEnvironment: prefiltered levels and irradiance)";
+    return false;
+  }
+  if (pbr_ibl)
+    for (size_t i = 0; i < 9; ++i) sh_[i] = glm::vec3((*scene.environment->irradiance_sh)[i]);
+  if (needs_.brdf_table && !uploadBrdfTable(err)) return false;
   for (const Mesh& mesh : scene.meshes) {
     GpuMesh gm;
     for (const Primitive& prim : mesh.primitives) {
@@ -287,6 +342,7 @@ bool Renderer::setScene(const Scene& scene, const RenderSettings& settings, std:
       attribute(1, 3, prim.normals.data(), prim.normals.size() * sizeof(glm::vec3));
       if (gp.key.texcoord) attribute(2, 2, prim.texcoords0.data(), prim.texcoords0.size() * sizeof(glm::vec2));
       if (gp.key.texcoord1) attribute(4, 2, prim.texcoords1.data(), prim.texcoords1.size() * sizeof(glm::vec2));
+      if (gp.key.vertex_color) attribute(5, 4, prim.colors0.data(), prim.colors0.size() * sizeof(glm::vec4));
       if (!prim.positions.empty()) {
         glm::vec3 lo = prim.positions[0], hi = prim.positions[0];
         for (const auto& v : prim.positions) lo = glm::min(lo, v), hi = glm::max(hi, v);
@@ -314,6 +370,10 @@ bool Renderer::setScene(const Scene& scene, const RenderSettings& settings, std:
       glBindVertexArray(0);
       if (gp.key.normal_map) textureFor(mat->normal_texture.image, false, mat->normal_texture.sampler);
       if (gp.key.base_color_map) textureFor(mat->base_color_texture.image, true, mat->base_color_texture.sampler);
+      if (gp.key.metallic_roughness_map)
+        textureFor(mat->metallic_roughness_texture.image, false, mat->metallic_roughness_texture.sampler);
+      if (gp.key.occlusion_map) textureFor(mat->occlusion_texture.image, false, mat->occlusion_texture.sampler);
+      if (gp.key.emissive_map) textureFor(mat->emissive_texture.image, true, mat->emissive_texture.sampler);
       if (!program(gp.key, err)) return false;
       gm.primitives.push_back(std::move(gp));
     }
@@ -412,8 +472,42 @@ void Renderer::drawPrimitive(const CameraMatrices& camera, const MeshInstance& i
     glUniform1f(p->u_env_rough_max_lod, env_rough_max_lod_);
     glUniform1f(p->u_roughness, std::clamp(mat->roughness_factor, 0.0f, 1.0f));
   }
+  if (gp.key.pbr) drawPbrUniforms(*p, gp, mat);
   glBindVertexArray(gp.vao.id());
   glDrawElements(GL_TRIANGLES, gp.index_count, GL_UNSIGNED_INT, nullptr);
+}
+
+// The pbr model's uniforms and textures (glTF's defaults without a material: metal 1, rough 1).
+void Renderer::drawPbrUniforms(const Program& p, const GpuPrimitive& gp, const Material* mat) {
+  if (p.u_metallic >= 0) glUniform1f(p.u_metallic, mat ? mat->metallic_factor : 1.0f);
+  if (p.u_roughness >= 0) glUniform1f(p.u_roughness, std::clamp(mat ? mat->roughness_factor : 1.0f, 0.0f, 1.0f));
+  if (p.u_brdf_lut >= 0) {
+    glActiveTexture(GL_TEXTURE7);
+    glBindTexture(GL_TEXTURE_2D, brdf_lut_.id());
+  }
+  if (p.u_sh >= 0) glUniform3fv(p.u_sh, 9, glm::value_ptr(sh_[0]));
+  if (p.u_ibl_rotation_t >= 0) glUniformMatrix3fv(p.u_ibl_rotation_t, 1, GL_FALSE, glm::value_ptr(ibl_rotation_t_));
+  if (p.u_ibl_intensity >= 0) glUniform1f(p.u_ibl_intensity, ibl_intensity_);
+  if (p.u_env_rough >= 0) {
+    glActiveTexture(GL_TEXTURE3);
+    glBindTexture(GL_TEXTURE_CUBE_MAP, env_rough_.id());
+    glUniform1f(p.u_env_rough_max_lod, env_rough_max_lod_);
+  }
+  auto bind = [&](bool on, GLenum unit, const TextureRef& t, int transform) {
+    if (!on) return;
+    glActiveTexture(unit);
+    glBindTexture(GL_TEXTURE_2D, textures_.at(t.image).id());
+    if (transform >= 0) glUniformMatrix3fv(transform, 1, GL_FALSE, glm::value_ptr(t.uv_transform));
+  };
+  if (!mat) return;
+  bind(gp.key.metallic_roughness_map, GL_TEXTURE4, mat->metallic_roughness_texture, p.u_metallic_roughness_uv_transform);
+  bind(gp.key.occlusion_map, GL_TEXTURE5, mat->occlusion_texture, p.u_occlusion_uv_transform);
+  bind(gp.key.emissive_map, GL_TEXTURE6, mat->emissive_texture, p.u_emissive_uv_transform);
+  if (p.u_occlusion_strength >= 0) glUniform1f(p.u_occlusion_strength, mat->occlusion_strength);
+  if (p.u_emissive >= 0) {
+    const glm::vec3 e = mat->emissive_factor * mat->emissive_strength;
+    glUniform3fv(p.u_emissive, 1, glm::value_ptr(e));
+  }
 }
 
 void Renderer::draw(const CameraMatrices& camera, unsigned fbo, int width, int height) {

@@ -2,6 +2,7 @@
 // is given. It never learns how its context was made (OSMesa, EGL or a window).
 #pragma once
 
+#include <array>
 #include <map>
 #include <memory>
 #include <string>
@@ -53,12 +54,19 @@ class Renderer {
   unsigned textureId(int image) const;
   unsigned environmentTexture() const { return env_cube_.id(); }
   unsigned roughEnvironmentTexture() const { return env_rough_.id(); }
+  unsigned brdfTableTexture() const { return brdf_lut_.id(); }
+  // What environmentNeeds decided for the current scene (what setScene uploaded).
+  const EnvironmentNeeds& environmentNeeds() const { return needs_; }
 
  private:
   struct Program {
     gl::Program program;
     int u_alpha_cutoff = -1, u_base_color_uv_transform = -1, u_normal_uv_transform = -1;
     int u_env_rough = -1, u_env_rough_max_lod = -1, u_roughness = -1, u_exposure_scale = -1;
+    int u_metallic = -1, u_brdf_lut = -1, u_sh = -1, u_ibl_rotation_t = -1, u_ibl_intensity = -1,
+        u_metallic_roughness_map = -1, u_metallic_roughness_uv_transform = -1, u_occlusion_map = -1,
+        u_occlusion_strength = -1, u_occlusion_uv_transform = -1, u_emissive = -1, u_emissive_map = -1,
+        u_emissive_uv_transform = -1;
     int u_model = -1, u_normal_matrix = -1, u_view_proj = -1, u_mtex = -1, u_reflective = -1,
         u_eye = -1, u_base_color_factor = -1, u_alpha = -1, u_env = -1, u_env_rotation_t = -1,
         u_env_intensity = -1, u_background_linear = -1, u_normal_map = -1, u_normal_scale = -1,
@@ -79,6 +87,8 @@ class Renderer {
   Program* program(const ShaderKey& key, std::string* err);
   bool uploadEnvironment(const Environment& env, std::string* err);
   bool uploadRoughEnvironment(const Environment& env, std::string* err);
+  bool uploadBrdfTable(std::string* err);
+  void drawPbrUniforms(const Program& p, const GpuPrimitive& gp, const Material* mat);
   GLuint textureFor(int image, bool srgb, const Sampler& sampler);
   void drawBackground(const CameraMatrices& camera);
   void drawPrimitive(const CameraMatrices& camera, const MeshInstance& inst, const GpuPrimitive& gp);
@@ -90,8 +100,13 @@ class Renderer {
   std::vector<GpuMesh> meshes_;
   std::map<int, gl::Texture> textures_;  // by image index
   gl::Texture env_cube_;
-  gl::Texture env_rough_;  // the prefiltered levels (--roughness), unit 3
+  gl::Texture env_rough_;  // the prefiltered levels (--roughness, pbr), unit 3
   float env_rough_max_lod_ = 0.0f;
+  gl::Texture brdf_lut_;   // the split-sum table (pbr), unit 7
+  EnvironmentNeeds needs_;
+  std::array<glm::vec3, 9> sh_{};           // irradiance coefficients (pbr), before intensity
+  glm::mat3 ibl_rotation_t_{1.0f};          // the lookup matrix of the prefiltered cube
+  float ibl_intensity_ = 1.0f;
   gl::VertexArray quad_vao_;
   gl::Buffer quad_vbo_;
   glm::mat3 env_rotation_t_{1.0f};

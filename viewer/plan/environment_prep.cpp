@@ -1,0 +1,231 @@
+#include "environment_prep.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+
+#include <unistd.h>
+
+#include "brdf.h"
+#include "panorama.h"
+#include "sh9.h"
+
+namespace gp {
+namespace fs = std::filesystem;
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+constexpr char kBrdfMagic[8] = {'G', 'P', 'B', 'R', 'D', 'F', '1', '\n'};
+constexpr char kShMagic[8] = {'G', 'P', 'S', 'H', '9', 'E', '1', '\n'};
+// Hashed with the faces: a change of the projection's definition renames its cache files.
+constexpr int kShVersion = 1;
+
+// Written beside its final name and renamed, so that a concurrent reader never sees half a file.
+bool writeAtomically(const std::string& path, const char magic[8], const void* data, size_t bytes) {
+  std::error_code ec;
+  fs::create_directories(fs::path(path).parent_path(), ec);
+  const std::string tmp = path + ".tmp" + std::to_string(uint64_t(::getpid()));
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) return false;
+    out.write(magic, 8);
+    out.write(static_cast<const char*>(data), std::streamsize(bytes));
+    if (!out) {
+      out.close();
+      fs::remove(tmp, ec);
+      return false;
+    }
+  }
+  fs::rename(tmp, path, ec);
+  if (ec) fs::remove(tmp, ec);
+  return !ec;
+}
+
+// Exactly `bytes` after the magic, or false.
+bool readExactly(const std::string& path, const char magic[8], void* data, size_t bytes) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  char m[8];
+  if (!in.read(m, 8) || std::memcmp(m, magic, 8) != 0) return false;
+  if (!in.read(static_cast<char*>(data), std::streamsize(bytes))) return false;
+  return in.peek() == std::char_traits<char>::eof();
+}
+
+std::string brdfCacheFile(const std::string& dir) {
+  if (dir.empty()) return "";
+  return (fs::path(dir) / ("brdf-table-v2-" + std::to_string(kBrdfTableSize) + "x" + std::to_string(kBrdfTableSize) +
+                           "-" + std::to_string(kBrdfTableSamples) + ".bin"))
+      .string();
+}
+
+BrdfTable computeBrdfTable() {
+  BrdfTable t;
+  t.size = kBrdfTableSize;
+  t.ab.resize(size_t(t.size) * size_t(t.size) * 2);
+  for (int j = 0; j < t.size; ++j)
+    for (int i = 0; i < t.size; ++i) {
+      glm::dvec2 ab = brdf::splitSumBRDF((i + 0.5) / t.size, (j + 0.5) / t.size, kBrdfTableSamples);
+      // A + B is the directional albedo of a white metal: at most 1. The 512-sample estimate
+      // overshoots by up to about 1 % at grazing n.v for middle roughness; scaled back to 1.
+      if (ab.x + ab.y > 1.0) ab /= ab.x + ab.y;
+      t.ab[(size_t(j) * size_t(t.size) + size_t(i)) * 2] = float(ab.x);
+      t.ab[(size_t(j) * size_t(t.size) + size_t(i)) * 2 + 1] = float(ab.y);
+    }
+  return t;
+}
+
+}  // namespace
+
+void planLoad(const RenderSettings& s, LoadOptions* lo) {
+  lo->decode_base_color = s.part >= 3;
+  lo->decode_normal_maps = s.part >= 4;
+  lo->shading = s.shading;
+  lo->part = s.part;
+  lo->decode_pbr_maps = s.part >= 3 && s.shading != Shading::Worksheet;
+  lo->env_mips = s.roughness;
+}
+
+const BrdfTable& brdfTable(const std::string& cache_dir, bool* from_cache) {
+  static std::once_flag once;
+  static BrdfTable table;
+  static bool cached = false;
+  std::call_once(once, [&] {
+    const std::string file = brdfCacheFile(cache_dir);
+    BrdfTable t;
+    t.size = kBrdfTableSize;
+    t.ab.resize(size_t(t.size) * size_t(t.size) * 2);
+    if (!file.empty() && readExactly(file, kBrdfMagic, t.ab.data(), t.ab.size() * sizeof(float))) {
+      bool finite = true;
+      for (size_t i = 0; i + 1 < t.ab.size(); i += 2)
+        finite = finite && std::isfinite(t.ab[i]) && std::isfinite(t.ab[i + 1]) && t.ab[i] >= 0.0f && t.ab[i + 1] >= 0.0f &&
+                 t.ab[i] + t.ab[i + 1] <= 1.0f + 1e-6f;
+      if (finite) {
+        table = std::move(t);
+        cached = true;
+        return;
+      }
+    }
+    table = computeBrdfTable();
+    if (!file.empty()) writeAtomically(file, kBrdfMagic, table.ab.data(), table.ab.size() * sizeof(float));
+  });
+  if (from_cache) *from_cache = cached;
+  return table;
+}
+
+glm::vec3 builtinSky(glm::vec3 d) {
+  // preview.frag builtinEnvironment, line for line.
+  const float kPi = 3.14159265358979f;
+  const glm::vec3 zenith(0.10f, 0.25f, 0.65f), horizon(0.80f, 0.82f, 0.85f), ground(0.22f, 0.16f, 0.10f);
+  const float y = std::clamp(d.y, -1.0f, 1.0f);
+  glm::vec3 c;
+  if (y >= 0.0f) {
+    c = glm::mix(horizon, zenith, std::pow(y, 0.5f));
+  } else {
+    const float cells = std::floor(std::atan2(d.z, d.x) * 8.0f / kPi) + std::floor(std::asin(y) * 8.0f / kPi);
+    const float m = cells - 2.0f * std::floor(cells / 2.0f);
+    c = glm::mix(horizon * 0.5f, ground, std::pow(-y, 0.35f)) * (m < 0.5f ? 1.0f : 0.6f);
+  }
+  const float sun = glm::dot(d, glm::normalize(glm::vec3(0.5f, 0.6f, 0.62f)));
+  return sun > 0.9990f ? glm::vec3(4.0f) : c;
+}
+
+std::array<Image, 6> bakeBuiltinEnvironment(int size) {
+  std::array<Image, 6> faces;
+  constexpr int k = 2;  // samples per texel and axis
+  forEachFace([&](int f) {
+    Image& img = faces[size_t(f)];
+    img.width = img.height = size;
+    img.channels = 3;
+    img.pixelsf.resize(size_t(size) * size_t(size) * 3);
+    for (int y = 0; y < size; ++y)
+      for (int x = 0; x < size; ++x) {
+        glm::vec3 sum(0.0f);
+        for (int j = 0; j < k; ++j)
+          for (int i = 0; i < k; ++i) {
+            const glm::dvec3 c = cubeFaceDirection(f, -1.0 + (x + (i + 0.5) / k) * 2.0 / size,
+                                                   -1.0 + (y + (j + 0.5) / k) * 2.0 / size);
+            // The lookup rule reads world d at GL cube coordinate (-d.x, d.y, d.z).
+            sum += builtinSky(glm::normalize(glm::vec3(float(-c.x), float(c.y), float(c.z))));
+          }
+        sum /= float(k * k);
+        std::memcpy(&img.pixelsf[(size_t(y) * size_t(size) + size_t(x)) * 3], &sum[0], sizeof sum);
+      }
+  });
+  return faces;
+}
+
+void prepareEnvironment(Scene* scene, const RenderSettings& settings, const PrepareOptions& o, PrepareInfo* info) {
+  *info = PrepareInfo();
+  info->needs = environmentNeeds(*scene, settings);
+  const EnvironmentNeeds& n = info->needs;
+  if (n.builtin_cube && !scene->environment) {
+    // 128-pixel faces: one texel is about 0.7 degrees at a face's centre, under the sun's
+    // 2.6-degree radius, and the prefilter's level 0 is 128 pixels anyway.
+    const auto t = Clock::now();
+    Environment env;
+    env.source = "the built-in sky";
+    env.faces = bakeBuiltinEnvironment(128);
+    scene->environment = std::move(env);
+    info->builtin_baked = true;
+    info->prefilter_ms += msSince(t);
+  }
+  if (n.prefiltered && scene->environment) {
+    PrefilterOptions po;
+    po.cache_dir = o.cache_dir;
+    const auto t = Clock::now();
+    prefilterEnvironment(&*scene->environment, po, &info->prefilter);
+    info->prefilter_ms += msSince(t);
+    info->prefiltered = !scene->environment->rough_levels.empty();
+  }
+  if (n.irradiance_sh && scene->environment) {
+    Environment& env = *scene->environment;
+    const auto t = Clock::now();
+    if (env.irradiance_sh) {
+      info->irradiance = "light";
+    } else {
+      PrefilterOptions key;
+      key.face_size = 0;
+      key.levels = 9;
+      key.samples = kShVersion;
+      std::array<double, 27> raw{};
+      if (!o.cache_dir.empty()) {
+        char name[64];
+        std::snprintf(name, sizeof name, "irradiance-%016llx.bin", (unsigned long long)prefilterHash(env, key));
+        info->irradiance_cache_file = (fs::path(o.cache_dir) / name).string();
+      }
+      bool finite = false;
+      if (!info->irradiance_cache_file.empty() &&
+          readExactly(info->irradiance_cache_file, kShMagic, raw.data(), raw.size() * sizeof(double))) {
+        finite = true;
+        for (double v : raw) finite = finite && std::isfinite(v);
+      }
+      std::array<glm::dvec3, 9> sh;
+      if (finite) {
+        for (size_t i = 0; i < 9; ++i) sh[i] = glm::dvec3(raw[3 * i], raw[3 * i + 1], raw[3 * i + 2]);
+        info->irradiance = "cache";
+      } else {
+        sh = projectIrradianceSH(env.faces);
+        for (size_t i = 0; i < 9; ++i)
+          for (int c = 0; c < 3; ++c) raw[3 * i + size_t(c)] = sh[i][c];
+        info->irradiance = "projected";
+        if (!info->irradiance_cache_file.empty() &&
+            !writeAtomically(info->irradiance_cache_file, kShMagic, raw.data(), raw.size() * sizeof(double)))
+          info->irradiance_cache_file.clear();
+      }
+      env.irradiance_sh = sh;
+    }
+    info->irradiance_ms = msSince(t);
+  }
+  if (n.brdf_table) {
+    const auto t = Clock::now();
+    brdfTable(o.cache_dir, &info->brdf_from_cache);
+    info->brdf_ms = msSince(t);
+  }
+}
+
+}  // namespace gp

@@ -1,0 +1,66 @@
+// What a scene's lighting needs before the upload, prepared in one place for every front end
+// (render, thumbnail, the window, batches; docs/pbr.md): the decode flags of the load, and
+// after it the prefiltered cube, the irradiance coefficients and the split-sum BRDF table,
+// each only where environmentNeeds (settings.h) says a variant reads it, each computed once
+// and cached on disk as the prefilter is. No GL.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "loader.h"
+#include "prefilter.h"
+#include "settings.h"
+
+namespace gp {
+
+// The loader's decode flags for `settings`: the base colour from Part 3, normal maps from
+// Part 4, the pbr maps of the materials the pbr model shades, the light's mips for
+// --roughness (and, decided by the loader, for pbr).
+void planLoad(const RenderSettings& settings, LoadOptions* options);
+
+// The split-sum BRDF table (Karis 2013): kBrdfTableSize x kBrdfTableSize texels of (A, B),
+// row j = roughness (j + 0.5) / size, column i = n.v (i + 0.5) / size, each from
+// brdf::splitSumBRDF with kBrdfTableSamples GGX samples, A + B scaled back to 1 where the
+// estimate overshoots it. The specular light of the pbr model is prefiltered(r) * (F0 A + B).
+constexpr int kBrdfTableSize = 64;
+constexpr int kBrdfTableSamples = 512;
+struct BrdfTable {
+  int size = 0;
+  std::vector<float> ab;  // size * size * 2, row-major, roughness rows
+};
+
+// The process's table: read from `cache_dir` (brdf-table-v2-64x64-512.bin), else computed and
+// written there ("" = no cache); computed once per process either way. `from_cache` says
+// which happened on the first call.
+const BrdfTable& brdfTable(const std::string& cache_dir, bool* from_cache = nullptr);
+
+struct PrepareOptions {
+  std::string cache_dir;  // "" = no cache (--no-cache)
+};
+
+struct PrepareInfo {
+  EnvironmentNeeds needs;
+  bool prefiltered = false;     // rough levels are there (the light's, the cache's or computed)
+  PrefilterInfo prefilter;
+  const char* irradiance = "";  // "light" (irradianceCoefficients), "cache", "projected" or ""
+  std::string irradiance_cache_file;
+  bool builtin_baked = false;   // the built-in sky was baked into a cube for pbr
+  bool brdf_from_cache = false;
+  double prefilter_ms = 0.0, irradiance_ms = 0.0, brdf_ms = 0.0;
+};
+
+// Fills what environmentNeeds(scene, settings) asks for: scene->environment's rough levels
+// (prefilterEnvironment), its irradiance_sh (the light's coefficients, else the projection of
+// its faces, cached) and the BRDF table; for the built-in sky, a baked cube first
+// (bakeBuiltinEnvironment). Nothing for a scene that needs none of them.
+void prepareEnvironment(Scene* scene, const RenderSettings& settings, const PrepareOptions& options,
+                        PrepareInfo* info);
+
+// The built-in analytic sky of preview.frag (builtinEnvironment) on the CPU, as six linear
+// float faces of `size` texels (2 x 2 samples a texel) in GL face slots, such that the lookup
+// rule of conventions.md with an unrotated light returns the sky's world direction.
+std::array<Image, 6> bakeBuiltinEnvironment(int size);
+glm::vec3 builtinSky(glm::vec3 d);  // the shader's function, in float
+
+}  // namespace gp
