@@ -24,8 +24,13 @@ gp_render_test(orientation_part3_front tests/data/orientation/orientation.gltf -
 gp_render_test(hdr_sky_part3 samples/hdr/hdr.gltf --env samples/hdr/sky.hdr --part 3 --ssaa 1)
 gp_render_test(hdr_sky_neutral samples/hdr/hdr.gltf --env samples/hdr/sky.hdr --part 3 --exposure -1 --tonemap neutral --ssaa 1)
 gp_render_test(hdr_sky_rotate90 samples/hdr/hdr.gltf --env samples/hdr/sky.hdr --part 3 --env-rotate 90 --ssaa 1)
-gp_render_test(rough_spheres samples/rough/rough.gltf --roughness --no-cache --ssaa 1)
-gp_render_test(rough_spheres_mirror samples/rough/rough.gltf --ssaa 1)
+# The rough sample's metals are rough: --shading auto would shade them pbr; these baselines
+# are the worksheet path's (--roughness is its rough-metal option).
+gp_render_test(rough_spheres samples/rough/rough.gltf --shading worksheet --roughness --no-cache --ssaa 1)
+gp_render_test(rough_spheres_mirror samples/rough/rough.gltf --shading worksheet --ssaa 1)
+# The pbr shading (docs/pbr.md): the generated sample's ten spheres under auto (nine pbr, the
+# white mirror metal on the worksheet path), and the worksheet sample forced to pbr.
+gp_render_test(pbr_spheres samples/pbr/pbr_spheres.gltf --ssaa 1)
 # Real assets (issue 9, tests/data/assets/make_assets.py): KHR_texture_transform, doubleSided,
 # BLEND back to front over a transparent background, an orthographic mirror, a file without scenes.
 gp_render_test(assets_texture_transform tests/data/assets/texture_transform.gltf --part 3 --size 128 --ssaa 1)

@@ -38,7 +38,7 @@ if(GP_BUILD_VIEWER)
   # --help lists the keys (H prints the same list in the window).
   add_test(NAME window.help_lists_keys COMMAND gltf-preview-view --help)
   set_tests_properties(window.help_lists_keys PROPERTIES LABELS window
-    PASS_REGULAR_EXPRESSION "left drag.*right / middle drag.*scroll.*F .*R .*C .*1 2 3 4.*B .*N .*T .*S .*H .*Esc, Q")
+    PASS_REGULAR_EXPRESSION "left drag.*right / middle drag.*scroll.*F .*R .*C .*1 2 3 4.*P .*B .*N .*T .*S .*H .*Esc, Q")
 endif()
 
 find_program(GP_XVFB_RUN xvfb-run)
@@ -132,8 +132,19 @@ else()
                  ARGS --exposure -1.5)
   gp_window_test(option_env_rotate samples/nissibeach/nissibeach.gltf SIZE 256x256 CHANGES
                  ARGS --env-rotate 90)
+  # The worksheet path's rough metals (under auto the rough sample's metals are pbr).
   gp_window_test(option_roughness samples/rough/rough.gltf SIZE 256x256 CHANGES
-                 ARGS --roughness --no-cache)
+                 ARGS --shading worksheet --roughness --no-cache)
+  # The pbr shading (docs/pbr.md): the window at rest is the headless render, under auto (the
+  # pbr sample's spheres), with --shading worksheet instead, and through the P key
+  # (auto -> worksheet -> pbr).
+  gp_window_test(pbr_parity samples/pbr/pbr_spheres.gltf SIZE 320x320 ALSO_SSAA1)
+  gp_window_test(option_shading_worksheet samples/pbr/pbr_spheres.gltf SIZE 256x256 CHANGES
+                 ARGS --shading worksheet)
+  gp_window_test(keys_shading_pbr samples/rough/rough.gltf SIZE 256x256
+                 VIEW_ARGS --keys PP HEADLESS_ARGS --shading pbr)
+  gp_window_test(keys_shading_worksheet samples/rough/rough.gltf SIZE 256x256
+                 VIEW_ARGS --keys P HEADLESS_ARGS --shading worksheet)
   gp_window_test(option_env_size samples/worksheet/worksheet.gltf SIZE 256x256 CHANGES
                  ARGS --env ${CMAKE_SOURCE_DIR}/samples/hdr/sky.hdr --env-size 8 --part 2)
   gp_window_test(drop_environment_folder samples/worksheet/worksheet.gltf SIZE 320x320
