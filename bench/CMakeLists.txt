@@ -36,3 +36,11 @@ add_executable(png_encode_bench png_encode_bench.cpp)
 target_compile_options(png_encode_bench PRIVATE ${GP_WARNINGS})
 target_include_directories(png_encode_bench SYSTEM PRIVATE /usr/include/stb)
 target_link_libraries(png_encode_bench PRIVATE gp_loader)
+
+# The ground truth of --shading pbr (docs/error-vs-time.md): the GL pbr path against the CPU
+# reference's integral on samples/pbr, and the prefilter's knobs against that error.
+# bench/pbr_sweep.sh runs it and draws the plot.
+add_executable(gp_pbr_sweep pbr_sweep_main.cpp)
+target_compile_options(gp_pbr_sweep PRIVATE ${GP_WARNINGS})
+target_compile_definitions(gp_pbr_sweep PRIVATE GP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_link_libraries(gp_pbr_sweep PRIVATE gp_reference gp_render gp_osmesa gp_loader)
