@@ -17,9 +17,10 @@ if [[ "$mode" == test ]]; then
   # The window tests (Xvfb, and xdotool for real input events), the glTF validator (node), the
   # assimp corpus, the sanitizer build (clang, its runtimes, and llvm-14 for llvm-symbolizer)
   # and the fuzz harness; Slurm and munge for the one-node cluster of tests/slurm/; the tools
-  # that make the compressed test assets (tests/compressed).
+  # that make the compressed test assets (tests/compressed); gnuplot for the bench plots
+  # (bench/run_sweep.sh, bench/pbr_sweep.sh).
   packages+=(xvfb xauth xdotool assimp-testmodels clang libclang-rt-14-dev llvm-14 slurm-wlm munge
-             gltfpack draco webp)
+             gltfpack draco webp gnuplot-nox)
   # node and npm for the glTF validator: Debian's packages unless another install provides them.
   command -v node >/dev/null && command -v npm >/dev/null || packages+=(nodejs npm)
 fi
