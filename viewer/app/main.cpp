@@ -31,6 +31,7 @@
 #include "manifest.h"
 #include "report_merge.h"
 #include "sandbox.h"
+#include "shader_cache.h"
 #include "supervisor.h"
 #include "platform/headless_context.h"
 #include "prefilter.h"
@@ -975,5 +976,7 @@ int main(int argc, char** argv) {
     std::cerr << (o.inputs.empty() ? std::string("gltf-preview") : o.inputs.front()) << ": " << why << "\n";
     return kUnsupported;
   }
+  // Mesa's shader cache in a folder it can write, and the sandbox lets it (shader_cache.h).
+  if (o.renderer != "cpu") prepareShaderCache();
   return Headless(o).run();
 }

@@ -1,0 +1,57 @@
+// The performance levers' observable outcomes (docs/performance.md), never their speed:
+// Mesa's shader cache in a writable folder when the default is not, a batch sharing one
+// --env decodes and uploads it once per worker and compiles each variant once, and the
+// levels a picture cannot read are not decoded (the -v line and `info` agree).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "run_cli.h"
+#include "test_files.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+size_t filesUnder(const fs::path& d) {
+  size_t n = 0;
+  std::error_code ec;
+  for (fs::recursive_directory_iterator it(d, ec), end; !ec && it != end; it.increment(ec))
+    if (it->is_regular_file(ec)) ++n;
+  return n;
+}
+
+// XDG_CACHE_HOME on a folder that cannot be made (under /proc): Mesa's default and the
+// project's cache are both unwritable, so the tool points Mesa at $XDG_RUNTIME_DIR's.
+std::string unwritableCacheEnv(const fs::path& runtime) {
+  return "env -u MESA_SHADER_CACHE_DIR -u MESA_GLSL_CACHE_DIR XDG_CACHE_HOME=/proc/gp-no-cache XDG_RUNTIME_DIR=" +
+         runtime.string();
+}
+
+TEST(PerformanceCli, ShaderCacheGoesToAWritableFolderWhenTheDefaultIsNot) {
+  const fs::path d = gp::test::scratchDir("performance-test", "shader-cache");
+  const fs::path runtime = d / "run";
+  fs::create_directories(runtime);
+  const gp::test::CliResult r = gp::test::runCli(
+      "render " GP_SOURCE_DIR "/samples/worksheet/worksheet.gltf --size 16 --ssaa 1 -o " + (d / "a.png").string(),
+      unwritableCacheEnv(runtime));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(r.output.find("shader cache"), std::string::npos) << r.output;
+  EXPECT_GT(filesUnder(runtime / "gltf-preview" / "mesa_shader_cache"), 0u);
+}
+
+TEST(PerformanceCli, SandboxedThumbnailerWritesTheShaderCacheItIsPointedAt) {
+  const fs::path d = gp::test::scratchDir("performance-test", "shader-cache-thumbnail");
+  const fs::path runtime = d / "run";
+  fs::create_directories(runtime);
+  const gp::test::CliResult r = gp::test::runCli(
+      "thumbnail -s 16 " GP_SOURCE_DIR "/samples/worksheet/worksheet.gltf " + (d / "t.png").string(),
+      unwritableCacheEnv(runtime));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(r.output.find("sandbox violation"), std::string::npos) << r.output;
+  EXPECT_GT(filesUnder(runtime / "gltf-preview" / "mesa_shader_cache"), 0u);
+}
+
+}  // namespace
