@@ -8,6 +8,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "embedded_shaders.h"
+#include "mipmaps.h"
 #include "srgb.h"
 #include "tangents.h"
 
@@ -148,7 +149,7 @@ unsigned Renderer::textureId(int image) const {
   return it == textures_.end() ? 0u : it->second.id();
 }
 
-GLuint Renderer::textureFor(int image, bool srgb, const Sampler& sampler) {
+GLuint Renderer::textureFor(int image, bool srgb, const Sampler& sampler, bool normal_map) {
   auto it = textures_.find(image);
   if (it != textures_.end()) return it->second.id();
   const Image& img = scene_->images[size_t(image)];
@@ -163,16 +164,26 @@ GLuint Renderer::textureFor(int image, bool srgb, const Sampler& sampler) {
   if (srgb && img.channels < 3 && !img.isFloat()) internal = GL_SRGB8;  // grey sRGB
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   // Uploaded unflipped: texture coordinate (0, 0) is the image's first row.
-  if (img.isFloat())
-    glTexImage2D(GL_TEXTURE_2D, 0, GLint(internal), img.width, img.height, 0, format, GL_FLOAT, img.pixelsf.data());
-  else
-    glTexImage2D(GL_TEXTURE_2D, 0, GLint(internal), img.width, img.height, 0, format, GL_UNSIGNED_BYTE, img.pixels8.data());
+  auto upload = [&](int level, const Image& l) {
+    if (l.isFloat())
+      glTexImage2D(GL_TEXTURE_2D, level, GLint(internal), l.width, l.height, 0, format, GL_FLOAT, l.pixelsf.data());
+    else
+      glTexImage2D(GL_TEXTURE_2D, level, GLint(internal), l.width, l.height, 0, format, GL_UNSIGNED_BYTE, l.pixels8.data());
+  };
+  upload(0, img);
   if (srgb && img.channels < 3 && !img.isFloat()) {
     const GLint swz[4] = {GL_RED, GL_RED, GL_RED, img.channels == 2 ? GL_GREEN : GL_ONE};
     glTexParameteriv(GL_TEXTURE_2D, GL_TEXTURE_SWIZZLE_RGBA, swz);
   }
   const bool mip = sampler.min_filter != GL_NEAREST && sampler.min_filter != GL_LINEAR;
-  if (mip) glGenerateMipmap(GL_TEXTURE_2D);
+  if (mip) {
+    // The levels are made on the CPU (loader/mipmaps.h): glGenerateMipmap would have
+    // llvmpipe compile a blit shader in every process.
+    const MipFilter filter = srgb ? MipFilter::SrgbColor : normal_map ? MipFilter::NormalMap : MipFilter::Linear;
+    const std::vector<Image> levels = mipChain(img, filter);
+    for (size_t l = 0; l < levels.size(); ++l) upload(int(l + 1), levels[l]);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, GLint(levels.size()));
+  }
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, sampler.min_filter);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, sampler.mag_filter);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, sampler.wrap_s);
@@ -186,17 +197,24 @@ bool Renderer::uploadEnvironment(const Environment& env, std::string* err) {
   env_cube_ = gl::makeTexture();
   glBindTexture(GL_TEXTURE_CUBE_MAP, env_cube_.id());
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  GLint max_level = 0;
   for (int f = 0; f < 6; ++f) {
-    const Image& img = env.faces[size_t(f)];
-    // Faces go to +X + i in the file's order, top row first, unflipped (conventions.md).
-    if (img.isFloat())
-      glTexImage2D(GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f), 0, GL_RGB16F, img.width, img.height, 0,
-                   GL_RGB, GL_FLOAT, img.pixelsf.data());
-    else
-      glTexImage2D(GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f), 0, GL_SRGB8, img.width, img.height, 0,
-                   GL_RGB, GL_UNSIGNED_BYTE, img.pixels8.data());
+    const Image& face = env.faces[size_t(f)];
+    // Faces go to +X + i in the file's order, top row first, unflipped (conventions.md);
+    // their levels are made on the CPU, each face on its own, in linear light.
+    const std::vector<Image> below = mipChain(face, MipFilter::SrgbColor);
+    for (size_t level = 0; level <= below.size(); ++level) {
+      const Image& img = level == 0 ? face : below[level - 1];
+      if (img.isFloat())
+        glTexImage2D(GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f), GLint(level), GL_RGB16F, img.width, img.height, 0,
+                     GL_RGB, GL_FLOAT, img.pixelsf.data());
+      else
+        glTexImage2D(GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f), GLint(level), GL_SRGB8, img.width, img.height, 0,
+                     GL_RGB, GL_UNSIGNED_BYTE, img.pixels8.data());
+    }
+    max_level = GLint(below.size());
   }
-  glGenerateMipmap(GL_TEXTURE_CUBE_MAP);
+  glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAX_LEVEL, max_level);
   glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
   glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   for (GLenum w : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R})
@@ -312,7 +330,7 @@ bool Renderer::setScene(const Scene& scene, const RenderSettings& settings, std:
       gp.buffers.push_back(std::move(ib));
       gp.index_count = GLsizei(prim.indices.size());
       glBindVertexArray(0);
-      if (gp.key.normal_map) textureFor(mat->normal_texture.image, false, mat->normal_texture.sampler);
+      if (gp.key.normal_map) textureFor(mat->normal_texture.image, false, mat->normal_texture.sampler, true);
       if (gp.key.base_color_map) textureFor(mat->base_color_texture.image, true, mat->base_color_texture.sampler);
       if (!program(gp.key, err)) return false;
       gm.primitives.push_back(std::move(gp));

@@ -79,7 +79,9 @@ class Renderer {
   Program* program(const ShaderKey& key, std::string* err);
   bool uploadEnvironment(const Environment& env, std::string* err);
   bool uploadRoughEnvironment(const Environment& env, std::string* err);
-  GLuint textureFor(int image, bool srgb, const Sampler& sampler);
+  // `normal_map`: the levels are renormalised (loader/mipmaps.h); other linear data is
+  // averaged as it is.
+  GLuint textureFor(int image, bool srgb, const Sampler& sampler, bool normal_map = false);
   void drawBackground(const CameraMatrices& camera);
   void drawPrimitive(const CameraMatrices& camera, const MeshInstance& inst, const GpuPrimitive& gp);
 

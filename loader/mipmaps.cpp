@@ -1,0 +1,157 @@
+#include "mipmaps.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "srgb.h"
+
+namespace gp {
+namespace {
+
+// The source texels of each destination texel along one side of n texels: the exact box
+// of destination texel i, [i n / m, (i + 1) n / m), over the source.
+struct Taps {
+  int first = 0, count = 0;
+  float w[3] = {0, 0, 0};
+};
+
+std::vector<Taps> tapsFor(int n) {
+  const int m = std::max(1, n / 2);
+  std::vector<Taps> taps(static_cast<size_t>(m));
+  for (int i = 0; i < m; ++i) {
+    Taps& t = taps[size_t(i)];
+    if (n == 1) {
+      t = {0, 1, {1, 0, 0}};
+    } else if (n % 2 == 0) {
+      t = {2 * i, 2, {0.5f, 0.5f, 0}};
+    } else {
+      const float inv = 1.0f / float(n);
+      t = {2 * i, 3, {float(m - i) * inv, float(m) * inv, float(i + 1) * inv}};
+    }
+  }
+  return taps;
+}
+
+// 8-bit sRGB to linear, and the encode back by thresholds: value k for linear l when
+// threshold[k - 1] <= l < threshold[k], threshold[k] = linear((k + 0.5) / 255), which rounds
+// the encoded value to nearest. `start` narrows the search to a bucket of l.
+struct SrgbTables {
+  std::array<float, 256> to_linear{};
+  std::array<float, 255> threshold{};
+  std::array<uint8_t, 4097> start{};
+  SrgbTables() {
+    for (int k = 0; k < 256; ++k) to_linear[size_t(k)] = float(srgbToLinear(double(k) / 255.0));
+    for (int k = 0; k < 255; ++k) threshold[size_t(k)] = float(srgbToLinear((double(k) + 0.5) / 255.0));
+    for (int b = 0; b <= 4096; ++b) {
+      const float l = float(b) / 4096.0f;
+      start[size_t(b)] = uint8_t(std::upper_bound(threshold.begin(), threshold.end(), l) - threshold.begin());
+    }
+  }
+  uint8_t encode(float l) const {
+    if (!(l > 0.0f)) return 0;
+    if (l >= 1.0f) return 255;
+    int k = start[size_t(l * 4096.0f)];
+    while (k < 255 && l >= threshold[size_t(k)]) ++k;
+    return uint8_t(k);
+  }
+};
+
+const SrgbTables& srgbTables() {
+  static const SrgbTables tables;
+  return tables;
+}
+
+enum class Role { Srgb, Plain, NormalXyz };
+
+uint8_t encodeUnit(float v) { return uint8_t(std::clamp(v * 255.0f + 0.5f, 0.0f, 255.0f)); }
+
+}  // namespace
+
+Image halveImage(const Image& src, MipFilter filter) {
+  const int ch = src.channels;
+  Image dst;
+  dst.width = std::max(1, src.width / 2);
+  dst.height = std::max(1, src.height / 2);
+  dst.channels = ch;
+  dst.srgb = src.srgb;
+  const std::vector<Taps> tx = tapsFor(src.width), ty = tapsFor(src.height);
+  const bool is_float = src.isFloat();
+  // What each channel holds.
+  std::array<Role, 4> role{Role::Plain, Role::Plain, Role::Plain, Role::Plain};
+  if (!is_float && filter == MipFilter::SrgbColor)
+    for (int c = 0; c < (ch >= 3 ? 3 : 1); ++c) role[size_t(c)] = Role::Srgb;
+  if (!is_float && filter == MipFilter::NormalMap && ch >= 3) role = {Role::NormalXyz, Role::NormalXyz, Role::NormalXyz, Role::Plain};
+  // Per channel: 8-bit value to the value averaged.
+  std::array<std::array<float, 256>, 4> decode{};
+  for (int c = 0; c < 4; ++c)
+    for (int k = 0; k < 256; ++k)
+      decode[size_t(c)][size_t(k)] = role[size_t(c)] == Role::Srgb        ? srgbTables().to_linear[size_t(k)]
+                                     : role[size_t(c)] == Role::NormalXyz ? float(k) * (2.0f / 255.0f) - 1.0f
+                                                                          : float(k) / 255.0f;
+  const size_t row_in = size_t(src.width) * size_t(ch), row_out = size_t(dst.width) * size_t(ch);
+  if (is_float) dst.pixelsf.resize(row_out * size_t(dst.height));
+  else dst.pixels8.resize(row_out * size_t(dst.height));
+  std::vector<float> line(row_in), acc(row_out);
+  for (int j = 0; j < dst.height; ++j) {
+    std::fill(acc.begin(), acc.end(), 0.0f);
+    const Taps& vy = ty[size_t(j)];
+    for (int a = 0; a < vy.count; ++a) {
+      const size_t y = size_t(vy.first + a);
+      if (is_float) {
+        std::copy_n(src.pixelsf.begin() + std::ptrdiff_t(y * row_in), row_in, line.begin());
+      } else {
+        const uint8_t* p = src.pixels8.data() + y * row_in;
+        for (size_t x = 0; x < size_t(src.width); ++x)
+          for (int c = 0; c < ch; ++c) line[x * size_t(ch) + size_t(c)] = decode[size_t(c)][p[x * size_t(ch) + size_t(c)]];
+      }
+      const float wy = vy.w[a];
+      for (int i = 0; i < dst.width; ++i) {
+        const Taps& vx = tx[size_t(i)];
+        float* out = acc.data() + size_t(i) * size_t(ch);
+        for (int b = 0; b < vx.count; ++b) {
+          const float w = wy * vx.w[b];
+          const float* in = line.data() + size_t(vx.first + b) * size_t(ch);
+          for (int c = 0; c < ch; ++c) out[c] += w * in[c];
+        }
+      }
+    }
+    if (is_float) {
+      std::copy(acc.begin(), acc.end(), dst.pixelsf.begin() + std::ptrdiff_t(size_t(j) * row_out));
+      continue;
+    }
+    uint8_t* o = dst.pixels8.data() + size_t(j) * row_out;
+    for (int i = 0; i < dst.width; ++i) {
+      float* v = acc.data() + size_t(i) * size_t(ch);
+      if (role[0] == Role::NormalXyz) {
+        const float len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+        if (len > 1e-6f) {
+          v[0] /= len, v[1] /= len, v[2] /= len;
+        } else {
+          v[0] = 0.0f, v[1] = 0.0f, v[2] = 1.0f;
+        }
+      }
+      for (int c = 0; c < ch; ++c) {
+        const size_t k = size_t(i) * size_t(ch) + size_t(c);
+        switch (role[size_t(c)]) {
+          case Role::Srgb: o[k] = srgbTables().encode(v[c]); break;
+          case Role::NormalXyz: o[k] = encodeUnit(v[c] * 0.5f + 0.5f); break;
+          case Role::Plain: o[k] = encodeUnit(v[c]); break;
+        }
+      }
+    }
+  }
+  return dst;
+}
+
+std::vector<Image> mipChain(const Image& level0, MipFilter filter) {
+  std::vector<Image> levels;
+  const Image* prev = &level0;
+  while (prev->width > 1 || prev->height > 1) {
+    levels.push_back(halveImage(*prev, filter));
+    prev = &levels.back();
+  }
+  return levels;
+}
+
+}  // namespace gp

@@ -1,0 +1,33 @@
+// Mipmaps on the CPU (docs/performance.md): the renderer uploads every level itself instead
+// of glGenerateMipmap, which on llvmpipe compiles a blit shader in every process. No GL.
+#pragma once
+
+#include <vector>
+
+#include "scene.h"
+
+namespace gp {
+
+// How a level's texels are averaged.
+//  SrgbColor: colour channels (the first three, or the first one of a grey image) decoded
+//             from sRGB to linear light, averaged, encoded back (rounded to nearest); a
+//             fourth (or second) channel is alpha, averaged as it is.
+//  NormalMap: texels decoded as vectors (2 c - 1) in the first three channels, averaged,
+//             renormalised to unit length (a zero average becomes +Z), encoded back; a
+//             fourth channel averaged as it is. Images of fewer than three channels: Linear.
+//  Linear:    every channel averaged as it is.
+// Float images are averaged as they are, whatever the filter.
+enum class MipFilter { SrgbColor, NormalMap, Linear };
+
+// The next level of `src`: each side halved (rounded down, at least 1) by a box filter
+// over the source texels each destination texel covers: 2 x 2 texels for even sides, and
+// for an odd side n three texels with weights ((m - i), m, (i + 1)) / n, m = n / 2 (the
+// exact box of a destination texel over the source). 8-bit results are rounded to nearest.
+// Each level is made from the previous, quantised one, so halving an image k times gives
+// level k of its chain exactly.
+Image halveImage(const Image& src, MipFilter filter);
+
+// Levels 1 .. down to 1 x 1 below `level0` (empty for a 1 x 1 image).
+std::vector<Image> mipChain(const Image& level0, MipFilter filter);
+
+}  // namespace gp

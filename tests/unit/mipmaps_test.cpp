@@ -1,0 +1,96 @@
+// CPU mipmaps (loader/mipmaps.h): sRGB colour averaged in linear light, normal maps
+// renormalised, linear data as it is, odd sides by their exact box, and halving k times
+// giving level k of the chain.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "mipmaps.h"
+
+namespace gp {
+namespace {
+
+Image rgb(int w, int h, std::vector<uint8_t> px) {
+  Image img;
+  img.width = w;
+  img.height = h;
+  img.channels = 3;
+  img.pixels8 = std::move(px);
+  return img;
+}
+
+TEST(Mipmaps, SrgbColourIsAveragedInLinearLight) {
+  // Black and white: half the light, sRGB 188 (0.5 linear encodes to 187.5), not 128.
+  const Image l1 = halveImage(rgb(2, 1, {0, 0, 0, 255, 255, 255}), MipFilter::SrgbColor);
+  ASSERT_EQ(l1.width, 1);
+  ASSERT_EQ(l1.height, 1);
+  EXPECT_EQ(l1.pixels8, (std::vector<uint8_t>{188, 188, 188}));
+  const Image plain = halveImage(rgb(2, 1, {0, 0, 0, 255, 255, 255}), MipFilter::Linear);
+  EXPECT_EQ(plain.pixels8, (std::vector<uint8_t>{128, 128, 128}));
+}
+
+TEST(Mipmaps, SrgbKeepsEveryUniformValueAndAveragesAlphaAsIs) {
+  for (int v = 0; v < 256; ++v) {
+    const uint8_t c = uint8_t(v);
+    Image img;
+    img.width = 2, img.height = 2, img.channels = 4;
+    img.pixels8 = {c, c, c, 0, c, c, c, 255, c, c, c, 0, c, c, c, 255};
+    const Image l1 = halveImage(img, MipFilter::SrgbColor);
+    ASSERT_EQ(l1.pixels8, (std::vector<uint8_t>{c, c, c, 128})) << v;
+  }
+}
+
+TEST(Mipmaps, NormalMapsAreRenormalised) {
+  // +X and +Z average to (0.5, 0, 0.5), renormalised to (0.707, 0, 0.707): 218, 128, 218.
+  const Image l1 = halveImage(rgb(2, 1, {255, 128, 128, 128, 128, 255}), MipFilter::NormalMap);
+  ASSERT_EQ(l1.pixels8.size(), 3u);
+  EXPECT_NEAR(l1.pixels8[0], 218, 1);
+  EXPECT_NEAR(l1.pixels8[1], 128, 1);
+  EXPECT_NEAR(l1.pixels8[2], 218, 1);
+  // Averaged as they are, the two would give a vector of length 0.71 (192, 128, 192).
+  const Image plain = halveImage(rgb(2, 1, {255, 128, 128, 128, 128, 255}), MipFilter::Linear);
+  EXPECT_EQ(plain.pixels8[0], 192);
+  // Any average comes out of unit length (to the 8-bit step).
+  const Image mixed = halveImage(rgb(2, 2, {200, 90, 230, 60, 170, 220, 128, 128, 255, 90, 60, 210}), MipFilter::NormalMap);
+  double len2 = 0;
+  for (int c = 0; c < 3; ++c) len2 += std::pow(mixed.pixels8[size_t(c)] * 2.0 / 255.0 - 1.0, 2);
+  EXPECT_NEAR(std::sqrt(len2), 1.0, 0.01);
+}
+
+TEST(Mipmaps, OddSidesTakeTheirExactBox) {
+  // 3 -> 1: each source texel weighs a third.
+  const Image l1 = halveImage(rgb(3, 1, {0, 0, 0, 255, 255, 255, 0, 0, 0}), MipFilter::Linear);
+  ASSERT_EQ(l1.width, 1);
+  EXPECT_EQ(l1.pixels8[0], 85);
+  // 5 -> 2: weights (2, 2, 1) / 5 and (1, 2, 2) / 5.
+  const Image l2 = halveImage(rgb(5, 1, {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 255, 255, 255}), MipFilter::Linear);
+  ASSERT_EQ(l2.width, 2);
+  EXPECT_EQ(l2.pixels8[0], 0);
+  EXPECT_EQ(l2.pixels8[3], 102);  // 2/5 of 255
+}
+
+TEST(Mipmaps, HalvingKTimesIsLevelKOfTheChain) {
+  Image img = rgb(37, 20, std::vector<uint8_t>(37 * 20 * 3));
+  for (size_t i = 0; i < img.pixels8.size(); ++i) img.pixels8[i] = uint8_t((i * 7919) % 251);
+  const std::vector<Image> chain = mipChain(img, MipFilter::SrgbColor);
+  ASSERT_EQ(chain.size(), 5u);  // 18x10, 9x5, 4x2, 2x1, 1x1
+  EXPECT_EQ(chain.back().width, 1);
+  EXPECT_EQ(chain.back().height, 1);
+  Image halved = img;
+  for (int k = 0; k < 3; ++k) halved = halveImage(halved, MipFilter::SrgbColor);
+  EXPECT_EQ(halved.width, chain[2].width);
+  EXPECT_EQ(halved.pixels8, chain[2].pixels8);
+}
+
+TEST(Mipmaps, FloatImagesAreAveragedAsTheyAre) {
+  Image img;
+  img.width = 2, img.height = 1, img.channels = 3;
+  img.pixelsf = {0.0f, 1.0f, 4.0f, 2.0f, 3.0f, 8.0f};
+  const Image l1 = halveImage(img, MipFilter::SrgbColor);
+  ASSERT_TRUE(l1.isFloat());
+  EXPECT_FLOAT_EQ(l1.pixelsf[0], 1.0f);
+  EXPECT_FLOAT_EQ(l1.pixelsf[2], 6.0f);
+}
+
+}  // namespace
+}  // namespace gp
