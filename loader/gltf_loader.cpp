@@ -159,6 +159,7 @@ class SceneBuilder {
     buildCameras();
     buildNodes();
     buildEnvironment();
+    if (opt_.image_levels) levels_ = opt_.image_levels(*s_);
     decodeUsedImages();
   }
 
@@ -501,12 +502,13 @@ class SceneBuilder {
     if (levels.size() > 1) env->rough_levels = std::move(levels);
   }
 
-  void decodeInto(int image, Image* out) {
+  void decodeInto(int image, Image* out, int halvings = 0, MipFilter filter = MipFilter::Linear) {
     const std::string ipath = idx("images", size_t(image));
     const auto& gi = m_.images[size_t(image)];
     std::string err;
     const auto t0 = std::chrono::steady_clock::now();
-    if (!decodeImage(gi.image, "", out, &err, opt_.limits.pixels)) fail(ipath, err);
+    if (!decodeImageReduced(gi.image, "", halvings, filter, out, &err, opt_.limits.pixels)) fail(ipath, err);
+    out->level = halvings;
     s_->decode_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     ++s_->decoded_images;
   }
@@ -516,7 +518,12 @@ class SceneBuilder {
     const std::vector<bool>& used = v_.image_used;
     for (size_t i = 0; i < used.size(); ++i) {
       if (!used[i]) continue;
-      decodeInto(int(i), &s_->images[i]);
+      // Halved as the renderer makes its mipmaps: sRGB colour in linear light, normal maps
+      // renormalised.
+      bool normal = false;
+      for (const Material& mat : s_->materials) normal = normal || mat.normal_texture.image == int(i);
+      const MipFilter filter = image_srgb_[i] ? MipFilter::SrgbColor : normal ? MipFilter::NormalMap : MipFilter::Linear;
+      decodeInto(int(i), &s_->images[i], i < levels_.size() ? std::max(0, levels_[i]) : 0, filter);
       s_->images[i].srgb = image_srgb_[i];
     }
   }
@@ -530,6 +537,7 @@ class SceneBuilder {
   std::vector<int> mesh_loaded_;
   std::string points_or_lines_;
   std::vector<bool> image_srgb_;
+  std::vector<int> levels_;  // LoadOptions::image_levels' answer
 };
 
 bool prepareEnvironmentFaces(Environment* env, const std::string& what, std::string* err) {

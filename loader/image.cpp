@@ -188,6 +188,27 @@ bool decodeImage(const std::vector<uint8_t>& bytes, const std::string& what, Ima
   return ok;
 }
 
+bool decodeImageReduced(const std::vector<uint8_t>& bytes, const std::string& what, int halvings, MipFilter filter,
+                        Image* out, std::string* err, uint64_t max_pixels) {
+  Image img;
+  int left = std::max(0, halvings);
+  const char* ext = formatExtension(bytes);
+  if (left > 0 && ext && std::strcmp(ext, "jpg") == 0) {
+    std::string reason;
+    int done = left;
+    if (!codec::jpegDecode(bytes.data(), bytes.size(), max_pixels, &img, &reason, &done)) {
+      *err = namedMessage(what, std::string("cannot decode the jpg image (") + reason + ")");
+      return false;
+    }
+    left -= done;
+  } else if (!decodeImage(bytes, what, &img, err, max_pixels)) {
+    return false;
+  }
+  for (; left > 0 && (img.width > 1 || img.height > 1); --left) img = halveImage(img, filter);
+  *out = std::move(img);
+  return true;
+}
+
 bool decodeImageWithOiio(const std::vector<uint8_t>& bytes, const std::string& what, Image* out, std::string* err) {
   const char* ext = formatExtension(bytes);
   const OiioApi* api = oiioApi(err);

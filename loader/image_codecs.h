@@ -25,7 +25,10 @@ bool pngEncode(std::FILE* file, int width, int height, int channels, const uint8
                std::string* reason);
 
 bool jpegHeader(const uint8_t* data, size_t size, Header* out, std::string* reason);
-bool jpegDecode(const uint8_t* data, size_t size, uint64_t max_pixels, Image* out, std::string* reason);
+// `halvings`, when given, asks for the image halved that many times: the decode scales by
+// 1/2, 1/4 or 1/8 in the IDCT as far as it can (at most 3) and sets it to how many it did.
+bool jpegDecode(const uint8_t* data, size_t size, uint64_t max_pixels, Image* out, std::string* reason,
+                int* halvings = nullptr);
 bool jpegEncode(std::FILE* file, int width, int height, int channels, const uint8_t* pixels, int quality,
                 std::string* reason);
 

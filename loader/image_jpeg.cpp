@@ -4,6 +4,7 @@
 // decode: an untrusted file gets no half-decoded picture.
 #include <turbojpeg.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <memory>
@@ -61,7 +62,8 @@ bool jpegHeader(const uint8_t* data, size_t size, Header* out, std::string* reas
   return header(h.get(), data, size, out, &pf, reason);
 }
 
-bool jpegDecode(const uint8_t* data, size_t size, uint64_t max_pixels, Image* out, std::string* reason) {
+bool jpegDecode(const uint8_t* data, size_t size, uint64_t max_pixels, Image* out, std::string* reason,
+                int* halvings) {
   Handle h(tjInitDecompress());
   if (!h) {
     *reason = "libjpeg-turbo could not start";
@@ -74,14 +76,31 @@ bool jpegDecode(const uint8_t* data, size_t size, uint64_t max_pixels, Image* ou
     *reason = overPixelsLimit(hd.width, hd.height, max_pixels);
     return false;
   }
-  std::vector<uint8_t> pixels(size_t(hd.width) * size_t(hd.height) * size_t(hd.channels));
-  if (tjDecompress2(h.get(), data, static_cast<unsigned long>(size), pixels.data(), hd.width, 0, hd.height, pf,
+  // Scaled decoding in the IDCT: the largest of 1/2, 1/4, 1/8 that the library offers and
+  // that is no smaller than `halvings` asks for.
+  int done = 0;
+  int w = hd.width, ht = hd.height;
+  if (halvings && *halvings > 0) {
+    int count = 0;
+    const tjscalingfactor* factors = tjGetScalingFactors(&count);
+    for (int k = std::min(*halvings, 3); k > 0 && done == 0; --k)
+      for (int i = 0; factors && i < count; ++i)
+        if (factors[i].num == 1 && factors[i].denom == (1 << k)) {
+          w = TJSCALED(hd.width, factors[i]);
+          ht = TJSCALED(hd.height, factors[i]);
+          done = k;
+          break;
+        }
+  }
+  if (halvings) *halvings = done;
+  std::vector<uint8_t> pixels(size_t(w) * size_t(ht) * size_t(hd.channels));
+  if (tjDecompress2(h.get(), data, static_cast<unsigned long>(size), pixels.data(), w, 0, ht, pf,
                     TJFLAG_STOPONWARNING) != 0) {
     *reason = reasonOf(h.get());
     return false;
   }
-  out->width = hd.width;
-  out->height = hd.height;
+  out->width = w;
+  out->height = ht;
   out->channels = hd.channels;
   out->pixelsf.clear();
   out->pixels8 = std::move(pixels);

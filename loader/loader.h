@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -29,6 +30,10 @@ struct LoadOptions {
   bool env_mips = false;      // also decode the light's specularImages mips 1.. (--roughness)
   bool decode_normal_maps = true;   // false when no rendered feature reads them
   bool decode_base_color = true;
+  // Called once the scene's materials, meshes, nodes and cameras are read, before any image
+  // of the model is decoded: how many times to halve each image (by index; viewer/plan/
+  // levels.h). Unset, or a shorter list: full size.
+  std::function<std::vector<int>(const Scene&)> image_levels;
 };
 
 // The exit codes of the command line (exit_codes.h) that a load can end in.

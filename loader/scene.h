@@ -21,6 +21,7 @@ struct Image {
   int height = 0;
   int channels = 0;            // 1..4
   bool srgb = false;           // LDR colour data (sampled as an sRGB texture)
+  int level = 0;               // times halved at decode (LoadOptions::image_levels): mip level of the file's image
   std::vector<uint8_t> pixels8;  // width * height * channels, LDR
   std::vector<float> pixelsf;    // width * height * channels, linear HDR
   bool isFloat() const { return !pixelsf.empty(); }

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <regex>
 
 #include <nlohmann/json.hpp>
 
@@ -52,6 +53,31 @@ TEST(PerformanceCli, SandboxedThumbnailerWritesTheShaderCacheItIsPointedAt) {
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_EQ(r.output.find("sandbox violation"), std::string::npos) << r.output;
   EXPECT_GT(filesUnder(runtime / "gltf-preview" / "mesa_shader_cache"), 0u);
+}
+
+// A small picture of the worksheet cannot read the finest levels of its 512 x 256 normal
+// map: it is decoded smaller, at the level `info` reports for the same options.
+TEST(PerformanceCli, DecodesOnlyTheLevelsThePictureCanRead) {
+  const fs::path d = gp::test::scratchDir("performance-test", "levels");
+  const std::string scene = GP_SOURCE_DIR "/samples/worksheet/worksheet.gltf";
+  const gp::test::CliResult r =
+      gp::test::runCli("render " + scene + " --size 24 --ssaa 1 -v -o " + (d / "a.png").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.output, m, std::regex(R"(images\[(\d+)\]: decoded at (\d+)x(\d+), level (\d+) of 512x256)")))
+      << r.output;
+  const int image = std::stoi(m[1]), level = std::stoi(m[4]);
+  EXPECT_GE(level, 1);
+  EXPECT_EQ(std::stoi(m[2]), 512 >> level);
+  EXPECT_EQ(std::stoi(m[3]), 256 >> level);
+  const gp::test::CliResult info = gp::test::runCli("info " + scene + " --size 24 --ssaa 1", "", "2>/dev/null");
+  ASSERT_EQ(info.code, 0) << info.output;
+  const nlohmann::json j = nlohmann::json::parse(info.output);
+  EXPECT_EQ(j["images"][size_t(image)]["level"], level);
+  // At the default size every level may be read.
+  const gp::test::CliResult full = gp::test::runCli("info " + scene, "", "2>/dev/null");
+  ASSERT_EQ(full.code, 0);
+  EXPECT_EQ(nlohmann::json::parse(full.output)["images"][size_t(image)]["level"], 0);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "image_levels.h"
 #include "loader.h"
 #include "plan/settings.h"
 
@@ -73,8 +74,12 @@ std::string sceneInfoJson(const Scene& scene, const Options& options) {
   counts["cameras"] = scene.cameras.size();
   j["counts"] = counts;
   Json images = Json::array();
+  // The level render and thumbnail decode and upload for these options (--size, --ssaa,
+  // --camera): plan/levels.h.
+  const std::vector<int> levels = imageLevels(scene, options);
   for (size_t i = 0; i < scene.image_sizes.size(); ++i)
-    images.push_back({{"index", i}, {"width", scene.image_sizes[i].first}, {"height", scene.image_sizes[i].second}});
+    images.push_back({{"index", i}, {"width", scene.image_sizes[i].first}, {"height", scene.image_sizes[i].second},
+                      {"level", i < levels.size() ? levels[i] : 0}});
   j["images"] = images;
   j["extensions_used"] = scene.extensions_used;
   j["extensions_required"] = scene.extensions_required;

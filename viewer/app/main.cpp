@@ -28,6 +28,7 @@
 #include "atomic_write.h"
 #include "batch.h"
 #include "extension.h"
+#include "image_levels.h"
 #include "manifest.h"
 #include "report_merge.h"
 #include "sandbox.h"
@@ -63,7 +64,10 @@ Usage:
   gltf-preview compare A.png B.png [--tolerance L,P] [--mask sphere|background|band:N]
   gltf-preview info SCENE [--scene N] [--part 1..4] [--tangent-frame F] [--env DIR|none]
                           [--background B] [--exposure EV] [--tonemap T] [--roughness]
-                          counts, image sizes, extensions, world bounds, each primitive's
+                          [--size WxH] [--ssaa N] [--camera C]
+                          counts, image sizes and the mip level render decodes each image at
+                          for these options (the finest one its views can read), extensions,
+                          world bounds, each primitive's
                           tangent frame and full shader variant (every define the renderer
                           compiles for these options) and the background quad's, and the
                           warnings, as JSON on stdout
@@ -512,6 +516,9 @@ class Headless {
     lo.decode_normal_maps = o_.part >= 4;
     lo.decode_base_color = o_.part >= 3;
     lo.limits = o_.limits;
+    // The GL path decodes and uploads no finer level than its views can read (plan/levels.h);
+    // the CPU reference samples level 0.
+    if (o_.renderer != "cpu") lo.image_levels = [this](const Scene& s) { return imageLevels(s, o_); };
     Scene scene;
     LoadError le;
     auto t = Clock::now();
@@ -526,6 +533,12 @@ class Headless {
     }
     if (o_.verbosity >= 1)
       for (const auto& w : scene.warnings) std::cerr << "warning: " << input << ": " << w << "\n";
+    if (o_.verbosity >= 2)
+      for (size_t i = 0; i < scene.images.size(); ++i)
+        if (scene.images[i].level > 0)
+          std::cerr << "gltf-preview: images[" << i << "]: decoded at " << scene.images[i].width << "x"
+                    << scene.images[i].height << ", level " << scene.images[i].level << " of "
+                    << scene.image_sizes[i].first << "x" << scene.image_sizes[i].second << "\n";
     if (o_.verbosity >= 2 && scene.env_kind == EnvKind::Cube && scene.environment)
       std::cerr << "gltf-preview: environment " << scene.environment->source << ": cube faces "
                 << scene.environment->faces[0].width << "x" << scene.environment->faces[0].height << "\n";

@@ -1,0 +1,99 @@
+// The finest useful level (viewer/plan/levels.h): images decoded at that level render
+// within the baseline tolerance of the full images (conventions.md: at most 0.1 % of pixels
+// over 5/255), and a level past the bound would not.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdlib>
+
+#include "gl_support.h"
+#include "loader.h"
+#include "plan/levels.h"
+
+namespace gp {
+namespace {
+
+constexpr int kSize = 24;
+
+Scene load(const std::function<std::vector<int>(const Scene&)>& levels) {
+  Scene scene;
+  LoadError e;
+  LoadOptions o;
+  o.image_levels = levels;
+  EXPECT_TRUE(loadScene(std::string(GP_SOURCE_DIR) + "/samples/worksheet/worksheet.gltf", o, &scene, &e)) << e.message;
+  return scene;
+}
+
+CameraPose poseOf(const Scene& scene) {
+  std::vector<NamedPose> poses;
+  std::string err;
+  EXPECT_TRUE(selectCameras(scene, "", 1.0, &poses, &err)) << err;
+  return poses.empty() ? CameraPose{} : poses.front().pose;
+}
+
+std::vector<int> levelsFor(const Scene& scene) {
+  const CameraMatrices m = cameraMatrices(poseOf(scene), kSize, kSize, true);
+  return finestUsefulLevels(scene, {{m.view, m.proj, kSize, kSize}});
+}
+
+// Share of pixels with an RGB channel more than 5/255 apart, in %.
+double overPercent(const test::Pixels& a, const test::Pixels& b) {
+  size_t over = 0;
+  for (size_t p = 0; p < a.rgba.size(); p += 4)
+    for (size_t c = 0; c < 3; ++c)
+      if (std::abs(int(a.rgba[p + c]) - int(b.rgba[p + c])) > 5) {
+        ++over;
+        break;
+      }
+  return 100.0 * double(over) / double(a.rgba.size() / 4);
+}
+
+TEST(Levels, ReducedNormalMapRendersWithinTheBaselineTolerance) {
+  const Scene full = load(nullptr);
+  ASSERT_FALSE(full.materials.empty());
+  const int normal = full.materials[0].normal_texture.image;
+  ASSERT_GE(normal, 0);
+  const std::vector<int> levels = levelsFor(full);
+  ASSERT_EQ(levels.size(), full.images.size());
+  // The 512 x 256 normal map on a sphere 24 samples wide: some levels are never read.
+  ASSERT_GE(levels[size_t(normal)], 1);
+  const Scene reduced = load([&](const Scene&) { return levels; });
+  const Image& img = reduced.images[size_t(normal)];
+  EXPECT_EQ(img.level, levels[size_t(normal)]);
+  EXPECT_EQ(img.width, full.images[size_t(normal)].width >> img.level);
+  EXPECT_EQ(img.height, full.images[size_t(normal)].height >> img.level);
+
+  RenderSettings rs;
+  rs.part = 4;
+  std::string err;
+  const test::Pixels a = test::render(full, rs, poseOf(full), kSize, kSize, &err);
+  ASSERT_FALSE(a.rgba.empty()) << err;
+  const test::Pixels b = test::render(reduced, rs, poseOf(reduced), kSize, kSize, &err);
+  ASSERT_FALSE(b.rgba.empty()) << err;
+  EXPECT_LE(overPercent(a, b), 0.1);
+
+  // Three levels coarser than the bound: the bumps blur, and the picture shows it.
+  std::vector<int> coarse = levels;
+  coarse[size_t(normal)] += 3;
+  const Scene blurred = load([&](const Scene&) { return coarse; });
+  const test::Pixels c = test::render(blurred, rs, poseOf(blurred), kSize, kSize, &err);
+  ASSERT_FALSE(c.rgba.empty()) << err;
+  EXPECT_GT(overPercent(a, c), 0.1);
+}
+
+TEST(Levels, LevelZeroWhereTheBoundDoesNotHold) {
+  Scene scene = load(nullptr);
+  // A sampler without mipmaps reads level 0 whatever the distance.
+  for (Material& m : scene.materials) m.normal_texture.sampler.min_filter = 0x2601;  // GL_LINEAR
+  const std::vector<int> levels = levelsFor(scene);
+  for (int l : levels) EXPECT_EQ(l, 0);
+  // Seen from inside the sphere (the eye at its centre): no depth bound.
+  Scene inside = load(nullptr);
+  CameraPose pose = poseOf(inside);
+  pose.world = glm::dmat4(1.0);
+  const CameraMatrices m = cameraMatrices(pose, kSize, kSize, true);
+  for (int l : finestUsefulLevels(inside, {{m.view, m.proj, kSize, kSize}})) EXPECT_EQ(l, 0);
+}
+
+}  // namespace
+}  // namespace gp
