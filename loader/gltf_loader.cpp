@@ -410,6 +410,13 @@ class SceneBuilder {
       return;
     }
     if (!opt_.env.empty()) {
+      // A batch decodes a shared --env once (loader/env_cache.h).
+      const std::string key = opt_.env_cache ? EnvironmentCache::keyOf(opt_.env, opt_.env_size) : "";
+      if (const Environment* kept = opt_.env_cache ? opt_.env_cache->find(key) : nullptr) {
+        s_->environment = *kept;
+        s_->env_kind = EnvKind::Cube;
+        return;
+      }
       Environment env;
       std::string err;
       std::error_code ec;
@@ -429,6 +436,10 @@ class SceneBuilder {
       } else if (opt_.env_size > 0 && opt_.env_size != env.faces[0].width) {
         // --env-size for a folder too: its faces resampled once, in linear light.
         env.faces = resampleFaces(env.faces, opt_.env_size);
+      }
+      if (opt_.env_cache) {
+        opt_.env_cache->put(key, env);
+        env.key = key;
       }
       s_->environment = std::move(env);
       s_->env_kind = EnvKind::Cube;

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "env_cache.h"
 #include "exit_codes.h"
 #include "image.h"
 #include "scene.h"
@@ -34,6 +35,8 @@ struct LoadOptions {
   // of the model is decoded: how many times to halve each image (by index; viewer/plan/
   // levels.h). Unset, or a shorter list: full size.
   std::function<std::vector<int>(const Scene&)> image_levels;
+  // A batch's decoded --env environments: read here first, filled after a decode.
+  EnvironmentCache* env_cache = nullptr;
 };
 
 // The exit codes of the command line (exit_codes.h) that a load can end in.

@@ -123,6 +123,9 @@ struct Environment {
   // roughness i / (levels - 1), each half the size of the one before, linear float RGB.
   // The light's own specularImages when it has mips, else filled by prefilterEnvironment.
   std::vector<std::array<Image, 6>> rough_levels;
+  // Set for an --env kept by an EnvironmentCache (loader/env_cache.h): the same key is the
+  // same environment, which the renderer then keeps uploaded.
+  std::string key;
 };
 
 enum class EnvKind { BuiltIn, Cube, None };

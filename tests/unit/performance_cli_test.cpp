@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <regex>
 
 #include <nlohmann/json.hpp>
@@ -53,6 +54,37 @@ TEST(PerformanceCli, SandboxedThumbnailerWritesTheShaderCacheItIsPointedAt) {
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_EQ(r.output.find("sandbox violation"), std::string::npos) << r.output;
   EXPECT_GT(filesUnder(runtime / "gltf-preview" / "mesa_shader_cache"), 0u);
+}
+
+// Three files sharing one --env: -j 1 decodes and uploads it for the first file only and
+// compiles the shared variants once; -j 2 once per worker.
+TEST(PerformanceCli, BatchDecodesAndUploadsASharedEnvironmentOncePerWorker) {
+  const fs::path d = gp::test::scratchDir("performance-test", "shared-env");
+  const fs::path src(GP_SOURCE_DIR);
+  fs::create_directories(d / "in");
+  for (const char* k : {"a", "b", "c"}) fs::copy(src / "samples/worksheet", d / "in" / k);
+  for (int jobs : {1, 2}) {
+    const fs::path report = d / ("report-" + std::to_string(jobs) + ".json");
+    const gp::test::CliResult r = gp::test::runCli("render " + (d / "in").string() + " --env " +
+                                                   (src / "samples/nissibeach").string() + " --size 16 --ssaa 1 -j " +
+                                                   std::to_string(jobs) + " -q --report " + report.string() +
+                                                   " --out-dir " + (d / "out").string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    const nlohmann::json j = nlohmann::json::parse(gp::test::fileBytes(report));
+    ASSERT_EQ(j["files"].size(), 3u);
+    std::map<int, int> decodes, uploads, variants;
+    for (const auto& f : j["files"]) {
+      const int w = f["worker"].get<int>();
+      decodes[w] += f["environment_decodes"].get<int>();
+      uploads[w] += f["environment_uploads"].get<int>();
+      variants[w] += f["shader_variants_compiled"].get<int>();
+    }
+    ASSERT_EQ(decodes.size(), size_t(jobs));
+    for (const auto& [w, n] : decodes) EXPECT_EQ(n, 1) << "worker " << w << ", -j " << jobs;
+    for (const auto& [w, n] : uploads) EXPECT_EQ(n, 1) << "worker " << w << ", -j " << jobs;
+    // The bump-mapped mirror and the background: two variants per worker, whatever its files.
+    for (const auto& [w, n] : variants) EXPECT_EQ(n, 2) << "worker " << w << ", -j " << jobs;
+  }
 }
 
 // A small picture of the worksheet cannot read the finest levels of its 512 x 256 normal

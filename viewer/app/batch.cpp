@@ -83,6 +83,9 @@ std::string recordLine(const FileRecord& r) {
   nlohmann::json j = {{"index", r.index}, {"code", r.exit_code}, {"ms", r.ms}, {"output", r.output}};
   if (r.skipped) j["skipped"] = true;
   if (!r.manifest.empty()) j["manifest"] = r.manifest;
+  j["env_decodes"] = r.environment_decodes;
+  j["env_uploads"] = r.environment_uploads;
+  j["variants"] = r.shader_variants_compiled;
   return j.dump() + "\n";
 }
 
@@ -162,6 +165,9 @@ std::vector<FileRecord> runWorkers(int jobs, size_t count, const std::function<F
         r.output = j.value("output", "");
         r.skipped = j.value("skipped", false);
         r.manifest = j.value("manifest", "");
+        r.environment_decodes = j.value("env_decodes", -1);
+        r.environment_uploads = j.value("env_uploads", -1);
+        r.shader_variants_compiled = j.value("variants", -1);
         r.worker = int(k) + 1;
         have[i] = true;
         done(r);
@@ -187,8 +193,12 @@ std::string reportJson(const std::vector<FileRecord>& records, double total_ms, 
     if (r.exit_code != 0) ++failed;
     else if (r.skipped) ++skipped;
     const char* status = r.exit_code != 0 ? "failed" : r.skipped ? "skipped" : "ok";
-    files.push_back({{"input", r.input}, {"output", r.output}, {"status", status},
-                     {"exit_code", r.exit_code}, {"ms", r.ms}, {"worker", r.worker}});
+    nlohmann::json f = {{"input", r.input}, {"output", r.output}, {"status", status},
+                        {"exit_code", r.exit_code}, {"ms", r.ms}, {"worker", r.worker}};
+    if (r.environment_decodes >= 0) f["environment_decodes"] = r.environment_decodes;
+    if (r.environment_uploads >= 0) f["environment_uploads"] = r.environment_uploads;
+    if (r.shader_variants_compiled >= 0) f["shader_variants_compiled"] = r.shader_variants_compiled;
+    files.push_back(f);
   }
   nlohmann::json doc = {{"files", files},
                         {"summary",

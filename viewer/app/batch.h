@@ -26,6 +26,10 @@ struct FileRecord {
   int worker = 0;  // which worker process rendered it (0 without -j)
   bool skipped = false;   // --skip-unchanged: its output was up to date, nothing rendered
   std::string manifest;   // --skip-unchanged: its manifest entry as JSON ("" when none)
+  // What the file cost its worker, -1 when unknown (a supervised worker per file): --env
+  // environments decoded, cube maps uploaded, shader variants compiled. A worker sharing
+  // one --env decodes and uploads it for its first file only.
+  int environment_decodes = -1, environment_uploads = -1, shader_variants_compiled = -1;
 };
 
 // Runs work(i) for i in [0, count) in `jobs` worker processes forked now, before any GL

@@ -124,9 +124,12 @@ Options:
                           headless context (default auto: OSMesa, else EGL); a backend asked for
                           by name that cannot start exits 3
   --timings               stage timings as one JSON object on stderr (with the backend used, and
-                          the counts of GL contexts made, shader variants compiled, images decoded)
+                          the counts of GL contexts made, shader variants compiled, images decoded,
+                          --env environments decoded and cube maps uploaded)
   -j N                    a batch over N worker processes, each with its own context (default 1)
-  --report FILE           per-file status and timings of a batch as JSON
+  --report FILE           per-file status and timings of a batch as JSON (and, for files rendered
+                          without a worker each, the environments decoded and uploaded and the
+                          shader variants compiled for it: a shared --env once per worker)
   --shard K/N             render only this task's share of the inputs (0 <= K < N): those whose
                           path relative to its folder or list hashes to K; N tasks together
                           render each input of the batch once, under the same names
@@ -178,6 +181,8 @@ struct Timings {
   // Counts over the whole run: GL contexts made, shader variants compiled, images decoded.
   // A batch in one process makes one context and compiles each variant once.
   int gl_contexts = 0, shader_variants = 0, images_decoded = 0;
+  // --env environments decoded and cube maps uploaded: once each for a batch sharing one.
+  int environment_decodes = 0, environment_uploads = 0;
   void add(const std::string& k, double v) { ms[k] += v; }
   std::string json() const {
     std::ostringstream s;
@@ -190,7 +195,8 @@ struct Timings {
       first = false;
     }
     s << ", \"gl_contexts\": " << gl_contexts << ", \"shader_variants\": " << shader_variants
-      << ", \"images_decoded\": " << images_decoded << "}";
+      << ", \"images_decoded\": " << images_decoded << ", \"environment_decodes\": " << environment_decodes
+      << ", \"environment_uploads\": " << environment_uploads << "}";
     return s.str();
   }
 };
@@ -273,7 +279,15 @@ class Headless {
           return r;
         }
       }
+      const int decodes = env_cache_.decodes(), uploads = renderer_.environmentUploads(),
+                variants = renderer_.compiledVariants();
       r.exit_code = supervised() ? renderSupervised(inputs[i]) : renderOne(inputs[i]);
+      if (!supervised()) {
+        // What this file cost its worker (in a supervised worker they die with it).
+        r.environment_decodes = env_cache_.decodes() - decodes;
+        r.environment_uploads = renderer_.environmentUploads() - uploads;
+        r.shader_variants_compiled = renderer_.compiledVariants() - variants;
+      }
       if (o_.skip_unchanged && r.exit_code == kOk)
         r.manifest = Manifest::entry(inputs[i], files, options_hash_, r.output).dump();
       r.ms = msSince(t);
@@ -516,6 +530,7 @@ class Headless {
     lo.decode_normal_maps = o_.part >= 4;
     lo.decode_base_color = o_.part >= 3;
     lo.limits = o_.limits;
+    lo.env_cache = &env_cache_;
     // The GL path decodes and uploads no finer level than its views can read (plan/levels.h);
     // the CPU reference samples level 0.
     if (o_.renderer != "cpu") lo.image_levels = [this](const Scene& s) { return imageLevels(s, o_); };
@@ -560,6 +575,8 @@ class Headless {
     timings_.add("upload", msSince(t) - renderer_.shaderCompileMs());
     timings_.add("shader_compile", renderer_.shaderCompileMs());
     timings_.shader_variants = renderer_.compiledVariants();
+    timings_.environment_uploads = renderer_.environmentUploads();
+    timings_.environment_decodes = env_cache_.decodes();
     std::vector<NamedPose> poses;
     if (int c = cameraPoses(scene, input, &poses); c != kOk) return c;
     int code = kOk;
@@ -593,6 +610,8 @@ class Headless {
     PrefilterInfo info;
     const auto t = Clock::now();
     prefilterEnvironment(&*scene->environment, po, &info);
+    // A shared --env keeps its levels for the next file of the batch.
+    if (!scene->environment->key.empty()) env_cache_.put(scene->environment->key, *scene->environment);
     timings_.add("prefilter", msSince(t));
     if (o_.verbosity >= 2)
       std::cerr << "gltf-preview: prefiltered environment: "
@@ -839,6 +858,7 @@ class Headless {
   int owner_pid_ = 0;        // the process that renames temporary outputs (0: the writer)
   bool defer_commit_ = false;  // in a sandboxed worker: the supervisor renames them
   Manifest manifest_;        // --skip-unchanged: what the output folder's manifests say
+  EnvironmentCache env_cache_;  // the --env environments this process decoded
   std::string options_hash_;  // --skip-unchanged: pixelOptionsHash of this run
 };
 

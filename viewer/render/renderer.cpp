@@ -220,6 +220,7 @@ bool Renderer::uploadEnvironment(const Environment& env, std::string* err) {
   for (GLenum w : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R})
     glTexParameteri(GL_TEXTURE_CUBE_MAP, w, GL_CLAMP_TO_EDGE);
   env_intensity_ = env.intensity;
+  ++environment_uploads_;
   const GLenum e = glGetError();
   if (e != GL_NO_ERROR) {
     *err = "GL error " + std::to_string(e) + " while uploading the environment";
@@ -270,15 +271,26 @@ bool Renderer::setScene(const Scene& scene, const RenderSettings& settings, std:
   shader_compile_ms_ = 0.0;
   meshes_.clear();
   textures_.clear();
-  env_cube_.reset();
-  env_rough_.reset();
+  // An environment with the key of the one uploaded (a batch's shared --env,
+  // loader/env_cache.h) stays uploaded, its prefiltered levels too.
+  const Environment* env = scene.env_kind == EnvKind::Cube && scene.environment ? &*scene.environment : nullptr;
+  const bool keep_env = env && !env->key.empty() && env->key == env_key_ && env_cube_;
+  const bool keep_rough = keep_env && settings.roughness && env_rough_;
+  if (!keep_env) {
+    env_cube_.reset();
+    env_key_.clear();
+  }
+  if (!keep_rough) env_rough_.reset();
   // The built-in sky reads world directions unflipped: --env-rotate alone, as transpose(Ry).
   env_rotation_t_ = glm::transpose(cubeLookupMatrix(glm::dquat(1.0, 0.0, 0.0, 0.0), settings.env_rotate_deg));
-  if (scene.env_kind == EnvKind::Cube && scene.environment) {
-    if (!uploadEnvironment(*scene.environment, err)) return false;
-    env_rotation_t_ = cubeLookupMatrix(scene.environment->rotation, settings.env_rotate_deg);
-    if (settings.roughness && !scene.environment->rough_levels.empty() &&
-        !uploadRoughEnvironment(*scene.environment, err))
+  if (env) {
+    if (!keep_env) {
+      if (!uploadEnvironment(*env, err)) return false;
+      env_key_ = env->key;
+    }
+    env_intensity_ = env->intensity;
+    env_rotation_t_ = cubeLookupMatrix(env->rotation, settings.env_rotate_deg);
+    if (settings.roughness && !env->rough_levels.empty() && !keep_rough && !uploadRoughEnvironment(*env, err))
       return false;
   }
   for (const Mesh& mesh : scene.meshes) {

@@ -38,6 +38,8 @@ class Renderer {
 
   bool reversedZ() const { return reversed_z_; }
   int compiledVariants() const { return int(programs_.size()); }
+  // Cube environments uploaded since init (a batch's shared --env once).
+  int environmentUploads() const { return environment_uploads_; }
   // The keys of the compiled variants, and the active uniforms of one (for tests of what a
   // scene leaves out). Needs the context current.
   std::vector<ShaderKey> compiledKeys() const;
@@ -99,6 +101,8 @@ class Renderer {
   glm::mat3 env_rotation_t_{1.0f};
   float env_intensity_ = 1.0f;
   double shader_compile_ms_ = 0.0;
+  std::string env_key_;  // Environment::key of env_cube_, "" when not shared
+  int environment_uploads_ = 0;
   bool bench_per_vertex_normals_ = false;
 };
 
