@@ -56,7 +56,8 @@ frame of `render` once and keeps showing it. The title says which.
                       exit (after the screenshot, if any)
   --resize WxH        scripted: resize the window to WxH after the first frame; the last frame
                       and the screenshot come after the new framebuffer size is in effect
-  --timings           on exit, the one-sample frame times (median, min, max in ms) and the
+  --timings           on exit, the one-sample frame times (median, min, max in ms; the draw,
+                      the blit and the swap apart, each finished before the next) and the
                       full-quality frame's time as JSON on stderr
   --drop PATH         scripted: drop PATH onto the window before the first frame (repeatable)
   --keys KEYS         scripted: press KEYS (e.g. 3TB) in order before the first frame
@@ -200,6 +201,7 @@ class Viewer {
 
   std::optional<Clock::time_point> reload_at_;
   std::vector<double> frame_ms_;
+  std::vector<double> draw_ms_, blit_ms_, swap_ms_;  // --timings: the parts of each moving frame
   double title_ms_sum_ = 0;
   int title_frames_ = 0;
   double title_ms_ = 0;
@@ -639,9 +641,17 @@ int Viewer::run() {
     // A scripted run's frames stand for a moving picture until its last, which is at rest.
     const bool rest = scripted() ? last : Clock::now() - changed_at_ >= kSettle;
     const bool moving = !rest || (!still_ && !drawStill(fb_w_, fb_h_));
+    // --timings splits a moving frame: the draw, the blit and the swap, each finished
+    // (glFinish) before the next starts, so that llvmpipe's deferred work is counted where
+    // it is asked for.
+    const Clock::time_point t_draw = Clock::now();
     if (moving) drawMoving(fb_w_, fb_h_);
     if (last && !still_) return kGl;  // the error is on stderr already
+    if (o_.timings) glFinish();
+    const Clock::time_point t_blit = Clock::now();
     present(fb_w_, fb_h_);
+    if (o_.timings) glFinish();
+    const Clock::time_point t_swap = Clock::now();
     // Screenshots are of the picture at rest: S waits for it.
     const bool capture = rest && (screenshot_requested_ || (last && !o_.screenshot.empty()));
     const std::string shot_path =
@@ -650,6 +660,7 @@ int Viewer::run() {
     std::vector<uint8_t> shot;
     if (capture && !front_readable_) shot = readWindow(GL_BACK, fb_w_, fb_h_);
     window_.swapBuffers();
+    const Clock::time_point t_swapped = Clock::now();
     if (capture && front_readable_) shot = readWindow(GL_FRONT, fb_w_, fb_h_);
     ++frame;
     const Clock::time_point now = Clock::now();
@@ -658,6 +669,10 @@ int Viewer::run() {
     // Frame times are those of one-sample frames, one after the other.
     if (frame > 1 && moving && last_moving) {
       frame_ms_.push_back(ms);
+      auto span = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
+      draw_ms_.push_back(span(t_draw, t_blit));
+      blit_ms_.push_back(span(t_blit, t_swap));
+      swap_ms_.push_back(span(t_swap, t_swapped));
       title_ms_sum_ += ms;
       ++title_frames_;
     }
@@ -685,11 +700,16 @@ int Viewer::run() {
     // The first intervals include first-use costs (shader linking on first draw, page-ins).
     const size_t warmup = std::min<size_t>(10, frame_ms_.size() / 10);
     const TimingSummary s = summarizeTimings(std::vector<double>(frame_ms_.begin() + long(warmup), frame_ms_.end()));
+    auto median = [&](const std::vector<double>& v) {
+      return summarizeTimings(std::vector<double>(v.begin() + long(std::min(warmup, v.size())), v.end())).median;
+    };
     std::fprintf(stderr,
                  "{\"frames\": %d, \"measured_frames\": %zu, \"width\": %d, \"height\": %d, "
                  "\"frame_ms_median\": %.3f, \"frame_ms_min\": %.3f, \"frame_ms_max\": %.3f, "
+                 "\"draw_ms_median\": %.3f, \"blit_ms_median\": %.3f, \"swap_ms_median\": %.3f, "
                  "\"ssaa\": %d, \"msaa\": %d, \"still_frame_ms\": %.3f}\n",
-                 frame, s.count, fb_w_, fb_h_, s.median, s.min, s.max, glSsaa(o_), glMsaa(o_), still_ms_);
+                 frame, s.count, fb_w_, fb_h_, s.median, s.min, s.max, median(draw_ms_), median(blit_ms_),
+                 median(swap_ms_), glSsaa(o_), glMsaa(o_), still_ms_);
   }
   return exit_code_;
 }

@@ -366,7 +366,13 @@ void Renderer::drawBackground(const CameraMatrices& camera) {
   glUniformMatrix4fv(p->u_model, 1, GL_FALSE, glm::value_ptr(identity));
   const glm::mat3 identity3(1.0f);
   glUniformMatrix3fv(p->u_normal_matrix, 1, GL_FALSE, glm::value_ptr(identity3));
-  glUniformMatrix4fv(p->u_view_proj, 1, GL_FALSE, glm::value_ptr(identity));
+  // The quad's clip depth on the far plane (0 with reversed-Z, else 1 in [-1, 1]): drawn
+  // after the opaque surfaces, it passes the depth test only where none was drawn. Its
+  // "normal", which M_tex maps to the direction, keeps the quad's own z.
+  glm::mat4 to_far(1.0f);
+  to_far[2][2] = 0.0f;
+  to_far[3][2] = reversed_z_ ? 0.0f : 1.0f;
+  glUniformMatrix4fv(p->u_view_proj, 1, GL_FALSE, glm::value_ptr(to_far));
   // M_tex = R_view^-1 * P^-1, computed in double for this camera and frame.
   const glm::mat4 mtex = toFloat(camera.mtex);
   glUniformMatrix4fv(p->u_mtex, 1, GL_FALSE, glm::value_ptr(mtex));
@@ -375,12 +381,16 @@ void Renderer::drawBackground(const CameraMatrices& camera) {
   if (p->u_env_rotation_t >= 0) glUniformMatrix3fv(p->u_env_rotation_t, 1, GL_FALSE, glm::value_ptr(env_rotation_t_));
   if (p->u_env_intensity >= 0) glUniform1f(p->u_env_intensity, env_intensity_);
   if (p->u_exposure_scale >= 0) glUniform1f(p->u_exposure_scale, std::exp2(settings_.exposure));
-  // Drawn first with no depth test and no depth writes: it can never hide geometry.
-  glDisable(GL_DEPTH_TEST);
+  // Drawn after the opaque and MASK surfaces, without depth writes: where they cover a
+  // sample, its depth is nearer than the far plane and the quad is not shaded there.
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(reversed_z_ ? GL_GEQUAL : GL_LEQUAL);
   glDepthMask(GL_FALSE);
+  glDisable(GL_CULL_FACE);
   glBindVertexArray(quad_vao_.id());
   glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
   glDepthMask(GL_TRUE);
+  glDepthFunc(reversed_z_ ? GL_GREATER : GL_LESS);
 }
 
 void Renderer::drawPrimitive(const CameraMatrices& camera, const MeshInstance& inst, const GpuPrimitive& gp) {
@@ -466,13 +476,13 @@ void Renderer::draw(const CameraMatrices& camera, unsigned fbo, int width, int h
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_CUBE_MAP, env_cube_.id());
   }
-  if (background_pass) drawBackground(camera);
-
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(reversed_z_ ? GL_GREATER : GL_LESS);
-  // Opaque and MASK surfaces first; BLEND ones after them, back to front by the distance
-  // of each primitive's centre from the eye, reading depth without writing it.
-  std::vector<std::pair<double, std::pair<const MeshInstance*, const GpuPrimitive*>>> blended;
+  // Opaque and MASK surfaces first, then the background where they left the far plane;
+  // BLEND ones after them, back to front by the distance of each primitive's centre from
+  // the eye, reading depth without writing it. The list is kept: no allocation per frame.
+  std::vector<std::pair<double, std::pair<const MeshInstance*, const GpuPrimitive*>>>& blended = blended_;
+  blended.clear();
   for (const MeshInstance& inst : scene_->instances)
     for (const GpuPrimitive& gp : meshes_[size_t(inst.mesh)].primitives) {
       if (gp.key.alpha_mode == AlphaMode::Blend) {
@@ -482,6 +492,7 @@ void Renderer::draw(const CameraMatrices& camera, unsigned fbo, int width, int h
       }
       drawPrimitive(camera, inst, gp);
     }
+  if (background_pass) drawBackground(camera);
   if (!blended.empty()) {
     std::stable_sort(blended.begin(), blended.end(),
                      [](const auto& a, const auto& b) { return a.first > b.first; });

@@ -101,6 +101,7 @@ class Renderer {
   glm::mat3 env_rotation_t_{1.0f};
   float env_intensity_ = 1.0f;
   double shader_compile_ms_ = 0.0;
+  std::vector<std::pair<double, std::pair<const MeshInstance*, const GpuPrimitive*>>> blended_;  // draw's BLEND list
   std::string env_key_;  // Environment::key of env_cube_, "" when not shared
   int environment_uploads_ = 0;
   bool bench_per_vertex_normals_ = false;
