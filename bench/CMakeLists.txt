@@ -36,3 +36,13 @@ add_executable(png_encode_bench png_encode_bench.cpp)
 target_compile_options(png_encode_bench PRIVATE ${GP_WARNINGS})
 target_include_directories(png_encode_bench SYSTEM PRIVATE /usr/include/stb)
 target_link_libraries(png_encode_bench PRIVATE gp_loader)
+
+# The whole process (bench/whole_process_bench.sh, docs/performance.md): a stand-in for a
+# scanned model with five 2048 x 2048 JPEG images, and the floor of the GL stages: an
+# OSMesa context that clears and reads back a frame, nothing else.
+add_executable(heavy_textures heavy_textures.cpp)
+target_compile_options(heavy_textures PRIVATE ${GP_WARNINGS})
+target_link_libraries(heavy_textures PRIVATE gp_loader)
+add_executable(gl_floor_bench gl_floor_bench.cpp)
+target_compile_options(gl_floor_bench PRIVATE ${GP_WARNINGS})
+target_link_libraries(gl_floor_bench PRIVATE gp_render gp_osmesa gp_loader)

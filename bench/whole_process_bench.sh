@@ -1,0 +1,93 @@
+#!/usr/bin/env bash
+# The whole process, before and after (docs/performance.md): two builds side by side,
+# alternating runs, medians with min..max, peak memory (/usr/bin/time -v's maximum resident
+# set), the machine and the ratio after / before. Not a test.
+#   bench/whole_process_bench.sh BEFORE_CLI AFTER_CLI [HEAVY_MODEL] [RUNS]
+# BEFORE_CLI / AFTER_CLI: two gltf-preview binaries (e.g. a build of the commit before the
+# change and this one). HEAVY_MODEL: a .gltf/.glb with large textures for the 256 thumbnail
+# case (DamagedHelmet; without it, the stand-in bench/heavy_textures writes is used, from
+# the AFTER build folder).
+# Cases:
+#   worksheet_512   render samples/worksheet/worksheet.gltf at 512 x 512, defaults, warm caches
+#   worksheet_cold  the same with an empty Mesa shader cache each run (a first run)
+#   heavy_thumb_256 thumbnail -s 256 of HEAVY_MODEL, warm caches
+#   batch_100_j2    thumbnails per second: 100 copies of the samples at 256 x 256, -j 2
+set -euo pipefail
+src="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+before=$(realpath "$1") after=$(realpath "$2")
+heavy="${3:-}"
+runs="${4:-${RUNS:-7}}"
+source "$src/bench/stats.sh"
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+if [[ -z "$heavy" ]]; then
+  gen="$(dirname "$after")/../bench/heavy_textures"
+  [[ -x "$gen" ]] || { echo "no HEAVY_MODEL and no $gen (build the heavy_textures target)"; exit 1; }
+  "$gen" "$tmp/heavy" 2048
+  heavy="$tmp/heavy/heavy.gltf"
+  heavy_name="stand-in: one primitive, five 2048x2048 JPEG images (bench/heavy_textures)"
+else
+  heavy_name="$(basename "$heavy")"
+fi
+echo "machine: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cores, $(free -g | awk '/Mem:/ {print $2}') GiB," \
+  "Mesa $(dpkg-query -W -f '${Version}' libosmesa6 2>/dev/null || echo '?') (llvmpipe)"
+echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "runs: $runs per case and binary, alternating before/after"
+
+mkdir -p "$tmp/in"
+for ((k = 0; k < 100; k++)); do
+  case $((k % 3)) in
+    0) cp -r "$src/samples/worksheet" "$tmp/in/s$k" ;;
+    1) cp -r "$src/samples/nissibeach" "$tmp/in/s$k" ;;
+    2) cp -r "$src/tests/data/builtin" "$tmp/in/s$k" ;;
+  esac
+done
+
+# One run of case $1 with binary $2; prints "seconds peak_kb" (batch: "thumbnails/s peak_kb").
+one() {
+  local c=$1 bin=$2 s e
+  local cmd=()
+  case $c in
+    worksheet_512 | worksheet_cold) cmd=("$bin" render "$src/samples/worksheet/worksheet.gltf" -o "$tmp/w.png") ;;
+    heavy_thumb_256) cmd=("$bin" thumbnail -s 256 "$heavy" "$tmp/h.png") ;;
+    batch_100_j2) rm -rf "$tmp/o"; cmd=("$bin" render "$tmp/in" --size 256 --camera auto -j 2 -q --out-dir "$tmp/o") ;;
+  esac
+  local envs=()
+  if [[ $c == worksheet_cold ]]; then
+    rm -rf "$tmp/mesa-cold"; mkdir -p "$tmp/mesa-cold"; envs=(MESA_SHADER_CACHE_DIR="$tmp/mesa-cold")
+  fi
+  s=$(now)
+  env "${envs[@]}" /usr/bin/time -v -o "$tmp/time" "${cmd[@]}" >/dev/null 2>&1
+  e=$(now)
+  local kb; kb=$(awk -F: '/Maximum resident/ {gsub(/ /, "", $2); print $2}' "$tmp/time")
+  if [[ $c == batch_100_j2 ]]; then echo "$(echo "100 / ($e - $s)" | bc -l) $kb"; else echo "$(echo "$e - $s" | bc -l) $kb"; fi
+}
+
+cases=(worksheet_512 worksheet_cold heavy_thumb_256 batch_100_j2)
+declare -A t m
+# Warm the caches (page cache, Mesa's shader cache, the prefilter cache) for both binaries.
+for c in worksheet_512 heavy_thumb_256; do one $c "$before" >/dev/null; one $c "$after" >/dev/null; done
+for ((i = 0; i < runs; i++)); do
+  for c in "${cases[@]}"; do
+    # Alternate which binary goes first, so that a drift of the shared machine hits both.
+    if ((i % 2)); then order=(after before); else order=(before after); fi
+    for b in "${order[@]}"; do
+      bin=$before; [[ $b == after ]] && bin=$after
+      read -r v kb < <(one "$c" "$bin")
+      t[$c.$b]+="$v "
+      m[$c.$b]+="$kb "
+    done
+  done
+done
+echo "heavy model: $heavy_name"
+echo
+echo "| case | unit | before, median (min..max) | after, median (min..max) | after / before | peak RSS MB before | after |"
+echo "|---|---|---|---|---|---|---|"
+for c in "${cases[@]}"; do
+  unit="s"; [[ $c == batch_100_j2 ]] && unit="thumbnails/s"
+  # shellcheck disable=SC2086
+  printf '| %s | %s | %s | %s | %.2fx | %.0f | %.0f |\n' "$c" "$unit" "$(stats ${t[$c.before]})" "$(stats ${t[$c.after]})" \
+    "$(echo "$(median ${t[$c.after]}) / $(median ${t[$c.before]})" | bc -l)" \
+    "$(echo "$(median ${m[$c.before]}) / 1024" | bc -l)" "$(echo "$(median ${m[$c.after]}) / 1024" | bc -l)"
+done
+echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
