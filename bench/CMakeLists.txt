@@ -44,3 +44,12 @@ add_executable(gp_pbr_sweep pbr_sweep_main.cpp)
 target_compile_options(gp_pbr_sweep PRIVATE ${GP_WARNINGS})
 target_compile_definitions(gp_pbr_sweep PRIVATE GP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(gp_pbr_sweep PRIVATE gp_reference gp_render gp_osmesa gp_loader)
+# The whole process (bench/whole_process_bench.sh, docs/performance.md): a stand-in for a
+# scanned model with five 2048 x 2048 JPEG images, and the floor of the GL stages: an
+# OSMesa context that clears and reads back a frame, nothing else.
+add_executable(heavy_textures heavy_textures.cpp)
+target_compile_options(heavy_textures PRIVATE ${GP_WARNINGS})
+target_link_libraries(heavy_textures PRIVATE gp_loader)
+add_executable(gl_floor_bench gl_floor_bench.cpp)
+target_compile_options(gl_floor_bench PRIVATE ${GP_WARNINGS})
+target_link_libraries(gl_floor_bench PRIVATE gp_render gp_osmesa gp_loader)

@@ -2,10 +2,12 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "env_cache.h"
 #include "exit_codes.h"
 #include "image.h"
 #include "scene.h"
@@ -36,6 +38,12 @@ struct LoadOptions {
   Shading shading = Shading::Worksheet;
   int part = 4;
   bool decode_pbr_maps = true;
+  // Called once the scene's materials, meshes, nodes and cameras are read, before any image
+  // of the model is decoded: how many times to halve each image (by index; viewer/plan/
+  // levels.h). Unset, or a shorter list: full size.
+  std::function<std::vector<int>(const Scene&)> image_levels;
+  // A batch's decoded --env environments: read here first, filled after a decode.
+  EnvironmentCache* env_cache = nullptr;
 };
 
 // The exit codes of the command line (exit_codes.h) that a load can end in.

@@ -21,6 +21,7 @@ struct Image {
   int height = 0;
   int channels = 0;            // 1..4
   bool srgb = false;           // LDR colour data (sampled as an sRGB texture)
+  int level = 0;               // times halved at decode (LoadOptions::image_levels): mip level of the file's image
   std::vector<uint8_t> pixels8;  // width * height * channels, LDR
   std::vector<float> pixelsf;    // width * height * channels, linear HDR
   bool isFloat() const { return !pixelsf.empty(); }
@@ -163,6 +164,9 @@ struct Environment {
   // irradianceCoefficients as written, else projected from the faces when pbr needs them
   // (viewer/plan/environment_prep.h).
   std::optional<std::array<glm::dvec3, 9>> irradiance_sh;
+  // Set for an --env kept by an EnvironmentCache (loader/env_cache.h): the same key is the
+  // same environment, which the renderer then keeps uploaded.
+  std::string key;
 };
 
 enum class EnvKind { BuiltIn, Cube, None };

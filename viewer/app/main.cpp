@@ -28,9 +28,11 @@
 #include "atomic_write.h"
 #include "batch.h"
 #include "extension.h"
+#include "image_levels.h"
 #include "manifest.h"
 #include "report_merge.h"
 #include "sandbox.h"
+#include "shader_cache.h"
 #include "supervisor.h"
 #include "platform/headless_context.h"
 #include "plan/environment_prep.h"
@@ -63,8 +65,10 @@ Usage:
   gltf-preview compare A.png B.png [--tolerance L,P] [--mask sphere|background|band:N]
   gltf-preview info SCENE [--scene N] [--part 1..4] [--shading S] [--tangent-frame F]
                           [--env DIR|none] [--background B] [--exposure EV] [--tonemap T]
-                          [--roughness]
-                          counts, image sizes, extensions, world bounds, each primitive's
+                          [--roughness] [--size WxH] [--ssaa N] [--camera C]
+                          counts, image sizes and the mip level render decodes each image at
+                          for these options (the finest one its views can read), extensions,
+                          world bounds, each primitive's
                           tangent frame and full shader variant (every define the renderer
                           compiles for these options) and the background quad's, and the
                           warnings, as JSON on stdout
@@ -132,9 +136,12 @@ Options:
                           headless context (default auto: OSMesa, else EGL); a backend asked for
                           by name that cannot start exits 3
   --timings               stage timings as one JSON object on stderr (with the backend used, and
-                          the counts of GL contexts made, shader variants compiled, images decoded)
+                          the counts of GL contexts made, shader variants compiled, images decoded,
+                          --env environments decoded and cube maps uploaded)
   -j N                    a batch over N worker processes, each with its own context (default 1)
-  --report FILE           per-file status and timings of a batch as JSON
+  --report FILE           per-file status and timings of a batch as JSON (and, for files rendered
+                          without a worker each, the environments decoded and uploaded and the
+                          shader variants compiled for it: a shared --env once per worker)
   --shard K/N             render only this task's share of the inputs (0 <= K < N): those whose
                           path relative to its folder or list hashes to K; N tasks together
                           render each input of the batch once, under the same names
@@ -186,6 +193,8 @@ struct Timings {
   // Counts over the whole run: GL contexts made, shader variants compiled, images decoded.
   // A batch in one process makes one context and compiles each variant once.
   int gl_contexts = 0, shader_variants = 0, images_decoded = 0;
+  // --env environments decoded and cube maps uploaded: once each for a batch sharing one.
+  int environment_decodes = 0, environment_uploads = 0;
   void add(const std::string& k, double v) { ms[k] += v; }
   std::string json() const {
     std::ostringstream s;
@@ -198,7 +207,8 @@ struct Timings {
       first = false;
     }
     s << ", \"gl_contexts\": " << gl_contexts << ", \"shader_variants\": " << shader_variants
-      << ", \"images_decoded\": " << images_decoded << "}";
+      << ", \"images_decoded\": " << images_decoded << ", \"environment_decodes\": " << environment_decodes
+      << ", \"environment_uploads\": " << environment_uploads << "}";
     return s.str();
   }
 };
@@ -281,7 +291,15 @@ class Headless {
           return r;
         }
       }
+      const int decodes = env_cache_.decodes(), uploads = renderer_.environmentUploads(),
+                variants = renderer_.compiledVariants();
       r.exit_code = supervised() ? renderSupervised(inputs[i]) : renderOne(inputs[i]);
+      if (!supervised()) {
+        // What this file cost its worker (in a supervised worker they die with it).
+        r.environment_decodes = env_cache_.decodes() - decodes;
+        r.environment_uploads = renderer_.environmentUploads() - uploads;
+        r.shader_variants_compiled = renderer_.compiledVariants() - variants;
+      }
       if (o_.skip_unchanged && r.exit_code == kOk)
         r.manifest = Manifest::entry(inputs[i], files, options_hash_, r.output).dump();
       r.ms = msSince(t);
@@ -527,6 +545,10 @@ class Headless {
     // The decode flags from the plan (environment_prep.h): what the chosen shading reads.
     planLoad(rs, &lo);
     lo.limits = o_.limits;
+    lo.env_cache = &env_cache_;
+    // The GL path decodes and uploads no finer level than its views can read (plan/levels.h);
+    // the CPU reference samples level 0.
+    if (o_.renderer != "cpu") lo.image_levels = [this](const Scene& s) { return imageLevels(s, o_); };
     Scene scene;
     LoadError le;
     auto t = Clock::now();
@@ -541,6 +563,12 @@ class Headless {
     }
     if (o_.verbosity >= 1)
       for (const auto& w : scene.warnings) std::cerr << "warning: " << input << ": " << w << "\n";
+    if (o_.verbosity >= 2)
+      for (size_t i = 0; i < scene.images.size(); ++i)
+        if (scene.images[i].level > 0)
+          std::cerr << "gltf-preview: images[" << i << "]: decoded at " << scene.images[i].width << "x"
+                    << scene.images[i].height << ", level " << scene.images[i].level << " of "
+                    << scene.image_sizes[i].first << "x" << scene.image_sizes[i].second << "\n";
     if (o_.verbosity >= 2 && scene.env_kind == EnvKind::Cube && scene.environment)
       std::cerr << "gltf-preview: environment " << scene.environment->source << ": cube faces "
                 << scene.environment->faces[0].width << "x" << scene.environment->faces[0].height << "\n";
@@ -561,6 +589,8 @@ class Headless {
     timings_.add("upload", msSince(t) - renderer_.shaderCompileMs());
     timings_.add("shader_compile", renderer_.shaderCompileMs());
     timings_.shader_variants = renderer_.compiledVariants();
+    timings_.environment_uploads = renderer_.environmentUploads();
+    timings_.environment_decodes = env_cache_.decodes();
     std::vector<NamedPose> poses;
     if (int c = cameraPoses(scene, input, &poses); c != kOk) return c;
     int code = kOk;
@@ -592,6 +622,9 @@ class Headless {
     if (!o_.no_cache) po.cache_dir = defaultCacheDir();
     PrepareInfo info;
     prepareEnvironment(scene, rs, po, &info);
+    // A shared --env keeps its levels and coefficients for the next file of the batch.
+    if (scene->environment && !scene->environment->key.empty())
+      env_cache_.put(scene->environment->key, *scene->environment);
     // One key for the whole preparation of the light (prefilter, irradiance, BRDF table).
     if (info.needs.prefiltered || info.needs.irradiance_sh || info.needs.brdf_table)
       timings_.add("prefilter", info.prefilter_ms + info.irradiance_ms + info.brdf_ms);
@@ -867,6 +900,7 @@ class Headless {
   int owner_pid_ = 0;        // the process that renames temporary outputs (0: the writer)
   bool defer_commit_ = false;  // in a sandboxed worker: the supervisor renames them
   Manifest manifest_;        // --skip-unchanged: what the output folder's manifests say
+  EnvironmentCache env_cache_;  // the --env environments this process decoded
   std::string options_hash_;  // --skip-unchanged: pixelOptionsHash of this run
 };
 
@@ -1023,5 +1057,7 @@ int main(int argc, char** argv) {
     std::cerr << (o.inputs.empty() ? std::string("gltf-preview") : o.inputs.front()) << ": " << why << "\n";
     return kUnsupported;
   }
+  // Mesa's shader cache in a folder it can write, and the sandbox lets it (shader_cache.h).
+  if (o.renderer != "cpu") prepareShaderCache();
   return Headless(o).run();
 }

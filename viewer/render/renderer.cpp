@@ -8,6 +8,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "embedded_shaders.h"
+#include "mipmaps.h"
 #include "plan/environment_prep.h"
 #include "srgb.h"
 #include "tangents.h"
@@ -166,7 +167,7 @@ unsigned Renderer::textureId(int image) const {
   return it == textures_.end() ? 0u : it->second.id();
 }
 
-GLuint Renderer::textureFor(int image, bool srgb, const Sampler& sampler) {
+GLuint Renderer::textureFor(int image, bool srgb, const Sampler& sampler, bool normal_map) {
   auto it = textures_.find(image);
   if (it != textures_.end()) return it->second.id();
   const Image& img = scene_->images[size_t(image)];
@@ -181,16 +182,26 @@ GLuint Renderer::textureFor(int image, bool srgb, const Sampler& sampler) {
   if (srgb && img.channels < 3 && !img.isFloat()) internal = GL_SRGB8;  // grey sRGB
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   // Uploaded unflipped: texture coordinate (0, 0) is the image's first row.
-  if (img.isFloat())
-    glTexImage2D(GL_TEXTURE_2D, 0, GLint(internal), img.width, img.height, 0, format, GL_FLOAT, img.pixelsf.data());
-  else
-    glTexImage2D(GL_TEXTURE_2D, 0, GLint(internal), img.width, img.height, 0, format, GL_UNSIGNED_BYTE, img.pixels8.data());
+  auto upload = [&](int level, const Image& l) {
+    if (l.isFloat())
+      glTexImage2D(GL_TEXTURE_2D, level, GLint(internal), l.width, l.height, 0, format, GL_FLOAT, l.pixelsf.data());
+    else
+      glTexImage2D(GL_TEXTURE_2D, level, GLint(internal), l.width, l.height, 0, format, GL_UNSIGNED_BYTE, l.pixels8.data());
+  };
+  upload(0, img);
   if (srgb && img.channels < 3 && !img.isFloat()) {
     const GLint swz[4] = {GL_RED, GL_RED, GL_RED, img.channels == 2 ? GL_GREEN : GL_ONE};
     glTexParameteriv(GL_TEXTURE_2D, GL_TEXTURE_SWIZZLE_RGBA, swz);
   }
   const bool mip = sampler.min_filter != GL_NEAREST && sampler.min_filter != GL_LINEAR;
-  if (mip) glGenerateMipmap(GL_TEXTURE_2D);
+  if (mip) {
+    // The levels are made on the CPU (loader/mipmaps.h): glGenerateMipmap would have
+    // llvmpipe compile a blit shader in every process.
+    const MipFilter filter = srgb ? MipFilter::SrgbColor : normal_map ? MipFilter::NormalMap : MipFilter::Linear;
+    const std::vector<Image> levels = mipChain(img, filter);
+    for (size_t l = 0; l < levels.size(); ++l) upload(int(l + 1), levels[l]);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, GLint(levels.size()));
+  }
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, sampler.min_filter);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, sampler.mag_filter);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, sampler.wrap_s);
@@ -204,22 +215,30 @@ bool Renderer::uploadEnvironment(const Environment& env, std::string* err) {
   env_cube_ = gl::makeTexture();
   glBindTexture(GL_TEXTURE_CUBE_MAP, env_cube_.id());
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  GLint max_level = 0;
   for (int f = 0; f < 6; ++f) {
-    const Image& img = env.faces[size_t(f)];
-    // Faces go to +X + i in the file's order, top row first, unflipped (conventions.md).
-    if (img.isFloat())
-      glTexImage2D(GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f), 0, GL_RGB16F, img.width, img.height, 0,
-                   GL_RGB, GL_FLOAT, img.pixelsf.data());
-    else
-      glTexImage2D(GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f), 0, GL_SRGB8, img.width, img.height, 0,
-                   GL_RGB, GL_UNSIGNED_BYTE, img.pixels8.data());
+    const Image& face = env.faces[size_t(f)];
+    // Faces go to +X + i in the file's order, top row first, unflipped (conventions.md);
+    // their levels are made on the CPU, each face on its own, in linear light.
+    const std::vector<Image> below = mipChain(face, MipFilter::SrgbColor);
+    for (size_t level = 0; level <= below.size(); ++level) {
+      const Image& img = level == 0 ? face : below[level - 1];
+      if (img.isFloat())
+        glTexImage2D(GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f), GLint(level), GL_RGB16F, img.width, img.height, 0,
+                     GL_RGB, GL_FLOAT, img.pixelsf.data());
+      else
+        glTexImage2D(GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f), GLint(level), GL_SRGB8, img.width, img.height, 0,
+                     GL_RGB, GL_UNSIGNED_BYTE, img.pixels8.data());
+    }
+    max_level = GLint(below.size());
   }
-  glGenerateMipmap(GL_TEXTURE_CUBE_MAP);
+  glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAX_LEVEL, max_level);
   glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
   glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   for (GLenum w : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R})
     glTexParameteri(GL_TEXTURE_CUBE_MAP, w, GL_CLAMP_TO_EDGE);
   env_intensity_ = env.intensity;
+  ++environment_uploads_;
   const GLenum e = glGetError();
   if (e != GL_NO_ERROR) {
     *err = "GL error " + std::to_string(e) + " while uploading the environment";
@@ -290,24 +309,36 @@ bool Renderer::setScene(const Scene& scene, const RenderSettings& settings, std:
   shader_compile_ms_ = 0.0;
   meshes_.clear();
   textures_.clear();
-  env_cube_.reset();
-  env_rough_.reset();
   brdf_lut_.reset();
   // What the variants read, decided by the plan (settings.h) for the renderer, the front
   // ends' prepareEnvironment and `info` alike.
   needs_ = gp::environmentNeeds(scene, settings);
+  // An environment with the key of the one uploaded (a batch's shared --env,
+  // loader/env_cache.h) stays uploaded, its prefiltered levels too.
+  const Environment* env = scene.env_kind == EnvKind::Cube && scene.environment ? &*scene.environment : nullptr;
+  const bool keep_env = env && !env->key.empty() && env->key == env_key_ && env_cube_;
+  const bool keep_rough = keep_env && needs_.prefiltered && env_rough_;
+  if (!keep_env) {
+    env_cube_.reset();
+    env_key_.clear();
+  }
+  if (!keep_rough) env_rough_.reset();
   // The built-in sky reads world directions unflipped: --env-rotate alone, as transpose(Ry).
   env_rotation_t_ = glm::transpose(cubeLookupMatrix(glm::dquat(1.0, 0.0, 0.0, 0.0), settings.env_rotate_deg));
   // Its baked cube (pbr) is read with the lookup rule of an unrotated light.
   ibl_rotation_t_ = cubeLookupMatrix(glm::dquat(1.0, 0.0, 0.0, 0.0), settings.env_rotate_deg);
   ibl_intensity_ = 1.0f;
-  if (scene.env_kind == EnvKind::Cube && scene.environment) {
-    if (!uploadEnvironment(*scene.environment, err)) return false;
-    env_rotation_t_ = cubeLookupMatrix(scene.environment->rotation, settings.env_rotate_deg);
+  if (env) {
+    if (!keep_env) {
+      if (!uploadEnvironment(*env, err)) return false;
+      env_key_ = env->key;
+    }
+    env_intensity_ = env->intensity;
+    env_rotation_t_ = cubeLookupMatrix(env->rotation, settings.env_rotate_deg);
     ibl_rotation_t_ = env_rotation_t_;
-    ibl_intensity_ = scene.environment->intensity;
+    ibl_intensity_ = env->intensity;
   }
-  if (needs_.prefiltered && scene.environment && !scene.environment->rough_levels.empty() &&
+  if (needs_.prefiltered && !keep_rough && scene.environment && !scene.environment->rough_levels.empty() &&
       !uploadRoughEnvironment(*scene.environment, err))
     return false;
   const bool pbr_ibl = needs_.irradiance_sh;
@@ -368,7 +399,7 @@ bool Renderer::setScene(const Scene& scene, const RenderSettings& settings, std:
       gp.buffers.push_back(std::move(ib));
       gp.index_count = GLsizei(prim.indices.size());
       glBindVertexArray(0);
-      if (gp.key.normal_map) textureFor(mat->normal_texture.image, false, mat->normal_texture.sampler);
+      if (gp.key.normal_map) textureFor(mat->normal_texture.image, false, mat->normal_texture.sampler, true);
       if (gp.key.base_color_map) textureFor(mat->base_color_texture.image, true, mat->base_color_texture.sampler);
       if (gp.key.metallic_roughness_map)
         textureFor(mat->metallic_roughness_texture.image, false, mat->metallic_roughness_texture.sampler);
@@ -396,7 +427,13 @@ void Renderer::drawBackground(const CameraMatrices& camera) {
   glUniformMatrix4fv(p->u_model, 1, GL_FALSE, glm::value_ptr(identity));
   const glm::mat3 identity3(1.0f);
   glUniformMatrix3fv(p->u_normal_matrix, 1, GL_FALSE, glm::value_ptr(identity3));
-  glUniformMatrix4fv(p->u_view_proj, 1, GL_FALSE, glm::value_ptr(identity));
+  // The quad's clip depth on the far plane (0 with reversed-Z, else 1 in [-1, 1]): drawn
+  // after the opaque surfaces, it passes the depth test only where none was drawn. Its
+  // "normal", which M_tex maps to the direction, keeps the quad's own z.
+  glm::mat4 to_far(1.0f);
+  to_far[2][2] = 0.0f;
+  to_far[3][2] = reversed_z_ ? 0.0f : 1.0f;
+  glUniformMatrix4fv(p->u_view_proj, 1, GL_FALSE, glm::value_ptr(to_far));
   // M_tex = R_view^-1 * P^-1, computed in double for this camera and frame.
   const glm::mat4 mtex = toFloat(camera.mtex);
   glUniformMatrix4fv(p->u_mtex, 1, GL_FALSE, glm::value_ptr(mtex));
@@ -405,12 +442,16 @@ void Renderer::drawBackground(const CameraMatrices& camera) {
   if (p->u_env_rotation_t >= 0) glUniformMatrix3fv(p->u_env_rotation_t, 1, GL_FALSE, glm::value_ptr(env_rotation_t_));
   if (p->u_env_intensity >= 0) glUniform1f(p->u_env_intensity, env_intensity_);
   if (p->u_exposure_scale >= 0) glUniform1f(p->u_exposure_scale, std::exp2(settings_.exposure));
-  // Drawn first with no depth test and no depth writes: it can never hide geometry.
-  glDisable(GL_DEPTH_TEST);
+  // Drawn after the opaque and MASK surfaces, without depth writes: where they cover a
+  // sample, its depth is nearer than the far plane and the quad is not shaded there.
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(reversed_z_ ? GL_GEQUAL : GL_LEQUAL);
   glDepthMask(GL_FALSE);
+  glDisable(GL_CULL_FACE);
   glBindVertexArray(quad_vao_.id());
   glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
   glDepthMask(GL_TRUE);
+  glDepthFunc(reversed_z_ ? GL_GREATER : GL_LESS);
 }
 
 void Renderer::drawPrimitive(const CameraMatrices& camera, const MeshInstance& inst, const GpuPrimitive& gp) {
@@ -530,13 +571,13 @@ void Renderer::draw(const CameraMatrices& camera, unsigned fbo, int width, int h
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_CUBE_MAP, env_cube_.id());
   }
-  if (background_pass) drawBackground(camera);
-
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(reversed_z_ ? GL_GREATER : GL_LESS);
-  // Opaque and MASK surfaces first; BLEND ones after them, back to front by the distance
-  // of each primitive's centre from the eye, reading depth without writing it.
-  std::vector<std::pair<double, std::pair<const MeshInstance*, const GpuPrimitive*>>> blended;
+  // Opaque and MASK surfaces first, then the background where they left the far plane;
+  // BLEND ones after them, back to front by the distance of each primitive's centre from
+  // the eye, reading depth without writing it. The list is kept: no allocation per frame.
+  std::vector<std::pair<double, std::pair<const MeshInstance*, const GpuPrimitive*>>>& blended = blended_;
+  blended.clear();
   for (const MeshInstance& inst : scene_->instances)
     for (const GpuPrimitive& gp : meshes_[size_t(inst.mesh)].primitives) {
       if (gp.key.alpha_mode == AlphaMode::Blend) {
@@ -546,6 +587,7 @@ void Renderer::draw(const CameraMatrices& camera, unsigned fbo, int width, int h
       }
       drawPrimitive(camera, inst, gp);
     }
+  if (background_pass) drawBackground(camera);
   if (!blended.empty()) {
     std::stable_sort(blended.begin(), blended.end(),
                      [](const auto& a, const auto& b) { return a.first > b.first; });

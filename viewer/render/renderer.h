@@ -39,6 +39,8 @@ class Renderer {
 
   bool reversedZ() const { return reversed_z_; }
   int compiledVariants() const { return int(programs_.size()); }
+  // Cube environments uploaded since init (a batch's shared --env once).
+  int environmentUploads() const { return environment_uploads_; }
   // The keys of the compiled variants, and the active uniforms of one (for tests of what a
   // scene leaves out). Needs the context current.
   std::vector<ShaderKey> compiledKeys() const;
@@ -89,7 +91,9 @@ class Renderer {
   bool uploadRoughEnvironment(const Environment& env, std::string* err);
   bool uploadBrdfTable(std::string* err);
   void drawPbrUniforms(const Program& p, const GpuPrimitive& gp, const Material* mat);
-  GLuint textureFor(int image, bool srgb, const Sampler& sampler);
+  // `normal_map`: the levels are renormalised (loader/mipmaps.h); other linear data is
+  // averaged as it is.
+  GLuint textureFor(int image, bool srgb, const Sampler& sampler, bool normal_map = false);
   void drawBackground(const CameraMatrices& camera);
   void drawPrimitive(const CameraMatrices& camera, const MeshInstance& inst, const GpuPrimitive& gp);
 
@@ -112,6 +116,9 @@ class Renderer {
   glm::mat3 env_rotation_t_{1.0f};
   float env_intensity_ = 1.0f;
   double shader_compile_ms_ = 0.0;
+  std::vector<std::pair<double, std::pair<const MeshInstance*, const GpuPrimitive*>>> blended_;  // draw's BLEND list
+  std::string env_key_;  // Environment::key of env_cube_, "" when not shared
+  int environment_uploads_ = 0;
   bool bench_per_vertex_normals_ = false;
 };
 
