@@ -4,7 +4,9 @@
 // and the caller clears a half-filled image.
 #include <png.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cstdlib>
 #include <csetjmp>
 #include <cstring>
 #include <vector>
@@ -14,6 +16,8 @@
 namespace gp::codec {
 namespace {
 
+constexpr size_t kChunkCap = size_t(8) << 20;
+
 struct Job {
   const uint8_t* data = nullptr;
   size_t size = 0, pos = 0;
@@ -21,6 +25,10 @@ struct Job {
   uint64_t max_pixels = 0;
   bool header_only = false;
   bool over_limit = false;
+  // Every allocation libpng makes goes through allocate(): none may exceed the cap, which is
+  // libpng's chunk limit until the header is known and then what rows of that width need.
+  size_t allocation_cap = kChunkCap;
+  size_t refused = 0;  // the first request over the cap, for the reason
   Header header;
   std::vector<uint8_t>* pixels = nullptr;
   std::vector<png_bytep>* rows = nullptr;
@@ -32,6 +40,16 @@ void onError(png_structp png, png_const_charp msg) {
   png_longjmp(png, 1);
 }
 void onWarning(png_structp, png_const_charp) {}
+
+png_voidp allocate(png_structp png, png_alloc_size_t n) {
+  auto* job = static_cast<Job*>(png_get_mem_ptr(png));
+  if (n > job->allocation_cap) {
+    if (job->refused == 0) job->refused = n;
+    return nullptr;  // libpng reports its own "out of memory", replaced by the reason below
+  }
+  return std::malloc(n);
+}
+void release(png_structp, png_voidp p) { std::free(p); }
 
 void onRead(png_structp png, png_bytep out, png_size_t n) {
   auto* job = static_cast<Job*>(png_get_io_ptr(png));
@@ -60,8 +78,28 @@ bool run(png_structp png, png_infop info, Job* job) {
   png_set_read_fn(png, job, onRead);
   // libpng's own caps (the header's size, the memory one ancillary chunk may take).
   png_set_user_limits(png, 0x7fffffff, 0x7fffffff);
-  png_set_chunk_malloc_max(png, png_alloc_size_t(8) << 20);
+  png_set_chunk_malloc_max(png, kChunkCap);
+  // Every chunk but IHDR, PLTE, tRNS, IDAT and IEND is skipped unread (libpng's CRC loop
+  // over a stack buffer): the pixels need none of them, and libpng 1.6's handlers for the
+  // text and profile chunks allocate the length a chunk claims before they read it, so a
+  // 200-byte file whose zTXt claims 2 GB got a 2 GB allocation.
+  png_set_keep_unknown_chunks(png, PNG_HANDLE_CHUNK_NEVER, nullptr, -1);
   png_read_info(png, info);
+  // The size and channels from IHDR, before libpng sizes its row buffers: the probe ends
+  // here, and the decode checks the pixels limit before any buffer exists.
+  if (!headerFromIhdr(png, info, job)) {
+    std::snprintf(job->message, sizeof job->message, "the header has no pixels");
+    return false;
+  }
+  if (job->header_only) return true;
+  const uint64_t w = uint64_t(job->header.width), h = uint64_t(job->header.height);
+  if (w * h > job->max_pixels) {
+    job->over_limit = true;
+    return false;
+  }
+  // A row of 16-bit RGBA, libpng's row and previous-row buffers, and its own small state.
+  job->allocation_cap = std::max(kChunkCap, size_t(16) * size_t(w) + (size_t(64) << 10));
+  const Header claimed = job->header;
   const int color = png_get_color_type(png, info);
   const int depth = png_get_bit_depth(png, info);
   if (color == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
@@ -70,17 +108,9 @@ bool run(png_structp png, png_infop info, Job* job) {
   if (depth == 16) png_set_strip_16(png);
   png_set_interlace_handling(png);
   png_read_update_info(png, info);
-  job->header.width = int(png_get_image_width(png, info));
-  job->header.height = int(png_get_image_height(png, info));
-  job->header.channels = int(png_get_channels(png, info));
-  if (job->header.width <= 0 || job->header.height <= 0 || job->header.channels < 1 || job->header.channels > 4) {
-    std::snprintf(job->message, sizeof job->message, "the header has no pixels");
-    return false;
-  }
-  if (job->header_only) return true;
-  const uint64_t w = uint64_t(job->header.width), h = uint64_t(job->header.height);
-  if (w * h > job->max_pixels) {
-    job->over_limit = true;
+  if (int(png_get_image_width(png, info)) != claimed.width || int(png_get_image_height(png, info)) != claimed.height ||
+      int(png_get_channels(png, info)) != claimed.channels) {
+    std::snprintf(job->message, sizeof job->message, "the conversions changed the header's size or channels");
     return false;
   }
   const size_t row = size_t(w) * size_t(job->header.channels);
@@ -102,7 +132,8 @@ bool readPng(const uint8_t* data, size_t size, Job* job, std::string* reason) {
     *reason = "not a PNG signature";
     return false;
   }
-  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, job, onError, onWarning);
+  png_structp png =
+      png_create_read_struct_2(PNG_LIBPNG_VER_STRING, job, onError, onWarning, job, allocate, release);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!info) {
     png_destroy_read_struct(png ? &png : nullptr, nullptr, nullptr);
@@ -119,6 +150,9 @@ bool readPng(const uint8_t* data, size_t size, Job* job, std::string* reason) {
   }
   png_destroy_read_struct(&png, &info, nullptr);
   if (!ok) *reason = job->message;
+  if (!ok && job->refused != 0)
+    *reason = "libpng asked for " + std::to_string(job->refused) + " bytes at once, over the decoder's cap of " +
+              std::to_string(job->allocation_cap) + " for this image";
   return ok;
 }
 

@@ -151,6 +151,8 @@ const Case kCases[] = {
     // The malformed JPEG that made stb_image read past its Huffman table (libjpeg-turbo's reason).
     {"image_jpeg_bad_huffman.glb", LoadStatus::Input,
      "images[1]: cannot read the header of the jpg image (Bogus Huffman table definition)"},
+    // A fuzz finding: a zTXt chunk that claims 2 GB the file does not have (skipped, not allocated).
+    {"image_png_chunk_claims_2gb.gltf", LoadStatus::Input, "images[0]: cannot decode the png image (the data ends early)"},
     // EXT_lights_image_based as conventions.md describes it.
     {"ibl_light_out_of_range.gltf", LoadStatus::Input,
      "scenes[0].extensions.EXT_lights_image_based.light: light index 2 is out of range"},

@@ -214,6 +214,9 @@ def bad_huffman_glb():
     with open(os.path.join(OUT, 'image_jpeg_bad_huffman.glb'), 'wb') as f:
         f.write(glb(j, blob))
 bad_huffman_glb()
+# A fuzz finding (fuzz/run_fuzz.sh image), committed as found: an 8 x 8 PNG whose zTXt
+# chunk claims 2 GB that the file does not have; libpng 1.6 allocated the claim.
+variant('image_png_chunk_claims_2gb.gltf', textured({'uri': 'png_ztxt_claims_2gb.png'}))
 variant('image_too_many_pixels.gltf', textured({'uri': data_uri(png(10000, 9000), 'image/png')}))
 def unused_broken(d):
     d['images'] = [{'uri': data_uri(b'not an image at all', 'image/png')}]

@@ -136,20 +136,44 @@ TEST(ImageDecoders, HdrThatBreaksHalfWayLeavesNoImage) {
   expectFailsCleanly(bytes, "short HDR scanline", "cannot decode the hdr image");
 }
 
+void putBig32(std::vector<uint8_t>* out, size_t at, uint32_t v) {
+  for (int k = 0; k < 4; ++k) (*out)[at + size_t(k)] = uint8_t(v >> (24 - 8 * k));
+}
+
+uint32_t pngCrc(const uint8_t* p, size_t n) {
+  uint32_t crc = 0xffffffffu;
+  for (size_t i = 0; i < n; ++i) {
+    crc ^= p[i];
+    for (int k = 0; k < 8; ++k) crc = (crc >> 1) ^ (0xedb88320u & (0u - (crc & 1u)));
+  }
+  return crc ^ 0xffffffffu;
+}
+
+// The seed with IHDR's width and height replaced (and its CRC made right, or libpng stops
+// earlier for another reason).
+std::vector<uint8_t> withSize(const char* seed, uint32_t width, uint32_t height) {
+  auto png = bytesOf(kSeeds / seed);
+  putBig32(&png, 16, width);
+  putBig32(&png, 20, height);
+  putBig32(&png, 29, pngCrc(png.data() + 12, 17));
+  return png;
+}
+
+// A chunk of the given type and data inserted after IHDR, with a right CRC.
+std::vector<uint8_t> withChunkAfterIhdr(std::vector<uint8_t> png, const char* type, const std::string& data) {
+  std::vector<uint8_t> chunk(12 + data.size());
+  putBig32(&chunk, 0, uint32_t(data.size()));
+  std::memcpy(chunk.data() + 4, type, 4);
+  std::memcpy(chunk.data() + 8, data.data(), data.size());
+  putBig32(&chunk, 8 + data.size(), pngCrc(chunk.data() + 4, 4 + data.size()));
+  png.insert(png.begin() + 33, chunk.begin(), chunk.end());
+  return png;
+}
+
 TEST(ImageDecoders, PixelsLimitHoldsBeforeAnyAllocation) {
   // A PNG header claiming 60000 x 60000 RGBA (14 GB decoded) with no data behind it: the
   // decode names the limit; were the buffer allocated first, it would fail for memory.
-  auto png = bytesOf(kSeeds / "rgba8.png");
-  png[16] = 0; png[17] = 0; png[18] = 0xea; png[19] = 0x60;  // width 60000
-  png[20] = 0; png[21] = 0; png[22] = 0xea; png[23] = 0x60;  // height 60000
-  // The IHDR CRC must match, or libpng stops earlier for another reason.
-  uint32_t crc = 0xffffffffu;
-  for (size_t i = 12; i < 29; ++i) {
-    crc ^= png[i];
-    for (int k = 0; k < 8; ++k) crc = (crc >> 1) ^ (0xedb88320u & (0u - (crc & 1u)));
-  }
-  crc ^= 0xffffffffu;
-  for (int k = 0; k < 4; ++k) png[29 + size_t(k)] = uint8_t(crc >> (24 - 8 * k));
+  auto png = withSize("rgba8.png", 60000, 60000);
   ImageProbe probe;
   std::string err;
   ASSERT_TRUE(probeImage(png, "images[1]", &probe, &err)) << err;
@@ -160,6 +184,66 @@ TEST(ImageDecoders, PixelsLimitHoldsBeforeAnyAllocation) {
   EXPECT_FALSE(decodeImage(bytesOf(kSeeds / "baseline444.jpg"), "images[2]", &img, &err, 100));
   EXPECT_NE(err.find("16x16 pixels, over the pixels limit of 100"), std::string::npos) << err;
   EXPECT_TRUE(img.pixels8.empty());
+}
+
+// A field of /proc/self/status in KiB (VmSize: the address space now; VmPeak: its most).
+uint64_t procStatusKib(const char* field) {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind(field, 0) == 0) return std::stoull(line.substr(std::strlen(field) + 1));
+  ADD_FAILURE() << "no " << field << " in /proc/self/status";
+  return 0;
+}
+
+TEST(ImageDecoders, ARowTooWideForMemoryFailsOnTheLimitBeforeLibpngSizesItsRows) {
+  // One row of 2^31 - 1 RGBA pixels: libpng's row buffers alone would be 8 GB; the pixels
+  // limit is checked on IHDR's size before libpng starts its rows.
+  const auto png = withSize("rgba8.png", 0x7fffffffu, 1);
+  const uint64_t before = procStatusKib("VmSize:");
+  ImageProbe probe;
+  std::string err;
+  ASSERT_TRUE(probeImage(png, "images[1]", &probe, &err)) << err;
+  EXPECT_EQ(probe.width, 0x7fffffff);
+  EXPECT_EQ(probe.channels, 4);
+  expectFailsCleanly(png, "2147483647 x 1", "2147483647x1 pixels, over the pixels limit");
+  EXPECT_LT(procStatusKib("VmPeak:"), before + (256u << 10)) << "KiB; libpng sized its rows";
+}
+
+TEST(ImageDecoders, AChunkThatClaimsGigabytesIsSkippedNotAllocated) {
+  // A fuzz finding: 200 bytes whose zTXt chunk claims 2 GB (libpng 1.6 allocated the claim
+  // before reading it). Only IHDR, PLTE, tRNS, IDAT and IEND are read now; the rest is
+  // skipped through a fixed buffer, so the file fails where its bytes end, and the address
+  // space never grows by the claim (each test runs in a process of its own under ctest,
+  // so the peak before is about the size now).
+  const auto bytes = bytesOf(fs::path(GP_SOURCE_DIR) / "tests/data/hostile/png_ztxt_claims_2gb.png");
+  const uint64_t before = procStatusKib("VmSize:");
+  expectFailsCleanly(bytes, "zTXt of 2 GB", "the data ends early");
+  EXPECT_LT(procStatusKib("VmPeak:"), before + (256u << 10)) << "KiB; the claim was allocated";
+  // The same for a chunk no reader knows, an iCCP profile and a text chunk, each claiming
+  // 1 GB after the IHDR of a good image.
+  for (const char* type : {"zTXt", "iCCP", "tEXt", "iTXt", "eXIf", "sPLT", "prVt"}) {
+    auto png = withChunkAfterIhdr(bytesOf(kSeeds / "rgb8.png"), type, "x");
+    putBig32(&png, 33, 1u << 30);
+    expectFailsCleanly(png, type, "the data ends early");
+  }
+}
+
+TEST(ImageDecoders, AncillaryChunksThePixelsDoNotNeedChangeNothing) {
+  // A text chunk, a compressed text chunk, an sRGB and a gAMA chunk, all well formed:
+  // the pixels are the seed's.
+  Image plain, extra;
+  std::string err;
+  const auto seed = bytesOf(kSeeds / "rgb8.png");
+  ASSERT_TRUE(decodeImage(seed, "a", &plain, &err)) << err;
+  auto png = withChunkAfterIhdr(seed, "tEXt", std::string("Comment\0made by a test", 23));
+  png = withChunkAfterIhdr(png, "zTXt", std::string("Comment\0\0\x78\x9c\x03\x00\x00\x00\x00\x01", 17));
+  png = withChunkAfterIhdr(png, "sRGB", std::string("\0", 1));
+  png = withChunkAfterIhdr(png, "gAMA", std::string("\0\0\xb1\x8f", 4));
+  ASSERT_TRUE(decodeImage(png, "b", &extra, &err)) << err;
+  EXPECT_EQ(extra.width, plain.width);
+  EXPECT_EQ(extra.channels, plain.channels);
+  EXPECT_EQ(extra.pixels8, plain.pixels8);
 }
 
 TEST(ImageDecoders, WritesExactlyThePathGivenAndReportsAFullDisk) {
