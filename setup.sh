@@ -60,8 +60,9 @@ case "$mode" in
   test)
     ctest --test-dir "$build" --output-on-failure -j "$jobs"
     if [[ "${GP_SKIP_FUZZ:-0}" != 1 ]]; then
-      # Each libFuzzer harness for 60 s over its committed corpus: any crash fails (docs/fuzzing.md).
-      fuzz/run_fuzz.sh 60
+      # Each libFuzzer harness over its committed corpus, from a fixed seed for a fixed number
+      # of executions (the same run on every machine): any crash fails (docs/fuzzing.md).
+      fuzz/run_fuzz.sh ci
     fi
     if [[ -x tests/run_sanitized.sh && "${GP_SKIP_SANITIZED:-0}" != 1 ]]; then
       # The whole suite again under ASan, LeakSanitizer and UBSan (docs/limits.md).
