@@ -122,6 +122,24 @@ TEST(OptionsHonoured, InfoAndThumbnailRefuseSpp) {
   EXPECT_FALSE(fs::exists(d / "a.png"));
 }
 
+// info loads with the options render loads with (options.h loadOptions): --env at
+// --env-size, and --limit, which it once parsed and dropped.
+TEST(OptionsHonoured, InfoLoadsWithEnvSizeAndLimits) {
+  const std::string scene = gp::test::sourcePath("samples/worksheet/worksheet.gltf");
+  const std::string env = gp::test::sourcePath("samples/hdr/sky.hdr");
+  const gp::test::CliResult plain = runCli("info " + scene + " --env " + env);
+  ASSERT_EQ(plain.code, 0) << plain.output;
+  EXPECT_NE(plain.output.find("\"source\": \"" + env + "\""), std::string::npos) << plain.output;
+  EXPECT_EQ(plain.output.find("\"face_size\": 32,"), std::string::npos) << plain.output;
+  const gp::test::CliResult sized = runCli("info " + scene + " --env " + env + " --env-size 32");
+  ASSERT_EQ(sized.code, 0) << sized.output;
+  EXPECT_NE(sized.output.find("\"face_size\": 32,"), std::string::npos) << sized.output;
+  const gp::test::CliResult limited = runCli("info " + scene + " --limit pixels=10");
+  EXPECT_EQ(limited.code, 2) << limited.output;
+  EXPECT_NE(limited.output.find("images[1]: image is 256x256 pixels, over the pixels limit of 10"), std::string::npos)
+      << limited.output;
+}
+
 // thumbnail writes its OUTPUT argument; a -o beside it is refused, not dropped.
 TEST(OptionsHonoured, ThumbnailRefusesDashO) {
   const fs::path d = scratch("thumbnail");

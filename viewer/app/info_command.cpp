@@ -124,6 +124,16 @@ std::string sceneInfoJson(const Scene& scene, const Options& options) {
   j["part"] = options.part;
   j["shading"] = settings.shading == Shading::Pbr ? "pbr" : settings.shading == Shading::Worksheet ? "worksheet" : "auto";
   j["primitives"] = prims;
+  // The environment the load chose: the file's light, --env (at --env-size), the built-in
+  // sky or none.
+  Json env = {{"kind", scene.env_kind == EnvKind::Cube ? "cube" : scene.env_kind == EnvKind::BuiltIn ? "builtin" : "none"}};
+  if (scene.env_kind == EnvKind::Cube && scene.environment) {
+    env["source"] = scene.environment->source;
+    env["face_size"] = scene.environment->faces[0].width;
+    env["light_mip_levels"] = scene.environment->rough_levels.size();
+    env["intensity"] = scene.environment->intensity;
+  }
+  j["environment"] = env;
   // What the variants read of the environment (environmentNeeds): uploaded or computed only
   // where true.
   const EnvironmentNeeds needs = environmentNeeds(scene, settings);
@@ -143,15 +153,10 @@ int infoCommand(const Options& options) {
     std::cerr << "gltf-preview: info needs exactly one SCENE (see --help)\n";
     return exit_code::kUsage;
   }
-  LoadOptions lo;
-  lo.scene = options.scene;
-  lo.env = options.env;
   // Image sizes come from the headers the validation probes; nothing needs decoding.
-  lo.decode_normal_maps = false;
-  lo.decode_base_color = false;
   Scene scene;
   LoadError le;
-  if (!loadScene(options.inputs[0], lo, &scene, &le)) {
+  if (!loadScene(options.inputs[0], loadOptions(options, LoadPurpose::Info), &scene, &le)) {
     std::cerr << le.message << "\n";
     return exitCodeOf(le.status);
   }

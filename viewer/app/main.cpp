@@ -64,11 +64,12 @@ Usage:
   gltf-preview thumbnail -s SIZE INPUT OUTPUT
   gltf-preview compare A.png B.png [--tolerance L,P] [--mask sphere|background|band:N]
   gltf-preview info SCENE [--scene N] [--part 1..4] [--shading S] [--tangent-frame F]
-                          [--env DIR|none] [--background B] [--exposure EV] [--tonemap T]
-                          [--roughness] [--size WxH] [--ssaa N] [--camera C]
+                          [--env DIR|none] [--env-size N] [--limit L] [--background B]
+                          [--exposure EV] [--tonemap T] [--roughness] [--size WxH] [--ssaa N]
+                          [--camera C]
                           counts, image sizes and the mip level render decodes each image at
                           for these options (the finest one its views can read), extensions,
-                          world bounds, each primitive's
+                          world bounds, the environment (kind, source, face size), each primitive's
                           tangent frame and full shader variant (every define the renderer
                           compiles for these options) and the background quad's, and the
                           warnings, as JSON on stdout
@@ -538,17 +539,8 @@ class Headless {
 
   int renderOne(const std::string& input) {
     const RenderSettings rs = renderSettings(o_);
-    LoadOptions lo;
-    lo.scene = o_.scene;
-    lo.env = o_.env;
-    lo.env_size = o_.env_size;
-    // The decode flags from the plan (environment_prep.h): what the chosen shading reads.
-    planLoad(rs, &lo);
-    lo.limits = o_.limits;
+    LoadOptions lo = loadOptions(o_, LoadPurpose::Render);
     lo.env_cache = &env_cache_;
-    // The GL path decodes and uploads no finer level than its views can read (plan/levels.h);
-    // the CPU reference samples level 0.
-    if (o_.renderer != "cpu") lo.image_levels = [this](const Scene& s) { return imageLevels(s, o_); };
     Scene scene;
     LoadError le;
     auto t = Clock::now();

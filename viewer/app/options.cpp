@@ -1,5 +1,8 @@
 #include "options.h"
 
+#include "image_levels.h"
+#include "plan/environment_prep.h"
+
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
@@ -82,6 +85,35 @@ RenderSettings renderSettings(const Options& o) {
   rs.shading = o.shading == Shading::Auto && partGiven(o) ? Shading::Worksheet : o.shading;
   rs.spp = o.spp;
   return rs;
+}
+
+LoadOptions loadOptions(const Options& o, LoadPurpose purpose) {
+  LoadOptions lo;
+  lo.scene = o.scene;
+  lo.env = o.env;
+  lo.env_size = o.env_size;
+  lo.limits = o.limits;
+  switch (purpose) {
+    case LoadPurpose::Render:
+      planLoad(renderSettings(o), &lo);
+      // The CPU reference samples level 0.
+      if (o.renderer != "cpu") lo.image_levels = [o](const Scene& s) { return imageLevels(s, o); };
+      break;
+    case LoadPurpose::Window:
+      lo.env_mips = o.roughness;
+      lo.decode_normal_maps = true;
+      lo.decode_base_color = true;
+      lo.shading = Shading::Pbr;
+      lo.part = 4;
+      lo.decode_pbr_maps = true;
+      break;
+    case LoadPurpose::Info:
+      lo.decode_normal_maps = false;
+      lo.decode_base_color = false;
+      lo.decode_pbr_maps = false;
+      break;
+  }
+  return lo;
 }
 
 std::string refusedOption(const Options& o, const std::vector<std::string>& refused) {

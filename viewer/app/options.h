@@ -76,6 +76,18 @@ std::string cpuUnsupportedOption(const Options& options);
 // thumbnail, the window, the CPU reference).
 RenderSettings renderSettings(const Options& options);
 
+// What a front end reads of a scene: the loader's side of the one translation.
+enum class LoadPurpose {
+  Render,  // render and thumbnail: what the chosen part and shading read (planLoad), and the
+           // GL path no finer a level than its views can read (image_levels.h)
+  Window,  // the window: what any part or shading reads, since a key can choose each
+  Info,    // info: the headers only (the validation probes every image); nothing decoded
+};
+
+// The loader's options for `purpose`: --scene, --env, --env-size and --limit for every front
+// end, the decode flags by purpose. A batch's environment cache is the caller's to add.
+LoadOptions loadOptions(const Options& options, LoadPurpose purpose);
+
 // Whether --part was given on the command line (an explicit part means the worksheet path).
 bool partGiven(const Options& options);
 

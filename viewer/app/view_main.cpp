@@ -122,7 +122,7 @@ class Viewer {
  public:
   Viewer(const Options& o, const ViewScript& script)
       : o_(o), script_(script), resize_w_(script.resize_w), resize_h_(script.resize_h),
-        doc_(loadOptions(o)), settings_(renderSettings(o)), bg_(o.background) {
+        doc_(loadOptions(o, LoadPurpose::Window)), settings_(renderSettings(o)), bg_(o.background) {
     if (o.roughness) {
       PrefilterOptions po;
       if (!o.no_cache) po.cache_dir = defaultCacheDir();
@@ -134,20 +134,6 @@ class Viewer {
   int run();
 
  private:
-  static LoadOptions loadOptions(const Options& o) {
-    LoadOptions lo;
-    lo.scene = o.scene;
-    lo.limits = o.limits;
-    lo.env_size = o.env_size;
-    lo.env_mips = o.roughness;
-    // Every part and shading can be chosen with a key, so decode what any of them reads.
-    lo.decode_normal_maps = true;
-    lo.decode_base_color = true;
-    lo.shading = Shading::Pbr;
-    lo.part = 4;
-    lo.decode_pbr_maps = true;
-    return lo;
-  }
   bool scripted() const { return o_.frames > 0 || script_.until_reloads > 0; }
 
   void message(const std::string& m) {
