@@ -21,6 +21,7 @@
 #include <thread>
 
 #include "image.h"
+#include "huge_pages.h"
 #include "info_command.h"
 #include "loader.h"
 #include "metrics.h"
@@ -209,7 +210,8 @@ struct Timings {
     }
     s << ", \"gl_contexts\": " << gl_contexts << ", \"shader_variants\": " << shader_variants
       << ", \"images_decoded\": " << images_decoded << ", \"environment_decodes\": " << environment_decodes
-      << ", \"environment_uploads\": " << environment_uploads << "}";
+      << ", \"environment_uploads\": " << environment_uploads
+      << ", \"malloc_huge_pages\": " << (mallocOnHugePages() ? "true" : "false") << "}";
     return s.str();
   }
 };
@@ -984,7 +986,13 @@ int main(int argc, char** argv) {
     std::cout << "gltf-preview " << GP_VERSION << "\n";
     return kOk;
   }
-  if (cmd == "view") return viewCommand(argv[0], argc, argv);
+  // The window is another program: it starts with the tunable set instead.
+  if (cmd == "view") {
+    if (const auto tunables = hugePageTunables()) setenv("GLIBC_TUNABLES", tunables->c_str(), 1);
+    return viewCommand(argv[0], argc, argv);
+  }
+  // Large allocations on transparent huge pages (huge_pages.h): returns unless it restarts.
+  restartOnHugePages(argv);
   std::vector<std::string> args(argv + 2, argv + argc);
   for (const auto& a : args)
     if (a == "-h" || a == "--help") {
