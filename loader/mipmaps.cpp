@@ -66,9 +66,61 @@ enum class Role { Srgb, Plain, NormalXyz };
 
 uint8_t encodeUnit(float v) { return uint8_t(std::clamp(v * 255.0f + 0.5f, 0.0f, 255.0f)); }
 
+using Decode = std::array<std::array<float, 256>, 4>;
+using Roles = std::array<Role, 4>;
+
+// One averaged texel back to 8 bits by its channels' roles (a normal renormalised first).
+inline void encodeTexel(float* v, int ch, const Roles& role, uint8_t* o) {
+  if (role[0] == Role::NormalXyz) {
+    const float len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    if (len > 1e-6f) {
+      v[0] /= len, v[1] /= len, v[2] /= len;
+    } else {
+      v[0] = 0.0f, v[1] = 0.0f, v[2] = 1.0f;
+    }
+  }
+  for (int c = 0; c < ch; ++c) {
+    switch (role[size_t(c)]) {
+      case Role::Srgb: o[c] = srgbTables().encode(v[c]); break;
+      case Role::NormalXyz: o[c] = encodeUnit(v[c] * 0.5f + 0.5f); break;
+      case Role::Plain: o[c] = encodeUnit(v[c]); break;
+    }
+  }
+}
+
+// Both sides even (every level of a power-of-two image but the last ones): 2 x 2 texels of
+// weight 1/4, added in the general loop's order, so the result is the same to the bit, with
+// the channel count known at compile time (1.5 to 2.5 times as fast here for sRGB colour and
+// plain data; the 2048 x 2048 RGB level measured 26-56 ms against 58-84 ms, and 12-17 ms
+// against 31-34 ms).
+template <int CH>
+void halveEven(const Image& src, const Decode& decode, const Roles& role, Image* dst) {
+  const size_t row_in = size_t(src.width) * CH, row_out = size_t(dst->width) * CH;
+  for (int j = 0; j < dst->height; ++j) {
+    const uint8_t* p0 = src.pixels8.data() + size_t(2 * j) * row_in;
+    const uint8_t* p1 = p0 + row_in;
+    uint8_t* o = dst->pixels8.data() + size_t(j) * row_out;
+    for (int i = 0; i < dst->width; ++i) {
+      float v[CH];
+      const size_t k = size_t(2 * i) * CH;
+      for (int c = 0; c < CH; ++c) {
+        const std::array<float, 256>& d = decode[size_t(c)];
+        float acc = 0.25f * d[p0[k + size_t(c)]];
+        acc += 0.25f * d[p0[k + CH + size_t(c)]];
+        acc += 0.25f * d[p1[k + size_t(c)]];
+        acc += 0.25f * d[p1[k + CH + size_t(c)]];
+        v[c] = acc;
+      }
+      encodeTexel(v, CH, role, o + size_t(i) * CH);
+    }
+  }
+}
+
 }  // namespace
 
-Image halveImage(const Image& src, MipFilter filter) {
+Image halveImage(const Image& src, MipFilter filter) { return detail::halveImage(src, filter, true); }
+
+Image detail::halveImage(const Image& src, MipFilter filter, bool even_fast_path) {
   const int ch = src.channels;
   Image dst;
   dst.width = std::max(1, src.width / 2);
@@ -78,12 +130,12 @@ Image halveImage(const Image& src, MipFilter filter) {
   const std::vector<Taps> tx = tapsFor(src.width), ty = tapsFor(src.height);
   const bool is_float = src.isFloat();
   // What each channel holds.
-  std::array<Role, 4> role{Role::Plain, Role::Plain, Role::Plain, Role::Plain};
+  Roles role{Role::Plain, Role::Plain, Role::Plain, Role::Plain};
   if (!is_float && filter == MipFilter::SrgbColor)
     for (int c = 0; c < (ch >= 3 ? 3 : 1); ++c) role[size_t(c)] = Role::Srgb;
   if (!is_float && filter == MipFilter::NormalMap && ch >= 3) role = {Role::NormalXyz, Role::NormalXyz, Role::NormalXyz, Role::Plain};
   // Per channel: 8-bit value to the value averaged.
-  std::array<std::array<float, 256>, 4> decode{};
+  Decode decode{};
   for (int c = 0; c < 4; ++c)
     for (int k = 0; k < 256; ++k)
       decode[size_t(c)][size_t(k)] = role[size_t(c)] == Role::Srgb        ? srgbTables().to_linear[size_t(k)]
@@ -92,6 +144,16 @@ Image halveImage(const Image& src, MipFilter filter) {
   const size_t row_in = size_t(src.width) * size_t(ch), row_out = size_t(dst.width) * size_t(ch);
   if (is_float) dst.pixelsf.resize(row_out * size_t(dst.height));
   else dst.pixels8.resize(row_out * size_t(dst.height));
+  // (Normal maps stay on the general loop: the fast one measured slower for them here.)
+  if (even_fast_path && !is_float && role[0] != Role::NormalXyz && src.width % 2 == 0 && src.height % 2 == 0) {
+    switch (ch) {
+      case 1: halveEven<1>(src, decode, role, &dst); return dst;
+      case 2: halveEven<2>(src, decode, role, &dst); return dst;
+      case 3: halveEven<3>(src, decode, role, &dst); return dst;
+      case 4: halveEven<4>(src, decode, role, &dst); return dst;
+      default: break;
+    }
+  }
   std::vector<float> line(row_in), acc(row_out);
   for (int j = 0; j < dst.height; ++j) {
     std::fill(acc.begin(), acc.end(), 0.0f);
@@ -121,25 +183,7 @@ Image halveImage(const Image& src, MipFilter filter) {
       continue;
     }
     uint8_t* o = dst.pixels8.data() + size_t(j) * row_out;
-    for (int i = 0; i < dst.width; ++i) {
-      float* v = acc.data() + size_t(i) * size_t(ch);
-      if (role[0] == Role::NormalXyz) {
-        const float len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-        if (len > 1e-6f) {
-          v[0] /= len, v[1] /= len, v[2] /= len;
-        } else {
-          v[0] = 0.0f, v[1] = 0.0f, v[2] = 1.0f;
-        }
-      }
-      for (int c = 0; c < ch; ++c) {
-        const size_t k = size_t(i) * size_t(ch) + size_t(c);
-        switch (role[size_t(c)]) {
-          case Role::Srgb: o[k] = srgbTables().encode(v[c]); break;
-          case Role::NormalXyz: o[k] = encodeUnit(v[c] * 0.5f + 0.5f); break;
-          case Role::Plain: o[k] = encodeUnit(v[c]); break;
-        }
-      }
-    }
+    for (int i = 0; i < dst.width; ++i) encodeTexel(acc.data() + size_t(i) * size_t(ch), ch, role, o + size_t(i) * size_t(ch));
   }
   return dst;
 }

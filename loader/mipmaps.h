@@ -27,6 +27,12 @@ enum class MipFilter { SrgbColor, NormalMap, Linear };
 // level k of its chain exactly.
 Image halveImage(const Image& src, MipFilter filter);
 
+namespace detail {
+// halveImage with the loop for even sides (the one halveImage takes for them) on or off: the
+// two give the same bytes (tests/unit/mipmaps_test.cpp checks it).
+Image halveImage(const Image& src, MipFilter filter, bool even_fast_path);
+}  // namespace detail
+
 // Levels 1 .. down to 1 x 1 below `level0` (empty for a 1 x 1 image).
 std::vector<Image> mipChain(const Image& level0, MipFilter filter);
 

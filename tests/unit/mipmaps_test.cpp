@@ -94,3 +94,33 @@ TEST(Mipmaps, FloatImagesAreAveragedAsTheyAre) {
 
 }  // namespace
 }  // namespace gp
+
+namespace gp {
+namespace {
+
+// The loop for even sides gives the general loop's bytes, for every channel count and
+// filter, on random texels (and odd or 1-texel sides, which both take the general loop).
+TEST(Mipmaps, TheEvenSidesLoopGivesTheGeneralLoopsBytes) {
+  uint32_t state = 12345u;
+  auto next = [&] { return state = state * 1664525u + 1013904223u; };
+  int compared = 0;
+  for (int ch = 1; ch <= 4; ++ch)
+    for (MipFilter f : {MipFilter::SrgbColor, MipFilter::NormalMap, MipFilter::Linear})
+      for (int w : {2, 4, 64, 130, 1, 7})
+        for (int h : {2, 8, 66, 1, 5}) {
+          Image img;
+          img.width = w;
+          img.height = h;
+          img.channels = ch;
+          img.pixels8.resize(size_t(w) * size_t(h) * size_t(ch));
+          for (uint8_t& b : img.pixels8) b = uint8_t(next() >> 24);
+          const Image fast = detail::halveImage(img, f, true), general = detail::halveImage(img, f, false);
+          ASSERT_EQ(fast.pixels8, general.pixels8) << ch << " channels, filter " << int(f) << ", " << w << "x" << h;
+          EXPECT_EQ(fast.pixels8, halveImage(img, f).pixels8);
+          ++compared;
+        }
+  EXPECT_EQ(compared, 4 * 3 * 6 * 5);
+}
+
+}  // namespace
+}  // namespace gp
