@@ -1,12 +1,15 @@
 #include <tiny_gltf.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <limits>
 #include <set>
+#include <system_error>
+#include <thread>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
@@ -490,9 +493,11 @@ class SceneBuilder {
     const auto* mips = member(l, "specularImages");
     // Mip 0 is the mirror environment, all the worksheet path reads.
     const auto& row0 = mips->Get(0);
+    std::vector<DecodeJob> faces;
+    for (int f = 0; f < 6; ++f) faces.emplace_back(row0.Get(f).GetNumberAsInt(), &env.faces[size_t(f)]);
+    decodeAll(&faces);
     for (int f = 0; f < 6; ++f) {
       const int image = row0.Get(f).GetNumberAsInt();
-      decodeInto(image, &env.faces[size_t(f)]);
       if (env.faces[size_t(f)].width != size || env.faces[size_t(f)].height != size)
         fail(idx("images", size_t(image)), "face is " + std::to_string(env.faces[size_t(f)].width) + "x" +
                                                std::to_string(env.faces[size_t(f)].height) +
@@ -541,20 +546,66 @@ class SceneBuilder {
     if (levels.size() > 1) env->rough_levels = std::move(levels);
   }
 
-  void decodeInto(int image, Image* out, int halvings = 0, MipFilter filter = MipFilter::Linear) {
-    const std::string ipath = idx("images", size_t(image));
-    const auto& gi = m_.images[size_t(image)];
+  // One image to decode into `out`, halved `halvings` times by `filter`.
+  struct DecodeJob {
+    DecodeJob(int image_, Image* out_, int halvings_ = 0, MipFilter filter_ = MipFilter::Linear)
+        : image(image_), out(out_), halvings(halvings_), filter(filter_) {}
+    int image;
+    Image* out;
+    int halvings;
+    MipFilter filter;
+    bool ok = false;
     std::string err;
+  };
+
+  // Decodes the jobs on up to one thread per core (the decoders keep no shared state; the
+  // modules open once, thread-safely), the largest images first; then the first job that
+  // failed, in the order given, is the failure, as when they were decoded one by one.
+  void decodeAll(std::vector<DecodeJob>* jobs) {
     const auto t0 = std::chrono::steady_clock::now();
-    if (!decodeImageReduced(gi.image, "", halvings, filter, out, &err, opt_.limits.pixels)) fail(ipath, err);
-    out->level = halvings;
+    std::vector<size_t> order(jobs->size());
+    for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+    auto pixels = [&](size_t k) {
+      const auto& sz = v_.image_sizes[size_t((*jobs)[k].image)];
+      return uint64_t(sz.first) * uint64_t(sz.second);
+    };
+    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return pixels(a) > pixels(b); });
+    std::atomic<size_t> next{0};
+    auto work = [&] {
+      for (size_t k; (k = next.fetch_add(1)) < order.size();) {
+        DecodeJob& j = (*jobs)[order[k]];
+        try {
+          j.ok = decodeImageReduced(m_.images[size_t(j.image)].image, "", j.halvings, j.filter, j.out, &j.err,
+                                    opt_.limits.pixels);
+        } catch (const std::bad_alloc&) {
+          j.ok = false;
+          j.err = "out of memory";
+        }
+      }
+    };
+    const size_t threads = std::min<size_t>(order.size(), std::max(1u, std::thread::hardware_concurrency()));
+    std::vector<std::thread> pool;
+    for (size_t t = 1; t < threads; ++t) {
+      try {
+        pool.emplace_back(work);
+      } catch (const std::system_error&) {
+        break;  // no more threads: the ones there (and this one) decode the rest
+      }
+    }
+    work();
+    for (std::thread& t : pool) t.join();
     s_->decode_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    ++s_->decoded_images;
+    for (DecodeJob& j : *jobs) {
+      if (!j.ok) fail(idx("images", size_t(j.image)), j.err);
+      j.out->level = j.halvings;
+      ++s_->decoded_images;
+    }
   }
 
   void decodeUsedImages() {
     // The same set validateModel probed and counted against the limits.
     const std::vector<bool>& used = v_.image_used;
+    std::vector<DecodeJob> jobs;
     for (size_t i = 0; i < used.size(); ++i) {
       if (!used[i]) continue;
       // Halved as the renderer makes its mipmaps: sRGB colour in linear light, normal maps
@@ -562,9 +613,10 @@ class SceneBuilder {
       bool normal = false;
       for (const Material& mat : s_->materials) normal = normal || mat.normal_texture.image == int(i);
       const MipFilter filter = image_srgb_[i] ? MipFilter::SrgbColor : normal ? MipFilter::NormalMap : MipFilter::Linear;
-      decodeInto(int(i), &s_->images[i], i < levels_.size() ? std::max(0, levels_[i]) : 0, filter);
-      s_->images[i].srgb = image_srgb_[i];
+      jobs.emplace_back(int(i), &s_->images[i], i < levels_.size() ? std::max(0, levels_[i]) : 0, filter);
     }
+    decodeAll(&jobs);
+    for (const DecodeJob& j : jobs) s_->images[size_t(j.image)].srgb = image_srgb_[size_t(j.image)];
   }
 
   const tinygltf::Model& m_;

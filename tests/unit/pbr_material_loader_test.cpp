@@ -3,7 +3,9 @@
 // chosen shading shades with pbr, and the KHR_materials_* it does not model.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
+#include <vector>
 
 #include "loader.h"
 
@@ -18,12 +20,17 @@ const char* kBuffer =
     "data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAAAAAAAAAAAAAAAIA/"
     "AAAAAAAAAAAAAIA/AAAAAAAAAAAAAIA/AAAAAAAAAAAAAIA/AAAAAAAAAAAAAIA//wAAAAAzAAAAAP8A";
 
+// The PNG above cut inside its IDAT: its header probes, its decode fails.
+const char* kCutPng = "data:image/png;base64,iVBORw0KGgoAAAANSUhEUgAAAAIAAAACCAIAAAD91JpzAAAAEElEQVR4nGM4";
+
 // A glTF of one triangle whose material is `material` (JSON), with five textures 0..4 on images
-// 0..4 (all the same PNG), and `extensions` as the file's extensionsUsed/Required members.
-std::string gltf(const std::string& material, const std::string& extensions = "") {
+// 0..4 (all the same PNG, or those of `cut` the cut one), and `extensions` as the file's
+// extensionsUsed/Required members.
+std::string gltf(const std::string& material, const std::string& extensions = "", const std::vector<int>& cut = {}) {
   std::string images, textures;
   for (int i = 0; i < 5; ++i) {
-    images += std::string(i ? "," : "") + "{\"uri\": \"" + kPng + "\"}";
+    const bool is_cut = std::find(cut.begin(), cut.end(), i) != cut.end();
+    images += std::string(i ? "," : "") + "{\"uri\": \"" + (is_cut ? kCutPng : kPng) + "\"}";
     textures += std::string(i ? "," : "") + "{\"source\": " + std::to_string(i) + "}";
   }
   return std::string("{\"asset\": {\"version\": \"2.0\"},") + extensions +
@@ -170,6 +177,34 @@ TEST(PbrMaterialLoader, BadEmissiveValuesAreInputErrors) {
     EXPECT_FALSE(load(gltf(m), shading(gp::Shading::Pbr), &s, &e)) << m;
     EXPECT_EQ(e.status, gp::LoadStatus::Input) << m;
     EXPECT_NE(e.message.find("materials[0]"), std::string::npos) << e.message;
+  }
+}
+
+}  // namespace
+
+namespace {
+
+// The images decode on several threads (loader/gltf_loader.cpp decodeAll); the failure is
+// still the first image that fails in index order, every time, and the good images are the
+// same as one by one.
+TEST(PbrMaterialLoader, ParallelDecodeReportsTheFirstFailingImageInOrder) {
+  for (int run = 0; run < 20; ++run) {
+    gp::Scene scene;
+    gp::LoadError e;
+    ASSERT_FALSE(load(gltf(kAllMaps, "", {3, 1, 4}), shading(gp::Shading::Pbr), &scene, &e));
+    EXPECT_EQ(e.message.rfind("m.gltf: images[1]: cannot decode the png image", 0), 0u) << e.message;
+  }
+  gp::Scene scene;
+  gp::LoadError e;
+  ASSERT_TRUE(load(gltf(kAllMaps), shading(gp::Shading::Pbr), &scene, &e)) << e.message;
+  EXPECT_EQ(scene.decoded_images, 5);
+  for (int i = 0; i < 5; ++i) {
+    const gp::Image& img = scene.images[size_t(i)];
+    ASSERT_EQ(img.width, 2) << i;
+    ASSERT_EQ(img.pixels8.size(), 12u) << i;
+    EXPECT_EQ(img.pixels8[0], 200) << i;
+    EXPECT_EQ(img.pixels8[1], 100) << i;
+    EXPECT_EQ(img.pixels8[2], 50) << i;
   }
 }
 
