@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -110,6 +111,35 @@ TEST(PerformanceCli, DecodesOnlyTheLevelsThePictureCanRead) {
   const gp::test::CliResult full = gp::test::runCli("info " + scene, "", "2>/dev/null");
   ASSERT_EQ(full.code, 0);
   EXPECT_EQ(nlohmann::json::parse(full.output)["images"][size_t(image)]["level"], 0);
+}
+
+}  // namespace
+
+namespace {
+
+// A supervised render (thumbnail) prints its worker's stages with the worker's own total, and
+// the supervisor's total apart, each object saying which process it is.
+TEST(PerformanceCli, ThumbnailTimingsNameTheWorkerAndTheSupervisor) {
+  const fs::path d = gp::test::scratchDir("performance-cli", "thumbnail-timings");
+  const gp::test::CliResult r = gp::test::runCli("thumbnail -s 32 " +
+                                                     gp::test::sourcePath("samples/worksheet/worksheet.gltf") + " " +
+                                                     (d / "t.png").string() + " --timings",
+                                                 "", "2>&1 >/dev/null");
+  ASSERT_EQ(r.code, 0) << r.output;
+  nlohmann::json worker, supervisor;
+  std::istringstream lines(r.output);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("{\"backend\"", 0) != 0) continue;
+    const nlohmann::json j = nlohmann::json::parse(line);
+    (j["process"] == "worker" ? worker : supervisor) = j;
+  }
+  ASSERT_FALSE(worker.is_null()) << r.output;
+  ASSERT_FALSE(supervisor.is_null()) << r.output;
+  EXPECT_EQ(supervisor["process"], "supervisor");
+  EXPECT_GT(worker["render"].get<double>(), 0.0);
+  EXPECT_GT(worker["total"].get<double>(), worker["render"].get<double>());
+  EXPECT_GE(supervisor["total"].get<double>(), worker["total"].get<double>());
+  EXPECT_EQ(worker["gl_contexts"], 1);
 }
 
 }  // namespace

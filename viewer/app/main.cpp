@@ -139,7 +139,10 @@ Options:
                           by name that cannot start exits 3
   --timings               stage timings as one JSON object on stderr (with the backend used, and
                           the counts of GL contexts made, shader variants compiled, images decoded,
-                          --env environments decoded and cube maps uploaded)
+                          --env environments decoded and cube maps uploaded); under a supervisor
+                          (thumbnail, --timeout, --sandbox on) one object per file's worker
+                          ("process": "worker", its stages and its own total) and one of the
+                          supervisor ("process": "supervisor", the whole run's total)
   -j N                    a batch over N worker processes, each with its own context (default 1)
   --report FILE           per-file status and timings of a batch as JSON (and, for files rendered
                           without a worker each, the environments decoded and uploaded and the
@@ -192,6 +195,9 @@ double msSince(Clock::time_point t) {
 struct Timings {
   std::map<std::string, double> ms;
   std::string backend;  // the headless context that rendered, "" when none was made
+  // "main" (everything in this process), "worker" (one file's supervised worker) or
+  // "supervisor" (the process that ran the workers: only its total is its own).
+  const char* process = "main";
   // Counts over the whole run: GL contexts made, shader variants compiled, images decoded.
   // A batch in one process makes one context and compiles each variant once.
   int gl_contexts = 0, shader_variants = 0, images_decoded = 0;
@@ -200,7 +206,7 @@ struct Timings {
   void add(const std::string& k, double v) { ms[k] += v; }
   std::string json() const {
     std::ostringstream s;
-    s << "{\"backend\": \"" << backend << "\"";
+    s << "{\"backend\": \"" << backend << "\", \"process\": \"" << process << "\"";
     bool first = false;
     for (const char* k : {"parse", "image_decode", "prefilter", "gl_context", "sandbox", "shader_compile", "upload",
                           "render", "readback", "encode", "total"}) {
@@ -347,6 +353,7 @@ class Headless {
         code = worse(code, kWrite);
       }
     }
+    if (supervised()) timings_.process = "supervisor";
     if (o_.timings) std::cerr << timings_.json() << "\n";
     return code;
   }
@@ -508,8 +515,11 @@ class Headless {
 #ifdef GP_TEST_HOOKS
           stallOrCrash(input);
 #endif
+          const auto start = Clock::now();
           int c = enterSandbox(input);
           if (c == kOk) c = renderOne(input);
+          timings_.process = "worker";
+          timings_.add("total", msSince(start));
           if (o_.timings) std::cerr << timings_.json() << "\n";
           return c;
         },
