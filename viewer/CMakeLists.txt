@@ -18,7 +18,7 @@ target_link_libraries(gp_plan PUBLIC gp_loader glm::glm)
 
 # The renderer: never includes GLFW or OSMesa.
 add_library(gp_render STATIC
-  render/camera.cpp render/renderer.cpp render/offscreen.cpp)
+  render/camera.cpp render/renderer.cpp render/offscreen.cpp render/window_target.cpp)
 target_include_directories(gp_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(gp_render PRIVATE ${GP_WARNINGS})
 target_link_libraries(gp_render PUBLIC gp_plan gp_loader gp_glad gp_shaders glm::glm)

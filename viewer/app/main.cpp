@@ -40,6 +40,7 @@
 #include "reference/cpu_renderer.h"
 #include "render/offscreen.h"
 #include "render/renderer.h"
+#include "render/window_target.h"
 
 #ifndef GP_VERSION
 #define GP_VERSION "0.0.0"
@@ -684,12 +685,12 @@ class Headless {
     }
     auto t = Clock::now();
     target.draw(renderer_, np.pose);
-    glFinish();
+    finishRendering();
     timings_.add("render", msSince(t));
     t = Clock::now();
     std::vector<uint8_t> px = target.read();
     timings_.add("readback", msSince(t));
-    if (GLenum e = glGetError(); e != GL_NO_ERROR) {
+    if (const unsigned e = takeRenderError(); e != 0) {
       std::cerr << input << ": GL error " << e << " while rendering " << np.label << "\n";
       return kGl;
     }
@@ -703,12 +704,10 @@ class Headless {
   int sampling(const std::string& input, int* ssaa, int* msaa) {
     const int want_ssaa = glSsaa(o_);
     const int want_msaa = glMsaa(o_);
-    GLint rb = 0, tex = 0, samples = 0, vp[2] = {0, 0};
-    glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &rb);
-    glGetIntegerv(GL_MAX_TEXTURE_SIZE, &tex);
-    glGetIntegerv(GL_MAX_VIEWPORT_DIMS, vp);
-    glGetIntegerv(GL_MAX_SAMPLES, &samples);
-    const int max_w = std::min({rb, tex, vp[0]}), max_h = std::min({rb, tex, vp[1]});
+    const ContextLimits lim = contextLimits();
+    const int samples = lim.samples;
+    const int max_w = std::min({lim.renderbuffer_size, lim.texture_size, lim.viewport_width});
+    const int max_h = std::min({lim.renderbuffer_size, lim.texture_size, lim.viewport_height});
     if (o_.width > max_w || o_.height > max_h) {
       std::cerr << "gltf-preview: " << input << ": --size " << o_.width << "x" << o_.height
                 << " is over this context's largest render of " << max_w << "x" << max_h

@@ -16,16 +16,13 @@
 #include <string>
 #include <vector>
 
-#include "gl/gl.h"
-#define GLFW_INCLUDE_NONE
-#include <GLFW/glfw3.h>
-
 #include "image.h"
 #include "metrics.h"
 #include "options.h"
 #include "platform/glfw_context.h"
 #include "render/offscreen.h"
 #include "render/renderer.h"
+#include "render/window_target.h"
 #include "view_document.h"
 #include "view_orbit.h"
 #include "view_watch.h"
@@ -153,7 +150,7 @@ class Viewer {
   void drawMoving(int w, int h);
   bool drawStill(int w, int h);
   void present(int w, int h);
-  std::vector<uint8_t> readWindow(GLenum buffer, int w, int h);
+  std::vector<uint8_t> readWindow(WindowBuffer buffer, int w, int h);
   bool writeShot(const std::string& path, const std::vector<uint8_t>& px, int w, int h);
   bool probeFrontBuffer();
   std::string nextScreenshotPath();
@@ -169,9 +166,8 @@ class Viewer {
   Renderer renderer_;
   OffscreenTarget target_;   // the picture while it changes: one sample per pixel
   SupersampledTarget full_;  // the picture at rest: --ssaa / --msaa, as `render` draws it
-  gl::Texture still_tex_;    // full_'s picture, presented until the picture changes
-  gl::Framebuffer still_fbo_;
-  bool still_ = false;       // still_fbo_ holds the picture at rest and is what is presented
+  StillPicture still_pic_;   // full_'s picture, presented until the picture changes
+  bool still_ = false;       // still_pic_ holds the picture at rest and is what is presented
   int still_failed_w_ = 0, still_failed_h_ = 0;  // the size whose full-quality frame failed
   double still_ms_ = 0;      // the last full-quality frame: draw, read back, upload
   Clock::time_point changed_at_ = Clock::now();
@@ -321,21 +317,10 @@ std::string Viewer::nextScreenshotPath() {
 
 // Reads the window's default framebuffer, top row first: GL_FRONT after the swap (the frame
 // just presented), or GL_BACK before it (the same pixels) where front reads do not work.
-std::vector<uint8_t> Viewer::readWindow(GLenum buffer, int w, int h) {
-  std::vector<uint8_t> bottom_up(size_t(w) * size_t(h) * 4);
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
-  glReadBuffer(buffer);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, bottom_up.data());
-  glReadBuffer(GL_BACK);
-  if (GLenum e = glGetError(); e != GL_NO_ERROR) {
-    showError("GL error " + std::to_string(e) + " while reading the window for a screenshot");
-    return {};
-  }
-  std::vector<uint8_t> px(bottom_up.size());
-  const size_t row = size_t(w) * 4;
-  for (int y = 0; y < h; ++y)
-    std::memcpy(px.data() + size_t(y) * row, bottom_up.data() + size_t(h - 1 - y) * row, row);
+std::vector<uint8_t> Viewer::readWindow(WindowBuffer buffer, int w, int h) {
+  std::string err;
+  std::vector<uint8_t> px = readWindowPixels(buffer, w, h, &err);
+  if (px.empty()) showError(err + " for a screenshot");
   return px;
 }
 
@@ -358,24 +343,16 @@ bool Viewer::writeShot(const std::string& path, const std::vector<uint8_t>& px, 
 // buffer to read: GL_FRONT reads back zeros there. One presented frame of a known colour
 // tells which read shows the presented picture.
 bool Viewer::probeFrontBuffer() {
-  glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  glClearColor(0.2f, 0.2f, 0.2f, 1.0f);
-  glClear(GL_COLOR_BUFFER_BIT);
+  clearToGrey(0, 0.2f);
   window_.swapBuffers();
-  uint8_t px[4] = {0, 0, 0, 0};
-  glReadBuffer(GL_FRONT);
-  glReadPixels(0, 0, 1, 1, GL_RGBA, GL_UNSIGNED_BYTE, px);
-  glReadBuffer(GL_BACK);
-  glGetError();
-  return std::abs(int(px[0]) - 51) <= 1 && std::abs(int(px[1]) - 51) <= 1 && std::abs(int(px[2]) - 51) <= 1;
+  std::string err;  // a read that fails shows nothing presented
+  const std::vector<uint8_t> px = readWindowPixels(WindowBuffer::Front, 1, 1, &err);
+  return px.size() == 4 && std::abs(int(px[0]) - 51) <= 1 && std::abs(int(px[1]) - 51) <= 1 &&
+         std::abs(int(px[2]) - 51) <= 1;
 }
 
 // Without a scene the window is grey, at either quality.
-void clearNoScene(unsigned fbo) {
-  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-  glClearColor(0.2f, 0.2f, 0.2f, 1.0f);
-  glClear(GL_COLOR_BUFFER_BIT);
-}
+void clearNoScene(unsigned fbo) { clearToGrey(fbo, 0.2f); }
 
 // While the picture changes: the renderer draws one sample per pixel into its framebuffer
 // object, which present() blits to the window's back buffer.
@@ -394,11 +371,11 @@ void Viewer::drawMoving(int w, int h) {
   } else {
     clearNoScene(target_.drawFramebuffer());
   }
-  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  bindWindowFramebuffer();
 }
 
 // At rest: the picture of `gltf-preview render` (--ssaa, --msaa and their defaults), drawn and
-// read back by the same SupersampledTarget, uploaded once into still_fbo_ for present().
+// read back by the same SupersampledTarget, uploaded once into still_pic_ for present().
 // False (the one-sample picture stays) where the supersampled target cannot be made.
 bool Viewer::drawStill(int w, int h) {
   if (w == still_failed_w_ && h == still_failed_h_) return false;
@@ -414,39 +391,18 @@ bool Viewer::drawStill(int w, int h) {
     }
   }
   const bool scene = doc_.hasScene() && renderer_has_scene_;
-  std::vector<uint8_t> bottom_up;
+  std::vector<uint8_t> px;
   if (scene) {
     full_.draw(renderer_, camera_.pose(w, h));
-    const std::vector<uint8_t> px = full_.read();
-    // The picture is top row first; textures are bottom row first.
-    bottom_up.resize(px.size());
-    const size_t row = size_t(w) * 4;
-    for (int y = 0; y < h; ++y)
-      std::memcpy(bottom_up.data() + size_t(y) * row, px.data() + size_t(h - 1 - y) * row, row);
+    px = full_.read();  // top row first
   }
-  if (!still_tex_) {
-    still_tex_ = gl::makeTexture();
-    still_fbo_ = gl::makeFramebuffer();
-  }
-  glBindTexture(GL_TEXTURE_2D, still_tex_.id());
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);  // RGBA rows are whole multiples of 4 bytes
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE,
-               scene ? bottom_up.data() : nullptr);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  glBindTexture(GL_TEXTURE_2D, 0);
-  glBindFramebuffer(GL_FRAMEBUFFER, still_fbo_.id());
-  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, still_tex_.id(), 0);
-  const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
-  glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  if (status != GL_FRAMEBUFFER_COMPLETE) {
+  if (std::string err; !still_pic_.upload(scene ? px.data() : nullptr, w, h, &err)) {
     still_failed_w_ = w;
     still_failed_h_ = h;
-    showError("the full-quality frame's framebuffer is incomplete (status " + std::to_string(status) + ")");
+    showError(err);
     return false;
   }
-  if (!scene) clearNoScene(still_fbo_.id());
-  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  if (!scene) clearNoScene(still_pic_.framebuffer());
   still_ms_ = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   still_ = true;
   updateTitle();
@@ -455,28 +411,25 @@ bool Viewer::drawStill(int w, int h) {
 
 // Blits the picture at rest, or else the last one-sample picture, to the window's back buffer.
 void Viewer::present(int w, int h) {
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, still_ ? still_fbo_.id() : target_.drawFramebuffer());
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
-  glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  blitToWindow(still_ ? still_pic_.framebuffer() : target_.drawFramebuffer(), w, h);
 }
 
 void Viewer::onKey(int key) {
   const int w = fb_w_, h = fb_h_;
   switch (key) {
-    case GLFW_KEY_1: case GLFW_KEY_2: case GLFW_KEY_3: case GLFW_KEY_4:
-      settings_.part = key - GLFW_KEY_0;
+    case '1': case '2': case '3': case '4':
+      settings_.part = key - '0';
       // A part chosen explicitly is the worksheet's, as --part N on the command line.
       if (settings_.shading == Shading::Auto) settings_.shading = Shading::Worksheet;
       updateSettings();
       break;
-    case GLFW_KEY_P:
+    case 'P':
       settings_.shading = settings_.shading == Shading::Auto        ? Shading::Worksheet
                           : settings_.shading == Shading::Worksheet ? Shading::Pbr
                                                                     : Shading::Auto;
       updateSettings();
       break;
-    case GLFW_KEY_B: {
+    case 'B': {
       const bool env_now = settings_.background.mode == BackgroundMode::Env;
       if (env_now) {
         Background b;
@@ -489,79 +442,71 @@ void Viewer::onKey(int key) {
       updateSettings();
       break;
     }
-    case GLFW_KEY_N:
+    case 'N':
       settings_.part = settings_.part == 4 ? 3 : 4;
       if (settings_.shading == Shading::Auto) settings_.shading = Shading::Worksheet;
       updateSettings();
       break;
-    case GLFW_KEY_T:
+    case 'T':
       settings_.tangent_frame = nextTangentFrame(settings_.tangent_frame);
       updateSettings();
       break;
-    case GLFW_KEY_F: camera_.frame(w, h); pictureChanged(); updateTitle(); break;
-    case GLFW_KEY_R: camera_.reset(); pictureChanged(); updateTitle(); break;
-    case GLFW_KEY_C: camera_.cycle(); pictureChanged(); updateTitle(); break;
-    case GLFW_KEY_S: screenshot_requested_ = true; break;
-    case GLFW_KEY_H: std::cout << kKeysText << std::flush; break;
-    case GLFW_KEY_ESCAPE: case GLFW_KEY_Q: glfwSetWindowShouldClose(window_.handle(), GLFW_TRUE); break;
+    case 'F': camera_.frame(w, h); pictureChanged(); updateTitle(); break;
+    case 'R': camera_.reset(); pictureChanged(); updateTitle(); break;
+    case 'C': camera_.cycle(); pictureChanged(); updateTitle(); break;
+    case 'S': screenshot_requested_ = true; break;
+    case 'H': std::cout << kKeysText << std::flush; break;
+    case kKeyEscape: case 'Q': window_.requestClose(); break;
     default: break;
   }
 }
 
+// The window's events, through its listener: keys, the drag (orbit or pan), scroll and drops.
 void Viewer::installCallbacks() {
-  GLFWwindow* win = window_.handle();
-  glfwSetWindowUserPointer(win, this);
-  glfwSetKeyCallback(win, [](GLFWwindow* w, int key, int, int action, int) {
-    auto* v = static_cast<Viewer*>(glfwGetWindowUserPointer(w));
-    if (action == GLFW_PRESS) v->onKey(key);
-  });
-  glfwSetMouseButtonCallback(win, [](GLFWwindow* w, int button, int action, int) {
-    auto* v = static_cast<Viewer*>(glfwGetWindowUserPointer(w));
-    if (action == GLFW_PRESS && v->drag_button_ < 0) {
-      v->drag_button_ = button;
+  WindowListener l;
+  l.key_pressed = [this](int key) { onKey(key); };
+  l.mouse_button = [this](int button, bool pressed) {
+    if (pressed && drag_button_ < 0) {
+      drag_button_ = button;
       // The drag starts where the last cursor-position event put the cursor. Asking the X
-      // server (glfwGetCursorPos) gives where the pointer is now: after a quick flick, press,
+      // server (cursorPosition) gives where the pointer is now: after a quick flick, press,
       // motion and release handled in one poll, that is already the end, and the drag would
       // add up to nothing. Only before any cursor event is the server's answer the best one.
-      if (!v->cursor_known_) {
-        glfwGetCursorPos(w, &v->last_x_, &v->last_y_);
-        v->cursor_known_ = true;
+      if (!cursor_known_) {
+        window_.cursorPosition(&last_x_, &last_y_);
+        cursor_known_ = true;
       }
-    } else if (action == GLFW_RELEASE && button == v->drag_button_) {
-      v->drag_button_ = -1;
+    } else if (!pressed && button == drag_button_) {
+      drag_button_ = -1;
     }
-  });
-  glfwSetCursorPosCallback(win, [](GLFWwindow* w, double x, double y) {
-    auto* v = static_cast<Viewer*>(glfwGetWindowUserPointer(w));
-    const double dx = x - v->last_x_, dy = y - v->last_y_;
-    v->last_x_ = x;
-    v->last_y_ = y;
-    v->cursor_known_ = true;
-    if (v->drag_button_ < 0 || !v->doc_.hasScene()) return;
-    v->pictureChanged();
+  };
+  l.cursor_moved = [this](double x, double y) {
+    const double dx = x - last_x_, dy = y - last_y_;
+    last_x_ = x;
+    last_y_ = y;
+    cursor_known_ = true;
+    if (drag_button_ < 0 || !doc_.hasScene()) return;
+    pictureChanged();
     int ww = 1, wh = 1;
-    glfwGetWindowSize(w, &ww, &wh);
-    if (v->drag_button_ == GLFW_MOUSE_BUTTON_LEFT) {
+    window_.windowSize(&ww, &wh);
+    if (drag_button_ == kMouseLeft) {
       // Half a turn across the window's height, whatever its size.
       const double k = 3.14159265358979 / double(std::max(wh, 1));
-      v->camera_.rotate(dx * k, -dy * k, v->fb_w_, v->fb_h_);
+      camera_.rotate(dx * k, -dy * k, fb_w_, fb_h_);
     } else {
       // Pan in framebuffer pixels, so the scene stays under the cursor on HiDPI screens too.
-      const double sx = double(v->fb_w_) / double(std::max(ww, 1));
-      const double sy = double(v->fb_h_) / double(std::max(wh, 1));
-      v->camera_.pan(dx * sx, dy * sy, v->fb_w_, v->fb_h_);
+      const double sx = double(fb_w_) / double(std::max(ww, 1));
+      const double sy = double(fb_h_) / double(std::max(wh, 1));
+      camera_.pan(dx * sx, dy * sy, fb_w_, fb_h_);
     }
-  });
-  glfwSetScrollCallback(win, [](GLFWwindow* w, double, double yoffset) {
-    auto* v = static_cast<Viewer*>(glfwGetWindowUserPointer(w));
-    if (!v->doc_.hasScene()) return;
-    v->camera_.dolly(yoffset, v->fb_w_, v->fb_h_);
-    v->pictureChanged();
-  });
-  glfwSetDropCallback(win, [](GLFWwindow* w, int count, const char** paths) {
-    auto* v = static_cast<Viewer*>(glfwGetWindowUserPointer(w));
-    v->onDrop(std::vector<std::string>(paths, paths + count));
-  });
+  };
+  l.scrolled = [this](double yoffset) {
+    if (!doc_.hasScene()) return;
+    camera_.dolly(yoffset, fb_w_, fb_h_);
+    pictureChanged();
+  };
+  l.dropped = [this](const std::vector<std::string>& paths) { onDrop(paths); };
+  window_.setListener(std::move(l));
 }
 
 int Viewer::run() {
@@ -596,7 +541,7 @@ int Viewer::run() {
   front_readable_ = probeFrontBuffer();
   window_.framebufferSize(&fb_w_, &fb_h_);
   for (const auto& d : script_.drops) onDrop({d});
-  // GLFW's codes for digits and letters are their ASCII (upper case) codes.
+  // The window's key codes for digits and letters are their ASCII (upper case) codes.
   for (const char c : script_.keys) onKey(std::toupper(static_cast<unsigned char>(c)));
   if (o_.verbosity >= 2)
     message(front_readable_ ? "screenshots read the front buffer after the swap"
@@ -612,8 +557,8 @@ int Viewer::run() {
   Clock::time_point last_swap = Clock::now();
   while (!window_.shouldClose()) {
     // At rest nothing is drawn until an event (or a file change, polled) changes the picture.
-    if (still_ && !scripted()) glfwWaitEventsTimeout(0.1);
-    else glfwPollEvents();
+    if (still_ && !scripted()) window_.waitEvents(0.1);
+    else window_.pollEvents();
     if (watcher_.changed()) reload_at_ = Clock::now() + std::chrono::milliseconds(150);
     // Debounced: a save often arrives as several events (write, rename, attributes).
     if (reload_at_ && Clock::now() >= *reload_at_) {
@@ -622,7 +567,7 @@ int Viewer::run() {
     }
     if (resize == Resize::Waiting) {
       int ww = 0, wh = 0;
-      glfwGetWindowSize(window_.handle(), &ww, &wh);
+      window_.windowSize(&ww, &wh);
       if (ww == resize_w_ && wh == resize_h_) resize = Resize::Done;
       else if (frame > o_.frames + 200) {
         std::cerr << "gltf-preview-view: the window did not take the size " << resize_w_ << "x" << resize_h_
@@ -632,7 +577,7 @@ int Viewer::run() {
     }
     window_.framebufferSize(&fb_w_, &fb_h_);
     if (fb_w_ <= 0 || fb_h_ <= 0) {  // minimised
-      glfwWaitEventsTimeout(0.1);
+      window_.waitEvents(0.1);
       continue;
     }
     if (fb_w_ != shown_w || fb_h_ != shown_h) {  // a resize changes the picture too
@@ -652,10 +597,10 @@ int Viewer::run() {
     const Clock::time_point t_draw = Clock::now();
     if (moving) drawMoving(fb_w_, fb_h_);
     if (last && !still_) return kGl;  // the error is on stderr already
-    if (o_.timings) glFinish();
+    if (o_.timings) finishRendering();
     const Clock::time_point t_blit = Clock::now();
     present(fb_w_, fb_h_);
-    if (o_.timings) glFinish();
+    if (o_.timings) finishRendering();
     const Clock::time_point t_swap = Clock::now();
     // Screenshots are of the picture at rest: S waits for it.
     const bool capture = rest && (screenshot_requested_ || (last && !o_.screenshot.empty()));
@@ -663,10 +608,10 @@ int Viewer::run() {
         !capture ? "" : last && !o_.screenshot.empty() ? o_.screenshot : nextScreenshotPath();
     if (capture) screenshot_requested_ = false;
     std::vector<uint8_t> shot;
-    if (capture && !front_readable_) shot = readWindow(GL_BACK, fb_w_, fb_h_);
+    if (capture && !front_readable_) shot = readWindow(WindowBuffer::Back, fb_w_, fb_h_);
     window_.swapBuffers();
     const Clock::time_point t_swapped = Clock::now();
-    if (capture && front_readable_) shot = readWindow(GL_FRONT, fb_w_, fb_h_);
+    if (capture && front_readable_) shot = readWindow(WindowBuffer::Front, fb_w_, fb_h_);
     ++frame;
     const Clock::time_point now = Clock::now();
     const double ms = std::chrono::duration<double, std::milli>(now - last_swap).count();
@@ -695,7 +640,7 @@ int Viewer::run() {
     }
     if (last) break;
     if (resize == Resize::Pending) {
-      glfwSetWindowSize(window_.handle(), resize_w_, resize_h_);
+      window_.setWindowSize(resize_w_, resize_h_);
       resize = Resize::Waiting;
     } else if (resize == Resize::Done) {
       ++frames_at_final_size;

@@ -42,12 +42,32 @@ void onGlfwError(int code, const char* description) {
 }
 }  // namespace
 
+struct GlfwWindow::Impl {
+  GLFWwindow* window = nullptr;
+  bool initialised = false;
+  WindowListener listener;
+};
+
+namespace {
+GlfwWindow::Impl* implOf(GLFWwindow* w) { return static_cast<GlfwWindow::Impl*>(glfwGetWindowUserPointer(w)); }
+
+// GLFW's codes for digits and letters are their ASCII (upper case) codes.
+int keyCode(int glfw_key) {
+  if ((glfw_key >= GLFW_KEY_0 && glfw_key <= GLFW_KEY_9) || (glfw_key >= GLFW_KEY_A && glfw_key <= GLFW_KEY_Z))
+    return glfw_key;
+  if (glfw_key == GLFW_KEY_ESCAPE) return kKeyEscape;
+  return -1;
+}
+}  // namespace
+
+GlfwWindow::GlfwWindow() : impl_(std::make_unique<Impl>()) {}
+
 GlfwWindow::~GlfwWindow() {
-  if (window_) glfwDestroyWindow(window_);
+  if (impl_->window) glfwDestroyWindow(impl_->window);
 #if defined(GP_SANITIZE_BUILD)
   keepLoadedObjectsMapped();
 #endif
-  if (initialised_) glfwTerminate();
+  if (impl_->initialised) glfwTerminate();
 }
 
 bool GlfwWindow::create(int width, int height, const std::string& title, std::string* err) {
@@ -56,7 +76,7 @@ bool GlfwWindow::create(int width, int height, const std::string& title, std::st
     *err = "cannot initialise GLFW: " + g_last_error;
     return false;
   }
-  initialised_ = true;
+  impl_->initialised = true;
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
@@ -68,30 +88,69 @@ bool GlfwWindow::create(int width, int height, const std::string& title, std::st
   glfwWindowHint(GLFW_SAMPLES, 0);
   glfwWindowHint(GLFW_SRGB_CAPABLE, GLFW_FALSE);
   glfwWindowHint(GLFW_DOUBLEBUFFER, GLFW_TRUE);
-  window_ = glfwCreateWindow(width, height, title.c_str(), nullptr, nullptr);
-  if (!window_) {
+  GLFWwindow* win = glfwCreateWindow(width, height, title.c_str(), nullptr, nullptr);
+  if (!win) {
     *err = "cannot open a window with an OpenGL 3.3 core context: " + g_last_error;
     return false;
   }
-  glfwMakeContextCurrent(window_);
+  impl_->window = win;
+  glfwMakeContextCurrent(win);
   if (!gladLoadGL(reinterpret_cast<GLADloadfunc>(glfwGetProcAddress))) {
     *err = "cannot load the OpenGL functions of the window's context";
     return false;
   }
+  // The events go to the listener of the moment; the callbacks are installed once.
+  glfwSetWindowUserPointer(win, impl_.get());
+  glfwSetKeyCallback(win, [](GLFWwindow* w, int key, int, int action, int) {
+    const WindowListener& l = implOf(w)->listener;
+    if (action != GLFW_PRESS || !l.key_pressed) return;
+    if (const int k = keyCode(key); k >= 0) l.key_pressed(k);
+  });
+  glfwSetMouseButtonCallback(win, [](GLFWwindow* w, int button, int action, int) {
+    const WindowListener& l = implOf(w)->listener;
+    // GLFW numbers the buttons as kMouseLeft and the rest of the header do.
+    if ((action == GLFW_PRESS || action == GLFW_RELEASE) && l.mouse_button) l.mouse_button(button, action == GLFW_PRESS);
+  });
+  glfwSetCursorPosCallback(win, [](GLFWwindow* w, double x, double y) {
+    const WindowListener& l = implOf(w)->listener;
+    if (l.cursor_moved) l.cursor_moved(x, y);
+  });
+  glfwSetScrollCallback(win, [](GLFWwindow* w, double, double yoffset) {
+    const WindowListener& l = implOf(w)->listener;
+    if (l.scrolled) l.scrolled(yoffset);
+  });
+  glfwSetDropCallback(win, [](GLFWwindow* w, int count, const char** paths) {
+    const WindowListener& l = implOf(w)->listener;
+    if (l.dropped) l.dropped(std::vector<std::string>(paths, paths + count));
+  });
   return true;
 }
 
+void GlfwWindow::setListener(WindowListener listener) { impl_->listener = std::move(listener); }
+
+void GlfwWindow::pollEvents() { glfwPollEvents(); }
+
+void GlfwWindow::waitEvents(double timeout_s) { glfwWaitEventsTimeout(timeout_s); }
+
+void GlfwWindow::windowSize(int* width, int* height) const { glfwGetWindowSize(impl_->window, width, height); }
+
+void GlfwWindow::setWindowSize(int width, int height) { glfwSetWindowSize(impl_->window, width, height); }
+
 void GlfwWindow::framebufferSize(int* width, int* height) const {
-  glfwGetFramebufferSize(window_, width, height);
+  glfwGetFramebufferSize(impl_->window, width, height);
 }
 
-void GlfwWindow::setTitle(const std::string& title) { glfwSetWindowTitle(window_, title.c_str()); }
+void GlfwWindow::cursorPosition(double* x, double* y) const { glfwGetCursorPos(impl_->window, x, y); }
+
+void GlfwWindow::setTitle(const std::string& title) { glfwSetWindowTitle(impl_->window, title.c_str()); }
 
 void GlfwWindow::setSwapInterval(int interval) { glfwSwapInterval(interval); }
 
-void GlfwWindow::swapBuffers() { glfwSwapBuffers(window_); }
+void GlfwWindow::swapBuffers() { glfwSwapBuffers(impl_->window); }
 
-bool GlfwWindow::shouldClose() const { return glfwWindowShouldClose(window_); }
+bool GlfwWindow::shouldClose() const { return glfwWindowShouldClose(impl_->window); }
+
+void GlfwWindow::requestClose() { glfwSetWindowShouldClose(impl_->window, GLFW_TRUE); }
 
 std::string GlfwWindow::description() const {
   const char* r = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
