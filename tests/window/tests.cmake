@@ -57,7 +57,9 @@ else()
     # window.${name}_ssaa1, the same with --ssaa 1 on both sides.
     # CHANGES: ARGS must change the picture (checked), so that the window cannot pass by
     # ignoring them.
-    cmake_parse_arguments(W "ALSO_SSAA1;CHANGES" "SIZE;RESIZE_FROM" "ARGS;VIEW_ARGS;HEADLESS_ARGS" ${ARGN})
+    # FIRST_CYCLE K: the keys of VIEW_ARGS are a cycle of K keys and its repeats (see
+    # window_parity.cmake): they upload no geometry or cube, and the repeats nothing.
+    cmake_parse_arguments(W "ALSO_SSAA1;CHANGES" "SIZE;RESIZE_FROM;FIRST_CYCLE" "ARGS;VIEW_ARGS;HEADLESS_ARGS" ${ARGN})
     if(W_ALSO_SSAA1)
       set(pass ARGS ${W_ARGS} --ssaa 1 VIEW_ARGS ${W_VIEW_ARGS} HEADLESS_ARGS ${W_HEADLESS_ARGS} SIZE ${W_SIZE})
       if(W_RESIZE_FROM)
@@ -77,7 +79,7 @@ else()
         -DXVFB_RUN=${GP_XVFB_RUN} -DSCENE=${CMAKE_SOURCE_DIR}/${scene}
         -DOUT=${GP_WINDOW_OUT}/${name} -DSIZE=${W_SIZE} -DVIEW_SIZE=${view_size}
         "-DRESIZE=${resize}" "-DARGS=${W_ARGS}" "-DVIEW_ARGS=${W_VIEW_ARGS}"
-        "-DHEADLESS_ARGS=${W_HEADLESS_ARGS}" -DCHANGES=${W_CHANGES}
+        "-DHEADLESS_ARGS=${W_HEADLESS_ARGS}" -DCHANGES=${W_CHANGES} "-DFIRST_CYCLE=${W_FIRST_CYCLE}"
         -P ${CMAKE_CURRENT_LIST_DIR}/window_parity.cmake)
     # One Xvfb at a time within a test run: fewer display-number races (see window_parity.cmake).
     set_tests_properties(window.${name} PROPERTIES LABELS window TIMEOUT 180 RESOURCE_LOCK xvfb)
@@ -120,6 +122,12 @@ else()
                  VIEW_ARGS --keys B HEADLESS_ARGS --background "#000000")
   gp_window_test(keys_tangent_uv samples/worksheet/worksheet.gltf SIZE 320x320
                  VIEW_ARGS --keys TT HEADLESS_ARGS --tangent-frame uv)
+  # Every settings key twice round (1-4, B, N, T, P), then T T B: the window reconfigures the
+  # renderer without uploading the geometry or the cube again, the second round uploads
+  # nothing, and the picture is the fresh render of the settings it ends with.
+  gp_window_test(keys_keep_uploads samples/worksheet/worksheet.gltf SIZE 256x256 FIRST_CYCLE 15
+                 VIEW_ARGS --keys 1234BBNNTTTTPPP1234BBNNTTTTPPPTTB
+                 HEADLESS_ARGS --shading worksheet --tangent-frame uv --background "#000000")
   gp_window_test(keys_cycle_to_auto samples/worksheet/worksheet.gltf SIZE 400x300
                  VIEW_ARGS --keys C HEADLESS_ARGS --camera auto)
   # F moves the glTF camera (to the auto camera's distance), R must bring its own pose back.

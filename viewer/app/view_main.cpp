@@ -143,7 +143,9 @@ class Viewer {
     updateTitle();
   }
 
+  void resolveBackground();
   void updateSettings();
+  void reportUploads(const char* after);
   bool commitScene(bool first);
   void reloadFromDisk();
   void pictureChanged();
@@ -210,18 +212,42 @@ void Viewer::pictureChanged() {
   }
 }
 
-void Viewer::updateSettings() {
-  pictureChanged();
+// The background of the current part: --background or the B key's, else the part's default.
+void Viewer::resolveBackground() {
   Options tmp;
   tmp.part = settings_.part;
   tmp.background = bg_;
   settings_.background = resolvedBackground(tmp);
+}
+
+// A key changed the settings: the renderer keeps the scene it holds (geometry, textures, the
+// cube) and only selects, compiles and uploads what the new settings read that it lacks.
+void Viewer::updateSettings() {
+  pictureChanged();
+  resolveBackground();
   if (!doc_.hasScene()) return;
   std::string err;
   doc_.prepare(settings_, prepare_);
-  renderer_has_scene_ = renderer_.setScene(doc_.scene(), settings_, &err);
+  renderer_has_scene_ = renderer_has_scene_ ? renderer_.configure(settings_, &err)
+                                            : renderer_.setScene(doc_.scene(), settings_, &err);
   if (!renderer_has_scene_) showError(doc_.path() + ": " + err);
+  else reportUploads("settings");
   updateTitle();
+}
+
+// -v (and scripted runs): what the renderer has uploaded so far, after each scene and each
+// change of settings; a key never adds geometry or a cube (tests/window/tests.cmake).
+void Viewer::reportUploads(const char* after) {
+  const Renderer::Uploads& u = renderer_.uploads();
+  std::ostringstream m;
+  m << "uploads after " << after << " (part " << settings_.part << ", shading "
+    << (settings_.shading == Shading::Pbr ? "pbr" : settings_.shading == Shading::Worksheet ? "worksheet" : "auto")
+    << ", tangents " << tangentName(settings_.tangent_frame) << ", background "
+    << (settings_.background.mode == BackgroundMode::Env ? "env" : "colour") << "): meshes " << u.meshes
+    << ", vertex attributes " << u.vertex_attributes << ", textures " << u.textures << ", environments "
+    << u.environments << ", prefiltered " << u.prefiltered << ", brdf tables " << u.brdf_tables << ", variants "
+    << renderer_.compiledVariants();
+  message(m.str());
 }
 
 // Hands the document's new scene to the renderer and the camera; on a renderer failure puts
@@ -241,6 +267,7 @@ bool Viewer::commitScene(bool first) {
     return false;
   }
   renderer_has_scene_ = true;
+  reportUploads("scene");
   doc_.dropPrevious();
   error_.clear();
   bool camera_ok = true;
@@ -529,7 +556,7 @@ int Viewer::run() {
   // Scripted runs (tests, benchmarks) measure frames, so they must not wait for vsync.
   window_.setSwapInterval(scripted() ? 0 : 1);
   installCallbacks();
-  updateSettings();
+  resolveBackground();
   if (loaded) {
     if (!commitScene(true) && scripted()) return doc_.hasScene() ? kInput : kGl;
   } else {

@@ -208,6 +208,7 @@ GLuint Renderer::textureFor(int image, bool srgb, const Sampler& sampler, bool n
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, sampler.wrap_t);
   GLuint id = tex.id();
   textures_.emplace(image, std::move(tex));
+  ++uploads_.textures;
   return id;
 }
 
@@ -238,7 +239,7 @@ bool Renderer::uploadEnvironment(const Environment& env, std::string* err) {
   for (GLenum w : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R})
     glTexParameteri(GL_TEXTURE_CUBE_MAP, w, GL_CLAMP_TO_EDGE);
   env_intensity_ = env.intensity;
-  ++environment_uploads_;
+  ++uploads_.environments;
   const GLenum e = glGetError();
   if (e != GL_NO_ERROR) {
     *err = "GL error " + std::to_string(e) + " while uploading the environment";
@@ -275,6 +276,7 @@ bool Renderer::uploadRoughEnvironment(const Environment& env, std::string* err) 
   for (GLenum w : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R})
     glTexParameteri(GL_TEXTURE_CUBE_MAP, w, GL_CLAMP_TO_EDGE);
   env_rough_max_lod_ = float(levels - 1);
+  ++uploads_.prefiltered;
   const GLenum e = glGetError();
   if (e != GL_NO_ERROR) {
     *err = "GL error " + std::to_string(e) + " while uploading the prefiltered environment";
@@ -291,6 +293,7 @@ bool Renderer::uploadBrdfTable(std::string* err) {
   glBindTexture(GL_TEXTURE_2D, brdf_lut_.id());
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   glTexImage2D(GL_TEXTURE_2D, 0, GL_RG16F, t.size, t.size, 0, GL_RG, GL_FLOAT, t.ab.data());
+  ++uploads_.brdf_tables;
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
@@ -305,40 +308,90 @@ bool Renderer::uploadBrdfTable(std::string* err) {
 
 bool Renderer::setScene(const Scene& scene, const RenderSettings& settings, std::string* err) {
   scene_ = &scene;
-  settings_ = settings;
-  shader_compile_ms_ = 0.0;
   meshes_.clear();
   textures_.clear();
   brdf_lut_.reset();
-  // What the variants read, decided by the plan (settings.h) for the renderer, the front
-  // ends' prepareEnvironment and `info` alike.
-  needs_ = gp::environmentNeeds(scene, settings);
   // An environment with the key of the one uploaded (a batch's shared --env,
-  // loader/env_cache.h) stays uploaded, its prefiltered levels too.
+  // loader/env_cache.h) stays uploaded, its prefiltered levels too where they are read.
   const Environment* env = scene.env_kind == EnvKind::Cube && scene.environment ? &*scene.environment : nullptr;
   const bool keep_env = env && !env->key.empty() && env->key == env_key_ && env_cube_;
-  const bool keep_rough = keep_env && needs_.prefiltered && env_rough_;
+  const bool keep_rough = keep_env && gp::environmentNeeds(scene, settings).prefiltered && env_rough_;
   if (!keep_env) {
     env_cube_.reset();
     env_key_.clear();
   }
   if (!keep_rough) env_rough_.reset();
+  if (env && !keep_env) {
+    if (!uploadEnvironment(*env, err)) return false;
+    env_key_ = env->key;
+  }
+  // The geometry every variant reads: positions, normals and indices. What only some
+  // variants read (texture coordinates, colours, tangents) is uploaded by configure.
+  for (const Mesh& mesh : scene.meshes) {
+    GpuMesh gm;
+    for (const Primitive& prim : mesh.primitives) {
+      GpuPrimitive gp;
+      gp.source = &prim;
+      gp.material = prim.material;
+      gp.vao = gl::makeVertexArray();
+      glBindVertexArray(gp.vao.id());
+      gp.positions = uploadAttribute(0, 3, prim.positions.data(), prim.positions.size() * sizeof(glm::vec3));
+      gp.normals = uploadAttribute(1, 3, prim.normals.data(), prim.normals.size() * sizeof(glm::vec3));
+      gp.indices = gl::makeBuffer();
+      glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, gp.indices.id());
+      glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(prim.indices.size() * sizeof(uint32_t)),
+                   prim.indices.data(), GL_STATIC_DRAW);
+      gp.index_count = GLsizei(prim.indices.size());
+      glBindVertexArray(0);
+      if (!prim.positions.empty()) {
+        glm::vec3 lo = prim.positions[0], hi = prim.positions[0];
+        for (const auto& v : prim.positions) lo = glm::min(lo, v), hi = glm::max(hi, v);
+        gp.center = 0.5 * (glm::dvec3(lo) + glm::dvec3(hi));
+      }
+      ++uploads_.meshes;
+      gm.primitives.push_back(std::move(gp));
+    }
+    meshes_.push_back(std::move(gm));
+  }
+  return configure(settings, err);
+}
+
+gl::Buffer Renderer::uploadAttribute(unsigned location, int components, const void* data, size_t bytes) {
+  // Into the vertex array bound by the caller.
+  gl::Buffer b = gl::makeBuffer();
+  glBindBuffer(GL_ARRAY_BUFFER, b.id());
+  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(bytes), data, GL_STATIC_DRAW);
+  glEnableVertexAttribArray(location);
+  glVertexAttribPointer(location, components, GL_FLOAT, GL_FALSE, 0, nullptr);
+  return b;
+}
+
+bool Renderer::configure(const RenderSettings& settings, std::string* err) {
+  if (!scene_) {
+    *err = "no scene to configure (setScene first)";
+    return false;
+  }
+  const Scene& scene = *scene_;
+  settings_ = settings;
+  shader_compile_ms_ = 0.0;
+  // What the variants read, decided by the plan (settings.h) for the renderer, the front
+  // ends' prepareEnvironment and `info` alike.
+  needs_ = gp::environmentNeeds(scene, settings);
+  const Environment* env = scene.env_kind == EnvKind::Cube && scene.environment ? &*scene.environment : nullptr;
   // The built-in sky reads world directions unflipped: --env-rotate alone, as transpose(Ry).
   env_rotation_t_ = glm::transpose(cubeLookupMatrix(glm::dquat(1.0, 0.0, 0.0, 0.0), settings.env_rotate_deg));
   // Its baked cube (pbr) is read with the lookup rule of an unrotated light.
   ibl_rotation_t_ = cubeLookupMatrix(glm::dquat(1.0, 0.0, 0.0, 0.0), settings.env_rotate_deg);
   ibl_intensity_ = 1.0f;
   if (env) {
-    if (!keep_env) {
-      if (!uploadEnvironment(*env, err)) return false;
-      env_key_ = env->key;
-    }
     env_intensity_ = env->intensity;
     env_rotation_t_ = cubeLookupMatrix(env->rotation, settings.env_rotate_deg);
     ibl_rotation_t_ = env_rotation_t_;
     ibl_intensity_ = env->intensity;
   }
-  if (needs_.prefiltered && !keep_rough && scene.environment && !scene.environment->rough_levels.empty() &&
+  // The prefiltered cube, once uploaded, stays for the scene (settings that do not read it
+  // leave it alone); the front end prepares its levels before the settings that need them.
+  if (needs_.prefiltered && !env_rough_ && scene.environment && !scene.environment->rough_levels.empty() &&
       !uploadRoughEnvironment(*scene.environment, err))
     return false;
   const bool pbr_ibl = needs_.irradiance_sh;
@@ -348,56 +401,51 @@ bool Renderer::setScene(const Scene& scene, const RenderSettings& settings, std:
   }
   if (pbr_ibl)
     for (size_t i = 0; i < 9; ++i) sh_[i] = glm::vec3((*scene.environment->irradiance_sh)[i]);
-  if (needs_.brdf_table && !uploadBrdfTable(err)) return false;
-  for (const Mesh& mesh : scene.meshes) {
-    GpuMesh gm;
-    for (const Primitive& prim : mesh.primitives) {
+  if (needs_.brdf_table && !brdf_lut_ && !uploadBrdfTable(err)) return false;
+  // The variants read the prefiltered cube where these settings read it and it is uploaded,
+  // as a fresh setScene decides.
+  const bool rough_uploaded = needs_.prefiltered && env_rough_;
+  for (GpuMesh& gm : meshes_)
+    for (GpuPrimitive& gp : gm.primitives) {
+      const Primitive& prim = *gp.source;
       const Material* mat = prim.material >= 0 ? &scene.materials[size_t(prim.material)] : nullptr;
-      GpuPrimitive gp;
       // The plan's full variant (viewer/plan/settings.h, as `info` prints it), read from the
       // prefiltered cube actually uploaded.
-      gp.key = primitiveShaderKey(prim, mat, scene.env_kind, settings, bool(env_rough_));
+      gp.key = primitiveShaderKey(prim, mat, scene.env_kind, settings, rough_uploaded);
       gp.key.bench_per_vertex_normals = bench_per_vertex_normals_;
-      gp.material = prim.material;
-      gp.vao = gl::makeVertexArray();
       glBindVertexArray(gp.vao.id());
-      auto attribute = [&](GLuint loc, int comps, const void* data, size_t bytes) {
-        gl::Buffer b = gl::makeBuffer();
-        glBindBuffer(GL_ARRAY_BUFFER, b.id());
-        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(bytes), data, GL_STATIC_DRAW);
-        glEnableVertexAttribArray(loc);
-        glVertexAttribPointer(loc, comps, GL_FLOAT, GL_FALSE, 0, nullptr);
-        gp.buffers.push_back(std::move(b));
+      auto attribute = [&](gl::Buffer* b, GLuint loc, int comps, const void* data, size_t bytes) {
+        if (*b) return;
+        *b = uploadAttribute(loc, comps, data, bytes);
+        ++uploads_.vertex_attributes;
       };
-      attribute(0, 3, prim.positions.data(), prim.positions.size() * sizeof(glm::vec3));
-      attribute(1, 3, prim.normals.data(), prim.normals.size() * sizeof(glm::vec3));
-      if (gp.key.texcoord) attribute(2, 2, prim.texcoords0.data(), prim.texcoords0.size() * sizeof(glm::vec2));
-      if (gp.key.texcoord1) attribute(4, 2, prim.texcoords1.data(), prim.texcoords1.size() * sizeof(glm::vec2));
-      if (gp.key.vertex_color) attribute(5, 4, prim.colors0.data(), prim.colors0.size() * sizeof(glm::vec4));
-      if (!prim.positions.empty()) {
-        glm::vec3 lo = prim.positions[0], hi = prim.positions[0];
-        for (const auto& v : prim.positions) lo = glm::min(lo, v), hi = glm::max(hi, v);
-        gp.center = 0.5 * (glm::dvec3(lo) + glm::dvec3(hi));
-      }
+      if (gp.key.texcoord)
+        attribute(&gp.texcoord0, 2, 2, prim.texcoords0.data(), prim.texcoords0.size() * sizeof(glm::vec2));
+      if (gp.key.texcoord1)
+        attribute(&gp.texcoord1, 4, 2, prim.texcoords1.data(), prim.texcoords1.size() * sizeof(glm::vec2));
+      if (gp.key.vertex_color)
+        attribute(&gp.colors, 5, 4, prim.colors0.data(), prim.colors0.size() * sizeof(glm::vec4));
       if (gp.key.tangent_attribute) {
+        // The frame's TANGENT data: each uploaded once, the one these settings read attached.
         const bool uv_frame = tangentFrameFor(prim, mat, settings.tangent_frame) == TangentFrame::Uv;
-        std::vector<glm::vec4> generated;
-        if (uv_frame && prim.uv_tangents.empty()) {
-          // From the set the normal map reads.
-          Primitive from = prim;
-          if (gp.key.normal_uv1) from.texcoords0 = prim.texcoords1;
-          generated = generateUvTangents(from);
+        gl::Buffer* b = uv_frame ? &gp.uv_tangents : &gp.gltf_tangents;
+        if (!*b) {
+          std::vector<glm::vec4> generated;
+          if (uv_frame && prim.uv_tangents.empty()) {
+            // From the set the normal map reads.
+            Primitive from = prim;
+            if (gp.key.normal_uv1) from.texcoords0 = prim.texcoords1;
+            generated = generateUvTangents(from);
+          }
+          const std::vector<glm::vec4>& t =
+              !uv_frame ? prim.tangents : prim.uv_tangents.empty() ? generated : prim.uv_tangents;
+          attribute(b, 3, 4, t.data(), t.size() * sizeof(glm::vec4));
+        } else {
+          glBindBuffer(GL_ARRAY_BUFFER, b->id());
+          glEnableVertexAttribArray(3);
+          glVertexAttribPointer(3, 4, GL_FLOAT, GL_FALSE, 0, nullptr);
         }
-        const std::vector<glm::vec4>& t =
-            !uv_frame ? prim.tangents : prim.uv_tangents.empty() ? generated : prim.uv_tangents;
-        attribute(3, 4, t.data(), t.size() * sizeof(glm::vec4));
       }
-      gl::Buffer ib = gl::makeBuffer();
-      glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ib.id());
-      glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(prim.indices.size() * sizeof(uint32_t)),
-                   prim.indices.data(), GL_STATIC_DRAW);
-      gp.buffers.push_back(std::move(ib));
-      gp.index_count = GLsizei(prim.indices.size());
       glBindVertexArray(0);
       if (gp.key.normal_map) textureFor(mat->normal_texture.image, false, mat->normal_texture.sampler, true);
       if (gp.key.base_color_map) textureFor(mat->base_color_texture.image, true, mat->base_color_texture.sampler);
@@ -406,10 +454,7 @@ bool Renderer::setScene(const Scene& scene, const RenderSettings& settings, std:
       if (gp.key.occlusion_map) textureFor(mat->occlusion_texture.image, false, mat->occlusion_texture.sampler);
       if (gp.key.emissive_map) textureFor(mat->emissive_texture.image, true, mat->emissive_texture.sampler);
       if (!program(gp.key, err)) return false;
-      gm.primitives.push_back(std::move(gp));
     }
-    meshes_.push_back(std::move(gm));
-  }
   if (backgroundPass(scene.env_kind, settings) && !program(backgroundShaderKey(scene.env_kind, settings), err))
     return false;
   const GLenum e = glGetError();

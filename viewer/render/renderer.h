@@ -30,9 +30,30 @@ class Renderer {
   // glClipControl exists. False + `err` when the context is unusable.
   bool init(std::string* err);
 
-  // Uploads `scene` (meshes, used textures, environment) and compiles the variants it needs
-  // for `settings`. False + `err` on a GL or shader failure.
+  // Uploads `scene`'s geometry (positions, normals, indices of every primitive) and its cube
+  // environment (kept where the one uploaded has the same Environment::key), then
+  // configure(settings). False + `err` on a GL or shader failure. `scene` must outlive its use.
   bool setScene(const Scene& scene, const RenderSettings& settings, std::string* err);
+
+  // The scene of the last setScene under other settings (the window's part, background,
+  // tangent frame and shading keys): selects the variants, compiles the ones not compiled
+  // yet, and uploads only what they read that is not uploaded yet (a texture, a vertex
+  // attribute, a tangent frame's data, the prefiltered cube, the BRDF table). Geometry,
+  // textures and the cube environment already uploaded stay. The front end prepares the
+  // scene's environment for `settings` first (prepareEnvironment, as for setScene). The
+  // picture is the one a fresh setScene with `settings` draws. False + `err` on failure.
+  bool configure(const RenderSettings& settings, std::string* err);
+
+  // What setScene and configure have uploaded since init, counted per object.
+  struct Uploads {
+    int meshes = 0;             // primitives' geometry (positions, normals, indices)
+    int vertex_attributes = 0;  // texture coordinates, colours and tangent frames, each once
+    int textures = 0;           // 2D textures of scene images
+    int environments = 0;       // cube environments
+    int prefiltered = 0;        // prefiltered cubes (--roughness, pbr)
+    int brdf_tables = 0;        // the split-sum table (pbr)
+  };
+  const Uploads& uploads() const { return uploads_; }
 
   // Draws one frame into framebuffer `fbo` (0 = default) of width x height pixels.
   void draw(const CameraMatrices& camera, unsigned fbo, int width, int height);
@@ -40,15 +61,15 @@ class Renderer {
   bool reversedZ() const { return reversed_z_; }
   int compiledVariants() const { return int(programs_.size()); }
   // Cube environments uploaded since init (a batch's shared --env once).
-  int environmentUploads() const { return environment_uploads_; }
+  int environmentUploads() const { return uploads_.environments; }
   // The keys of the compiled variants, and the active uniforms of one (for tests of what a
   // scene leaves out). Needs the context current.
   std::vector<ShaderKey> compiledKeys() const;
   std::vector<std::string> activeUniforms(const ShaderKey& key) const;
-  // Milliseconds the last setScene spent compiling and linking shader variants.
+  // Milliseconds the last setScene or configure spent compiling and linking shader variants.
   double shaderCompileMs() const { return shader_compile_ms_; }
   // Benchmark only (bench/sweep_*): normalise normals per vertex, not per fragment, in the
-  // variants of the next setScene. Never reachable from the command line.
+  // variants of the next setScene or configure. Never reachable from the command line.
   void setBenchPerVertexNormals(bool on) { bench_per_vertex_normals_ = on; }
   const RenderSettings& settings() const { return settings_; }
   // GL names of the uploaded 2D texture of scene image `image` (0 when not uploaded) and of
@@ -76,8 +97,11 @@ class Renderer {
   };
   struct GpuPrimitive {
     gl::VertexArray vao;
-    std::vector<gl::Buffer> buffers;
+    gl::Buffer positions, normals, indices;   // setScene
+    gl::Buffer texcoord0, texcoord1, colors;  // configure, when a variant first reads them
+    gl::Buffer gltf_tangents, uv_tangents;    // configure: each frame's TANGENT data, once
     GLsizei index_count = 0;
+    const Primitive* source = nullptr;  // in scene_
     int material = -1;
     ShaderKey key;
     glm::dvec3 center{0.0};  // of its positions' box, object space: the BLEND pass's sort key
@@ -87,6 +111,8 @@ class Renderer {
   };
 
   Program* program(const ShaderKey& key, std::string* err);
+  // A new buffer of `bytes` bytes of float data, as attribute `location` of the bound vertex array.
+  gl::Buffer uploadAttribute(unsigned location, int components, const void* data, size_t bytes);
   bool uploadEnvironment(const Environment& env, std::string* err);
   bool uploadRoughEnvironment(const Environment& env, std::string* err);
   bool uploadBrdfTable(std::string* err);
@@ -118,7 +144,7 @@ class Renderer {
   double shader_compile_ms_ = 0.0;
   std::vector<std::pair<double, std::pair<const MeshInstance*, const GpuPrimitive*>>> blended_;  // draw's BLEND list
   std::string env_key_;  // Environment::key of env_cube_, "" when not shared
-  int environment_uploads_ = 0;
+  Uploads uploads_;
   bool bench_per_vertex_normals_ = false;
 };
 
