@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "huge_pages.h"
 #include "image.h"
 #include "metrics.h"
 #include "options.h"
@@ -731,6 +732,9 @@ std::string takeViewOptions(std::vector<std::string>* args, ViewScript* script) 
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Large allocations on transparent huge pages (huge_pages.h); `gltf-preview view` set the
+  // tunable already, so this returns at once there.
+  gp::restartOnHugePages(argv);
   std::vector<std::string> args(argv + 1, argv + argc);
   for (const auto& a : args)
     if (a == "-h" || a == "--help") {
