@@ -22,6 +22,10 @@ struct Image {
   int channels = 0;            // 1..4
   bool srgb = false;           // LDR colour data (sampled as an sRGB texture)
   int level = 0;               // times halved at decode (LoadOptions::image_levels): mip level of the file's image
+  // The channels kept are the file's [first_channel, first_channel + channels): the loader
+  // leaves out of an RGB(A) image the channels no material reads (an occlusion map keeps red,
+  // a metallicRoughness map green and blue); the renderer puts them back in place.
+  int first_channel = 0;
   std::vector<uint8_t> pixels8;  // width * height * channels, LDR
   std::vector<float> pixelsf;    // width * height * channels, linear HDR
   bool isFloat() const { return !pixelsf.empty(); }
@@ -96,6 +100,30 @@ inline bool worksheetMaterial(const Material* m) {
 inline bool pbrShaded(const Material* m, Shading shading, int part) {
   if (part < 3 || shading == Shading::Worksheet) return false;
   return shading == Shading::Pbr || !worksheetMaterial(m);
+}
+
+// The run of channels the materials read of image `image`: base colour, normal and emissive
+// maps all four, metallicRoughness green (roughness) and blue (metal), occlusion red; all
+// four for an image no material names. The loader keeps just these of an RGB(A) image
+// (Image::first_channel), `info` prints them; one rule for both.
+struct ChannelRun {
+  int first = 0, count = 4;
+};
+inline ChannelRun channelsRead(const std::vector<Material>& materials, int image) {
+  unsigned bits = 0;
+  auto mark = [&](const TextureRef& t, unsigned b) {
+    if (t.image == image) bits |= b;
+  };
+  for (const Material& m : materials) {
+    mark(m.base_color_texture, 15u);
+    mark(m.normal_texture, 15u);
+    mark(m.emissive_texture, 15u);
+    mark(m.metallic_roughness_texture, 6u);
+    mark(m.occlusion_texture, 1u);
+  }
+  if (bits == 0) return {};
+  const int first = __builtin_ctz(bits), last = 31 - __builtin_clz(bits);
+  return {first, last - first + 1};
 }
 
 // One drawable primitive, already expanded to triangles, attributes as float.

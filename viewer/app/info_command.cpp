@@ -77,9 +77,13 @@ std::string sceneInfoJson(const Scene& scene, const Options& options) {
   // The level render and thumbnail decode and upload for these options (--size, --ssaa,
   // --camera): plan/levels.h.
   const std::vector<int> levels = imageLevels(scene, options);
-  for (size_t i = 0; i < scene.image_sizes.size(); ++i)
+  for (size_t i = 0; i < scene.image_sizes.size(); ++i) {
+    // The channels the materials read (kept of an RGB(A) image at decode): "RGBA", "GB", "R".
+    const ChannelRun run = channelsRead(scene.materials, int(i));
     images.push_back({{"index", i}, {"width", scene.image_sizes[i].first}, {"height", scene.image_sizes[i].second},
-                      {"level", i < levels.size() ? levels[i] : 0}});
+                      {"level", i < levels.size() ? levels[i] : 0},
+                      {"channels_read", std::string("RGBA").substr(size_t(run.first), size_t(run.count))}});
+  }
   j["images"] = images;
   j["extensions_used"] = scene.extensions_used;
   j["extensions_required"] = scene.extensions_required;

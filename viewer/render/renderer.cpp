@@ -189,7 +189,18 @@ GLuint Renderer::textureFor(int image, bool srgb, const Sampler& sampler, bool n
       glTexImage2D(GL_TEXTURE_2D, level, GLint(internal), l.width, l.height, 0, format, GL_UNSIGNED_BYTE, l.pixels8.data());
   };
   upload(0, img);
-  if (srgb && img.channels < 3 && !img.isFloat()) {
+  if (img.first_channel > 0) {
+    // Channels the loader kept of an RGB(A) image, put back where the shader reads them
+    // (a metallicRoughness map's green and blue); the others read 0, alpha 1.
+    GLint swz[4];
+    for (int k = 0; k < 4; ++k)
+      swz[k] = k >= img.first_channel && k < img.first_channel + img.channels ? GLint(GL_RED + (k - img.first_channel))
+               : k == 3                                                       ? GL_ONE
+                                                                              : GL_ZERO;
+    glTexParameteriv(GL_TEXTURE_2D, GL_TEXTURE_SWIZZLE_RGBA, swz);
+  } else if (img.channels < 3) {
+    // A grey image (or the red the loader kept of an occlusion map) reads as grey in R, G
+    // and B, as glTF viewers expand it; a second channel is alpha.
     const GLint swz[4] = {GL_RED, GL_RED, GL_RED, img.channels == 2 ? GL_GREEN : GL_ONE};
     glTexParameteriv(GL_TEXTURE_2D, GL_TEXTURE_SWIZZLE_RGBA, swz);
   }

@@ -1,0 +1,135 @@
+// The channels the loader leaves out of a texture (loader/scene.h Image::first_channel): an
+// occlusion map keeps red, a metallicRoughness map green and blue, an image both use keeps
+// all three, and the renderer puts the kept channels back where the shader reads them, so
+// the picture is the one the full image gives. A grey metallicRoughness or occlusion image
+// reads as grey in every channel, as glTF viewers expand it.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "gl_support.h"
+#include "loader.h"
+#include "plan/environment_prep.h"
+#include "render/camera.h"
+
+namespace gp {
+namespace {
+
+// 2 x 2 PNGs: RGB texels (10, 200, 30) (90, 60, 250) (250, 128, 0) (0, 255, 255), and a grey
+// one (40, 220, 128, 255).
+const char* kRgbPng =
+    "data:image/png;base64,iVBORw0KGgoAAAANSUhEUgAAAAIAAAACCAIAAAD91JpzAAAAFklEQVR42mPgOiEXZfOL4VcDA8P//wAkAwX541JVWAAAAABJRU5ErkJggg==";
+const char* kGreyPng =
+    "data:image/png;base64,iVBORw0KGgoAAAANSUhEUgAAAAIAAAACCAAAAABX3VL4AAAADklEQVR42mPQuMPQ8B8ABj0ChMiBiN4AAAAASUVORK5CYII=";
+
+// A quad facing +Z with texture coordinates 0..1, its material `material`, images 0 and 1
+// the PNGs given.
+std::string quad(const std::string& material, const char* image0, const char* image1) {
+  // POSITION (4 x VEC3), NORMAL (4 x VEC3), TEXCOORD_0 (4 x VEC2), indices (6 x u16).
+  const char* buffer =
+      "data:application/octet-stream;base64,"
+      "AACAvwAAgL8AAAAAAACAPwAAgL8AAAAAAACAPwAAgD8AAAAAAACAvwAAgD8AAAAAAAAAAAAAAAAAAIA/AAAAAAAAAAAAAIA/"
+      "AAAAAAAAAAAAAIA/AAAAAAAAAAAAAIA/AAAAAAAAgD8AAIA/AACAPwAAgD8AAAAAAAAAAAAAAAAAAAEAAgAAAAIAAwA=";
+  return std::string("{\"asset\": {\"version\": \"2.0\"}, \"scene\": 0, \"scenes\": [{\"nodes\": [0]}],"
+                     "\"nodes\": [{\"mesh\": 0}], \"meshes\": [{\"primitives\": [{\"attributes\": {\"POSITION\": 0,"
+                     "\"NORMAL\": 1, \"TEXCOORD_0\": 2}, \"indices\": 3, \"material\": 0}]}],"
+                     "\"materials\": [") +
+         material + "], \"textures\": [{\"source\": 0}, {\"source\": 1}], \"images\": [{\"uri\": \"" + image0 +
+         "\"}, {\"uri\": \"" + image1 + "\"}], \"buffers\": [{\"uri\": \"" + buffer +
+         "\", \"byteLength\": 140}], \"bufferViews\": [{\"buffer\": 0, \"byteOffset\": 0, \"byteLength\": 48}, "
+         "{\"buffer\": 0, \"byteOffset\": 48, \"byteLength\": 48}, {\"buffer\": 0, \"byteOffset\": 96, \"byteLength\": "
+         "32}, {\"buffer\": 0, \"byteOffset\": 128, \"byteLength\": 12}], \"accessors\": [{\"bufferView\": 0, "
+         "\"componentType\": 5126, \"count\": 4, \"type\": \"VEC3\", \"min\": [-1, -1, 0], \"max\": [1, 1, 0]}, "
+         "{\"bufferView\": 1, \"componentType\": 5126, \"count\": 4, \"type\": \"VEC3\"}, {\"bufferView\": 2, "
+         "\"componentType\": 5126, \"count\": 4, \"type\": \"VEC2\"}, {\"bufferView\": 3, \"componentType\": 5123, "
+         "\"count\": 6, \"type\": \"SCALAR\"}]}";
+}
+
+Scene load(const std::string& text) {
+  Scene s;
+  LoadError e;
+  LoadOptions o;
+  o.shading = Shading::Pbr;
+  EXPECT_TRUE(loadSceneFromMemory("q.gltf", std::vector<unsigned char>(text.begin(), text.end()), {}, o, &s, &e))
+      << e.message;
+  return s;
+}
+
+// The image as the file has it in R, G and B again: the kept channels in place, the dropped
+// ones (and a grey image's G and B) given `fill` or the grey value.
+Image expanded(const Image& img, bool grey_everywhere, uint8_t fill) {
+  Image out = img;
+  out.channels = 3;
+  out.first_channel = 0;
+  const size_t n = size_t(img.width) * size_t(img.height);
+  out.pixels8.assign(n * 3, fill);
+  for (size_t p = 0; p < n; ++p)
+    for (int c = 0; c < 3; ++c) {
+      const int k = c - img.first_channel;
+      if (k >= 0 && k < img.channels) out.pixels8[p * 3 + size_t(c)] = img.pixels8[p * size_t(img.channels) + size_t(k)];
+      else if (grey_everywhere) out.pixels8[p * 3 + size_t(c)] = img.pixels8[p * size_t(img.channels)];
+    }
+  return out;
+}
+
+test::Pixels draw(Scene s) {
+  RenderSettings rs;
+  rs.shading = Shading::Pbr;
+  PrepareInfo info;
+  prepareEnvironment(&s, rs, PrepareOptions{}, &info);
+  std::string err;
+  test::Pixels px = test::render(s, rs, autoCamera(worldBoundingSphere(s), 1.0), 48, 48, &err);
+  EXPECT_TRUE(err.empty()) << err;
+  return px;
+}
+
+const std::string kMrOcclusion =
+    "{\"pbrMetallicRoughness\": {\"metallicRoughnessTexture\": {\"index\": 0}}, \"occlusionTexture\": {\"index\": 1}}";
+
+TEST(TextureChannels, TheLoaderKeepsWhatTheMaterialReads) {
+  // metallicRoughness on image 0, occlusion on image 1: green and blue, then red.
+  Scene s = load(quad(kMrOcclusion, kRgbPng, kRgbPng));
+  ASSERT_EQ(s.images.size(), 2u);
+  EXPECT_EQ(s.images[0].channels, 2);
+  EXPECT_EQ(s.images[0].first_channel, 1);
+  EXPECT_EQ(s.images[0].pixels8, (std::vector<uint8_t>{200, 30, 60, 250, 128, 0, 255, 255}));
+  EXPECT_EQ(s.images[1].channels, 1);
+  EXPECT_EQ(s.images[1].first_channel, 0);
+  EXPECT_EQ(s.images[1].pixels8, (std::vector<uint8_t>{10, 90, 250, 0}));
+  // One image for both (occlusion, roughness, metal packed): all three stay.
+  const std::string packed =
+      "{\"pbrMetallicRoughness\": {\"metallicRoughnessTexture\": {\"index\": 0}}, \"occlusionTexture\": {\"index\": 0}}";
+  s = load(quad(packed, kRgbPng, kRgbPng));
+  EXPECT_EQ(s.images[0].channels, 3);
+  EXPECT_EQ(s.images[0].first_channel, 0);
+}
+
+TEST(TextureChannels, KeptChannelsGiveTheFullImagesPicture) {
+  ASSERT_TRUE(test::ensureContext());
+  const Scene reduced = load(quad(kMrOcclusion, kRgbPng, kRgbPng));
+  ASSERT_EQ(reduced.images[0].channels, 2);
+  Scene full = reduced;
+  // The dropped channels filled with what the shader must not read.
+  for (Image& img : full.images) img = expanded(img, false, 77);
+  const test::Pixels a = draw(reduced), b = draw(full);
+  ASSERT_EQ(a.rgba.size(), b.rgba.size());
+  EXPECT_EQ(a.rgba, b.rgba);
+  // And the picture depends on those texels (it is not flat).
+  bool varies = false;
+  for (size_t i = 4; i < a.rgba.size() && !varies; i += 4) varies = a.rgba[i] != a.rgba[0];
+  EXPECT_TRUE(varies);
+}
+
+TEST(TextureChannels, GreyMapsReadAsGreyInEveryChannel) {
+  ASSERT_TRUE(test::ensureContext());
+  const Scene grey = load(quad(kMrOcclusion, kGreyPng, kGreyPng));
+  ASSERT_EQ(grey.images[0].channels, 1);
+  Scene rgb = grey;
+  for (Image& img : rgb.images) img = expanded(img, true, 0);
+  const test::Pixels a = draw(grey), b = draw(rgb);
+  EXPECT_EQ(a.rgba, b.rgba);
+}
+
+}  // namespace
+}  // namespace gp
