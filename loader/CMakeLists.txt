@@ -1,5 +1,5 @@
 add_library(gp_loader STATIC gltf_loader.cpp image.cpp image_png.cpp image_jpeg.cpp metrics.cpp tangents.cpp
-  validate.cpp fs_confine.cpp panorama.cpp prefilter.cpp sh9.cpp compressed.cpp module_open.cpp mipmaps.cpp env_cache.cpp)
+  validate.cpp fs_confine.cpp panorama.cpp prefilter.cpp cache_file.cpp sh9.cpp compressed.cpp module_open.cpp mipmaps.cpp env_cache.cpp)
 target_include_directories(gp_loader PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(gp_loader PRIVATE ${GP_WARNINGS})
 # PNG and JPEG: libpng and libjpeg-turbo, security-maintained and fuzzed upstream.

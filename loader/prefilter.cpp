@@ -5,11 +5,11 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
-
-#include <unistd.h>
+#include <istream>
+#include <ostream>
 
 #include "brdf.h"
+#include "cache_file.h"
 #include "panorama.h"
 #include "srgb.h"
 
@@ -173,49 +173,33 @@ std::vector<int> levelSizes(int size0, int levels) {
 }
 
 bool readCache(const std::string& path, const std::vector<int>& sizes, std::vector<std::array<Image, 6>>* out) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  char magic[8];
-  int32_t count = 0;
-  if (!in.read(magic, 8) || std::memcmp(magic, kMagic, 8) != 0) return false;
-  if (!in.read(reinterpret_cast<char*>(&count), 4) || count != int32_t(sizes.size())) return false;
   std::vector<std::array<Image, 6>> levels(sizes.size());
-  for (size_t i = 0; i < sizes.size(); ++i)
-    for (auto& face : levels[i]) {
-      face.width = face.height = sizes[i];
-      face.channels = 3;
-      face.pixelsf.resize(size_t(sizes[i]) * size_t(sizes[i]) * 3);
-      if (!in.read(reinterpret_cast<char*>(face.pixelsf.data()), std::streamsize(face.pixelsf.size() * 4)))
-        return false;
-    }
-  if (in.peek() != std::char_traits<char>::eof()) return false;
+  const bool ok = readCacheFile(path, kMagic, [&](std::istream& in) {
+    int32_t count = 0;
+    if (!in.read(reinterpret_cast<char*>(&count), 4) || count != int32_t(sizes.size())) return false;
+    for (size_t i = 0; i < sizes.size(); ++i)
+      for (auto& face : levels[i]) {
+        face.width = face.height = sizes[i];
+        face.channels = 3;
+        face.pixelsf.resize(size_t(sizes[i]) * size_t(sizes[i]) * 3);
+        if (!in.read(reinterpret_cast<char*>(face.pixelsf.data()), std::streamsize(face.pixelsf.size() * 4)))
+          return false;
+      }
+    return true;
+  });
+  if (!ok) return false;
   *out = std::move(levels);
   return true;
 }
 
-// Written beside its final name and renamed, so that a concurrent reader never sees half a file.
 bool writeCache(const std::string& path, const std::vector<std::array<Image, 6>>& levels) {
-  std::error_code ec;
-  fs::create_directories(fs::path(path).parent_path(), ec);
-  const std::string tmp = path + ".tmp" + std::to_string(uint64_t(::getpid()));
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return false;
+  return writeCacheFile(path, kMagic, [&](std::ostream& out) {
     const int32_t count = int32_t(levels.size());
-    out.write(kMagic, 8);
     out.write(reinterpret_cast<const char*>(&count), 4);
     for (const auto& level : levels)
       for (const auto& face : level)
         out.write(reinterpret_cast<const char*>(face.pixelsf.data()), std::streamsize(face.pixelsf.size() * 4));
-    if (!out) {
-      out.close();
-      fs::remove(tmp, ec);
-      return false;
-    }
-  }
-  fs::rename(tmp, path, ec);
-  if (ec) fs::remove(tmp, ec);
-  return !ec;
+  });
 }
 
 }  // namespace

@@ -4,12 +4,10 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <mutex>
 
-#include <unistd.h>
-
 #include "brdf.h"
+#include "cache_file.h"
 #include "panorama.h"
 #include "sh9.h"
 
@@ -24,37 +22,6 @@ constexpr char kBrdfMagic[8] = {'G', 'P', 'B', 'R', 'D', 'F', '1', '\n'};
 constexpr char kShMagic[8] = {'G', 'P', 'S', 'H', '9', 'E', '1', '\n'};
 // Hashed with the faces: a change of the projection's definition renames its cache files.
 constexpr int kShVersion = 1;
-
-// Written beside its final name and renamed, so that a concurrent reader never sees half a file.
-bool writeAtomically(const std::string& path, const char magic[8], const void* data, size_t bytes) {
-  std::error_code ec;
-  fs::create_directories(fs::path(path).parent_path(), ec);
-  const std::string tmp = path + ".tmp" + std::to_string(uint64_t(::getpid()));
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return false;
-    out.write(magic, 8);
-    out.write(static_cast<const char*>(data), std::streamsize(bytes));
-    if (!out) {
-      out.close();
-      fs::remove(tmp, ec);
-      return false;
-    }
-  }
-  fs::rename(tmp, path, ec);
-  if (ec) fs::remove(tmp, ec);
-  return !ec;
-}
-
-// Exactly `bytes` after the magic, or false.
-bool readExactly(const std::string& path, const char magic[8], void* data, size_t bytes) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  char m[8];
-  if (!in.read(m, 8) || std::memcmp(m, magic, 8) != 0) return false;
-  if (!in.read(static_cast<char*>(data), std::streamsize(bytes))) return false;
-  return in.peek() == std::char_traits<char>::eof();
-}
 
 std::string brdfCacheFile(const std::string& dir) {
   if (dir.empty()) return "";
@@ -99,7 +66,7 @@ const BrdfTable& brdfTable(const std::string& cache_dir, bool* from_cache) {
     BrdfTable t;
     t.size = kBrdfTableSize;
     t.ab.resize(size_t(t.size) * size_t(t.size) * 2);
-    if (!file.empty() && readExactly(file, kBrdfMagic, t.ab.data(), t.ab.size() * sizeof(float))) {
+    if (!file.empty() && readCacheFile(file, kBrdfMagic, t.ab.data(), t.ab.size() * sizeof(float))) {
       bool finite = true;
       for (size_t i = 0; i + 1 < t.ab.size(); i += 2)
         finite = finite && std::isfinite(t.ab[i]) && std::isfinite(t.ab[i + 1]) && t.ab[i] >= 0.0f && t.ab[i + 1] >= 0.0f &&
@@ -111,7 +78,7 @@ const BrdfTable& brdfTable(const std::string& cache_dir, bool* from_cache) {
       }
     }
     table = computeBrdfTable();
-    if (!file.empty()) writeAtomically(file, kBrdfMagic, table.ab.data(), table.ab.size() * sizeof(float));
+    if (!file.empty()) writeCacheFile(file, kBrdfMagic, table.ab.data(), table.ab.size() * sizeof(float));
   });
   if (from_cache) *from_cache = cached;
   return table;
@@ -200,7 +167,7 @@ void prepareEnvironment(Scene* scene, const RenderSettings& settings, const Prep
       }
       bool finite = false;
       if (!info->irradiance_cache_file.empty() &&
-          readExactly(info->irradiance_cache_file, kShMagic, raw.data(), raw.size() * sizeof(double))) {
+          readCacheFile(info->irradiance_cache_file, kShMagic, raw.data(), raw.size() * sizeof(double))) {
         finite = true;
         for (double v : raw) finite = finite && std::isfinite(v);
       }
@@ -214,7 +181,7 @@ void prepareEnvironment(Scene* scene, const RenderSettings& settings, const Prep
           for (int c = 0; c < 3; ++c) raw[3 * i + size_t(c)] = sh[i][c];
         info->irradiance = "projected";
         if (!info->irradiance_cache_file.empty() &&
-            !writeAtomically(info->irradiance_cache_file, kShMagic, raw.data(), raw.size() * sizeof(double)))
+            !writeCacheFile(info->irradiance_cache_file, kShMagic, raw.data(), raw.size() * sizeof(double)))
           info->irradiance_cache_file.clear();
       }
       env.irradiance_sh = sh;
