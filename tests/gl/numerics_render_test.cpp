@@ -19,6 +19,7 @@
 #include "loader.h"
 #include "plan/environment_prep.h"
 #include "render/offscreen.h"
+#include "test_scenes.h"
 
 namespace gp {
 namespace {
@@ -29,42 +30,14 @@ double angleDeg(glm::dvec3 a, glm::dvec3 b) {
   return glm::degrees(std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b)));
 }
 
-struct Audit {
-  int width = 0, height = 0;
-  std::vector<float> px;  // RGBA32F, top row first
-  glm::vec4 at(int x, int y) const {
-    const float* p = &px[(size_t(y) * size_t(width) + size_t(x)) * 4];
-    return {p[0], p[1], p[2], p[3]};
-  }
-  glm::dvec3 dir(int x, int y) const { return glm::dvec3(glm::vec3(at(x, y))); }
-  bool covered(int x, int y) const { return at(x, y).w == 1.0f; }  // geometry, not the clear
-  // NaN and Inf values among the RGB channels.
-  int nonFinite() const {
-    int n = 0;
-    for (size_t i = 0; i < px.size(); ++i)
-      if (i % 4 != 3 && !std::isfinite(px[i])) ++n;
-    return n;
-  }
-};
+using test::Audit;
+using test::uvSphere;
 
-// Renders into the audit target. The background is left out unless `settings` asks for it.
-Audit renderAudit(const Scene& scene, RenderSettings settings, const CameraPose& pose, int w, int h,
+// Renders into the audit target: reflection directions unless `out` says otherwise. The
+// background is left out unless `settings` asks for it.
+Audit renderAudit(const Scene& scene, const RenderSettings& settings, const CameraPose& pose, int w, int h,
                   AuditOutput out = AuditOutput::Reflection) {
-  Audit a;
-  if (!test::ensureContext()) return a;
-  settings.audit = out;
-  Renderer renderer;
-  OffscreenTarget target;
-  std::string err;
-  if (!renderer.init(&err) || !renderer.setScene(scene, settings, &err) || !target.createAudit(w, h, &err)) {
-    ADD_FAILURE() << err;
-    return a;
-  }
-  renderer.draw(cameraMatrices(pose, w, h, renderer.reversedZ()), target.drawFramebuffer(), w, h);
-  a.width = w;
-  a.height = h;
-  a.px = target.readRgbaFloat();
-  return a;
+  return test::renderAudit(scene, settings, pose, w, h, out);
 }
 
 // The Khronos sample, copied into the repo with its licence (CC BY 4.0).
@@ -88,42 +61,8 @@ CameraPose lookAt(glm::dvec3 eye, glm::dvec3 target, glm::dvec3 up, double fov_d
   return pose;
 }
 
-// The UV sphere of samples/README.md (u = 0.5 + atan2(x, z) / 2 pi, v = acos(y) / pi,
-// duplicated seam vertices, one pole vertex per segment), with analytic TANGENT
-// (dP/du, w = +1).
-Primitive uvSphere(int seg, int rings, double radius = 1.0) {
-  Primitive p;
-  for (int i = 0; i <= rings; ++i)
-    for (int j = 0; j <= seg; ++j) {
-      const double u = (i == 0 || i == rings) ? (j + 0.5) / seg : double(j) / seg;
-      const double theta = kPi * i / rings, phi = -kPi + 2.0 * kPi * u;
-      const glm::dvec3 d(std::sin(theta) * std::sin(phi), std::cos(theta), std::sin(theta) * std::cos(phi));
-      p.positions.push_back(glm::vec3(d * radius));
-      p.normals.push_back(glm::vec3(d));
-      p.texcoords0.push_back(glm::vec2(float(u), float(double(i) / rings)));
-      p.tangents.push_back(glm::vec4(float(std::cos(phi)), 0.0f, float(-std::sin(phi)), 1.0f));
-    }
-  auto at = [&](int i, int j) { return uint32_t(i * (seg + 1) + j); };
-  for (int i = 0; i < rings; ++i)
-    for (int j = 0; j < seg; ++j) {
-      if (i == 0) p.indices.insert(p.indices.end(), {at(0, j), at(1, j), at(1, j + 1)});
-      else p.indices.insert(p.indices.end(), {at(i, j), at(i + 1, j), at(i, j + 1)});
-      if (i > 0 && i + 1 < rings) p.indices.insert(p.indices.end(), {at(i, j + 1), at(i + 1, j), at(i + 1, j + 1)});
-    }
-  p.material = 0;
-  p.path = "test sphere";
-  return p;
-}
-
-// An 8-bit RGB image of one texel value (a constant normal map).
-Image constantImage(glm::ivec3 texel, int size = 8) {
-  Image img;
-  img.width = img.height = size;
-  img.channels = 3;
-  for (int i = 0; i < size * size; ++i)
-    for (int c = 0; c < 3; ++c) img.pixels8.push_back(uint8_t(texel[c]));
-  return img;
-}
+// An 8 x 8 RGB image of one texel value (a constant normal map).
+Image constantImage(glm::ivec3 texel) { return test::constantImage(texel, 8); }
 
 // The texel of a tangent-space normal tilted by `deg` toward +x (t = n * 0.5 + 0.5).
 glm::ivec3 tiltedTexel(double deg) {
@@ -368,15 +307,7 @@ Primitive quad(glm::vec3 left_normal, glm::vec3 right_normal) {
   return p;
 }
 
-CameraPose orthoFront(double half = 1.0) {
-  CameraPose pose;
-  pose.camera.type = Camera::Type::Orthographic;
-  pose.camera.ymag = pose.camera.xmag = half;
-  pose.camera.znear = 0.1;
-  pose.camera.zfar = 10.0;
-  pose.world = glm::translate(glm::dmat4(1.0), glm::dvec3(0, 0, 3));
-  return pose;
-}
+CameraPose orthoFront() { return test::orthoFront(1.0); }
 
 // The worksheet's rotate_to_normal in double (n unit).
 glm::dvec3 rotateToNormal(glm::dvec3 n, glm::dvec3 v) {

@@ -19,117 +19,29 @@
 #include "loader.h"
 #include "plan/environment_prep.h"
 #include "render/offscreen.h"
+#include "test_scenes.h"
 
 namespace gp {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-struct Audit {
-  int width = 0, height = 0;
-  std::vector<float> px;  // RGBA32F, top row first
-  glm::vec4 at(int x, int y) const {
-    const float* p = &px[(size_t(y) * size_t(width) + size_t(x)) * 4];
-    return {p[0], p[1], p[2], p[3]};
-  }
-  bool covered(int x, int y) const { return at(x, y).w == 1.0f; }
-  int nonFinite() const {
-    int n = 0;
-    for (size_t i = 0; i < px.size(); ++i)
-      if (i % 4 != 3 && !std::isfinite(px[i])) ++n;
-    return n;
-  }
-};
+using test::Audit;
+using test::functionEnvironment;
+using test::uvSphere;
 
 // Prepares `scene` as every front end does (prepareEnvironment, no disk cache) and renders it
 // into the audit target with `settings` (the background left out: alpha 0 off the geometry).
 Audit renderAudit(Scene scene, RenderSettings settings, const CameraPose& pose, int w, int h,
                   AuditOutput out = AuditOutput::LinearColor, Renderer* keep = nullptr) {
-  Audit a;
-  if (!test::ensureContext()) return a;
-  settings.audit = out;
+  if (!test::ensureContext()) return Audit();
   settings.background.mode = BackgroundMode::Transparent;
   PrepareInfo info;
   prepareEnvironment(&scene, settings, PrepareOptions{}, &info);
-  Renderer local;
-  Renderer& renderer = keep ? *keep : local;
-  OffscreenTarget target;
-  std::string err;
-  if (!renderer.init(&err) || !renderer.setScene(scene, settings, &err) || !target.createAudit(w, h, &err)) {
-    ADD_FAILURE() << err;
-    return a;
-  }
-  renderer.draw(cameraMatrices(pose, w, h, renderer.reversedZ()), target.drawFramebuffer(), w, h);
-  a.width = w;
-  a.height = h;
-  a.px = target.readRgbaFloat();
-  glFinish();
-  return a;
+  return test::renderAudit(scene, settings, pose, w, h, out, keep);
 }
 
-CameraPose orthoFront(double half = 1.05) {
-  CameraPose pose;
-  pose.camera.type = Camera::Type::Orthographic;
-  pose.camera.ymag = pose.camera.xmag = half;
-  pose.camera.znear = 0.1;
-  pose.camera.zfar = 10.0;
-  pose.world = glm::translate(glm::dmat4(1.0), glm::dvec3(0, 0, 3));
-  return pose;
-}
-
-// A UV sphere of radius 1 (u = 0.5 + atan2(x, z) / 2 pi, v = acos(y) / pi) with TANGENT.
-Primitive uvSphere(int seg = 96, int rings = 48) {
-  Primitive p;
-  for (int i = 0; i <= rings; ++i)
-    for (int j = 0; j <= seg; ++j) {
-      const double u = (i == 0 || i == rings) ? (j + 0.5) / seg : double(j) / seg;
-      const double theta = kPi * i / rings, phi = -kPi + 2.0 * kPi * u;
-      const glm::dvec3 d(std::sin(theta) * std::sin(phi), std::cos(theta), std::sin(theta) * std::cos(phi));
-      p.positions.push_back(glm::vec3(d));
-      p.normals.push_back(glm::vec3(d));
-      p.texcoords0.push_back(glm::vec2(float(u), float(double(i) / rings)));
-      p.tangents.push_back(glm::vec4(float(std::cos(phi)), 0.0f, float(-std::sin(phi)), 1.0f));
-    }
-  auto at = [&](int i, int j) { return uint32_t(i * (seg + 1) + j); };
-  for (int i = 0; i < rings; ++i)
-    for (int j = 0; j < seg; ++j) {
-      if (i == 0) p.indices.insert(p.indices.end(), {at(0, j), at(1, j), at(1, j + 1)});
-      else p.indices.insert(p.indices.end(), {at(i, j), at(i + 1, j), at(i, j + 1)});
-      if (i > 0 && i + 1 < rings) p.indices.insert(p.indices.end(), {at(i, j + 1), at(i + 1, j), at(i + 1, j + 1)});
-    }
-  p.material = 0;
-  p.path = "test sphere";
-  return p;
-}
-
-// Six float faces of `size` texels whose radiance is f(world direction) under the lookup rule
-// (an unrotated light reads world d at GL cube coordinate (-d.x, d.y, d.z)).
-template <class F>
-Environment functionEnvironment(F f, int size = 16) {
-  Environment env;
-  env.source = "test environment";
-  for (int face = 0; face < 6; ++face) {
-    Image& img = env.faces[size_t(face)];
-    img.width = img.height = size;
-    img.channels = 3;
-    for (int y = 0; y < size; ++y)
-      for (int x = 0; x < size; ++x) {
-        const double sc = -1.0 + (x + 0.5) * 2.0 / size, tc = -1.0 + (y + 0.5) * 2.0 / size;
-        glm::dvec3 c;
-        switch (face) {
-          case 0: c = {1, -tc, -sc}; break;
-          case 1: c = {-1, -tc, sc}; break;
-          case 2: c = {sc, 1, tc}; break;
-          case 3: c = {sc, -1, -tc}; break;
-          case 4: c = {sc, -tc, 1}; break;
-          default: c = {-sc, -tc, -1}; break;
-        }
-        const glm::vec3 v = f(glm::normalize(glm::dvec3(-c.x, c.y, c.z)));
-        img.pixelsf.insert(img.pixelsf.end(), {v.x, v.y, v.z});
-      }
-  }
-  return env;
-}
+// The unit sphere with a margin.
+CameraPose orthoFront() { return test::orthoFront(1.05); }
 
 // One sphere with material `m` (and its images) under `env`.
 Scene sphereScene(const Material& m, std::optional<Environment> env, std::vector<Image> images = {},
@@ -166,15 +78,8 @@ RenderSettings pbrSettings(int part = 4) {
   return s;
 }
 
-// An 8-bit RGB image of one texel value.
-Image constantImage(glm::ivec3 texel, int size = 4) {
-  Image img;
-  img.width = img.height = size;
-  img.channels = 3;
-  for (int i = 0; i < size * size; ++i)
-    for (int c = 0; c < 3; ++c) img.pixels8.push_back(uint8_t(texel[c]));
-  return img;
-}
+// A 4 x 4 RGB image of one texel value.
+Image constantImage(glm::ivec3 texel) { return test::constantImage(texel, 4); }
 
 // The pixel of the orthographic front view where the unit sphere's normal is `n` (n.z > 0).
 glm::ivec2 pixelOf(glm::dvec3 n, int size, double half = 1.05) {

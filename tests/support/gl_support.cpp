@@ -4,6 +4,8 @@
 
 #include <memory>
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include "loader.h"
 #include "platform/osmesa_context.h"
 #include "render/offscreen.h"
@@ -37,6 +39,37 @@ Pixels render(const Scene& scene, const RenderSettings& settings, const CameraPo
   px.height = height;
   px.rgba = target.readRgba();
   return px;
+}
+
+Audit renderAudit(const Scene& scene, RenderSettings settings, const CameraPose& pose, int w, int h, AuditOutput out,
+                  Renderer* keep) {
+  Audit a;
+  if (!ensureContext()) return a;
+  settings.audit = out;
+  Renderer local;
+  Renderer& renderer = keep ? *keep : local;
+  OffscreenTarget target;
+  std::string err;
+  if (!renderer.init(&err) || !renderer.setScene(scene, settings, &err) || !target.createAudit(w, h, &err)) {
+    ADD_FAILURE() << err;
+    return a;
+  }
+  renderer.draw(cameraMatrices(pose, w, h, renderer.reversedZ()), target.drawFramebuffer(), w, h);
+  a.width = w;
+  a.height = h;
+  a.px = target.readRgbaFloat();
+  glFinish();
+  return a;
+}
+
+CameraPose orthoFront(double half) {
+  CameraPose pose;
+  pose.camera.type = Camera::Type::Orthographic;
+  pose.camera.ymag = pose.camera.xmag = half;
+  pose.camera.znear = 0.1;
+  pose.camera.zfar = 10.0;
+  pose.world = glm::translate(glm::dmat4(1.0), glm::dvec3(0, 0, 3));
+  return pose;
 }
 
 Scene loadSource(const std::string& relative_path, const std::string& env) {

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "tangents.h"
+#include "test_scenes.h"
 
 namespace gp {
 namespace {
@@ -93,29 +94,13 @@ TEST(NumericsFrame, MapsZToNormalWithOrthonormalFrame) {
   }
 }
 
-// A UV sphere as in samples/README.md: u = 0.5 + atan2(x, z) / 2 pi, v = acos(y) / pi,
-// duplicated seam vertices, one pole vertex per segment.
-Primitive uvSphere(int seg, int rings, bool mirror_u = false) {
-  Primitive p;
-  auto vertex = [&](double theta, double phi, double u, double v) {
-    const glm::dvec3 d(std::sin(theta) * std::sin(phi), std::cos(theta), std::sin(theta) * std::cos(phi));
-    p.positions.push_back(glm::vec3(d));
-    p.normals.push_back(glm::vec3(d));
-    p.texcoords0.push_back(glm::vec2(float(mirror_u ? 1.0 - u : u), float(v)));
-  };
-  for (int i = 0; i <= rings; ++i)
-    for (int j = 0; j <= seg; ++j) {
-      const double u = (i == 0 || i == rings) ? (j + 0.5) / seg : double(j) / seg;
-      vertex(kPi * i / rings, -kPi + 2.0 * kPi * u, u, double(i) / rings);
-    }
-  auto at = [&](int i, int j) { return uint32_t(i * (seg + 1) + j); };
-  for (int i = 0; i < rings; ++i)
-    for (int j = 0; j < seg; ++j) {
-      // The north pole vertex of segment j is at(0, j), the south one at(rings, j).
-      if (i == 0) p.indices.insert(p.indices.end(), {at(0, j), at(1, j), at(1, j + 1)});
-      else p.indices.insert(p.indices.end(), {at(i, j), at(i + 1, j), at(i, j + 1)});
-      if (i > 0 && i + 1 < rings) p.indices.insert(p.indices.end(), {at(i, j + 1), at(i + 1, j), at(i + 1, j + 1)});
-    }
+using test::uvSphere;
+
+// The sphere with u mirrored (u' = 1 - u): its UV tangent runs along -dP/dphi.
+Primitive mirroredUvSphere(int seg, int rings) {
+  Primitive p = uvSphere(seg, rings);
+  for (glm::vec2& uv : p.texcoords0) uv.x = float(1.0 - double(uv.x));
+  p.tangents.clear();  // the analytic ones follow the unmirrored u
   return p;
 }
 
@@ -144,7 +129,7 @@ TEST(NumericsTangents, SphereTangentsFollowU) {
 }
 
 TEST(NumericsTangents, MirroredUvFlipsHandedness) {
-  const Primitive p = uvSphere(32, 16, true);
+  const Primitive p = mirroredUvSphere(32, 16);
   const std::vector<glm::vec4> t = generateUvTangents(p);
   std::vector<bool> used(p.positions.size(), false);
   for (uint32_t i : p.indices) used[i] = true;
