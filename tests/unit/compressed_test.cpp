@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include <meshoptimizer.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstring>
@@ -145,13 +146,37 @@ TEST(Compressed, BasisuRefusedWhenRequiredAndFallsBackWithOneWarning) {
   EXPECT_EQ(r.code, 5) << r.output;
 }
 
+// One hostile edit of a committed file: the text `from` replaced by `to` must be refused
+// with `status` and a message holding `message`.
 struct Hostile {
-  const char* file;
-  const char* from;
-  const char* to;
-  LoadStatus status;
-  const char* message;
+  std::string file, from, to;
+  LoadStatus status = LoadStatus::Input;
+  std::string message;
 };
+
+// The cases of tests/data/compressed/hostile_edits.json, grouped by what they check; empty
+// (and the count test below fails) when it cannot be read.
+std::vector<Hostile> hostileEdits() {
+  std::vector<Hostile> cases;
+  const nlohmann::json j = nlohmann::json::parse(readText(kDir + "hostile_edits.json"), nullptr, false);
+  if (!j.is_array()) return cases;
+  try {
+    for (const auto& group : j)
+      for (const auto& e : group.at("edits"))
+        cases.push_back({group.at("file").get<std::string>(), e.at("from").get<std::string>(),
+                         e.at("to").get<std::string>(),
+                         e.at("status").get<std::string>() == "unsupported" ? LoadStatus::Unsupported : LoadStatus::Input,
+                         e.at("message").get<std::string>()});
+  } catch (const nlohmann::json::exception&) {
+    cases.clear();
+  }
+  return cases;
+}
+
+// Names each case (in ctest too) by its file and the message it expects.
+void PrintTo(const Hostile& h, std::ostream* os) { *os << h.file << ": " << h.message; }
+
+TEST(Compressed, HostileEditsAreAllRead) { EXPECT_EQ(hostileEdits().size(), 17u); }
 
 class CompressedHostile : public ::testing::TestWithParam<Hostile> {};
 
@@ -166,51 +191,7 @@ TEST_P(CompressedHostile, RefusedWithThePath) {
   EXPECT_EQ(e.message.find('\n'), std::string::npos) << e.message;
 }
 
-const Hostile kHostile[] = {
-    // meshopt: each field checked before the decoder runs.
-    {"sphere_meshopt.gltf", "\"byteLength\":6418,", "\"byteLength\":64180,", LoadStatus::Input,
-     "bufferViews[0].extensions.EXT_meshopt_compression.byteLength: the compressed data (offset 0, length 64180) does not fit in buffers[0]"},
-    {"sphere_meshopt.gltf", "\"byteStride\":8,\"mode\"", "\"byteStride\":6,\"mode\"", LoadStatus::Input,
-     "bufferViews[0].extensions.EXT_meshopt_compression.byteStride: byteStride 6 is not a multiple of 4"},
-    {"sphere_meshopt.gltf", "\"mode\":\"TRIANGLES\",\"count\":11904", "\"mode\":\"TRIANGLES\",\"count\":11903", LoadStatus::Input,
-     "bufferViews[2].extensions.EXT_meshopt_compression.count: count 11903 is not a multiple of 3"},
-    {"sphere_meshopt.gltf", "\"mode\":\"TRIANGLES\"", "\"mode\":\"STRIPS\"", LoadStatus::Input,
-     "bufferViews[2].extensions.EXT_meshopt_compression.mode: mode must be ATTRIBUTES, TRIANGLES or INDICES"},
-    {"sphere_meshopt.gltf", "\"filter\":\"OCTAHEDRAL\"", "\"filter\":\"QUATERNION\"", LoadStatus::Input,
-     "bufferViews[1].extensions.EXT_meshopt_compression.byteStride: the QUATERNION filter needs a byteStride of 8"},
-    {"sphere_meshopt.gltf", "\"count\":1986}}},{\"buffer\":1,\"byteOffset\":15888",
-     "\"count\":1987}}},{\"buffer\":1,\"byteOffset\":15888", LoadStatus::Input,
-     "bufferViews[0].byteLength: byteLength 15888 is not the extension's count * byteStride (15896)"},
-    {"sphere_meshopt.gltf", "{\"buffer\":0,\"byteOffset\":0,\"byteLength\":6418", "{\"buffer\":1,\"byteOffset\":0,\"byteLength\":6418",
-     LoadStatus::Input, "bufferViews[0].extensions.EXT_meshopt_compression.buffer: buffers[1] is a fallback buffer"},
-    {"sphere_meshopt.gltf", "\"byteLength\":47640,", "\"byteLength\":400,", LoadStatus::Input,
-     "bufferViews[0].byteLength: bufferView (offset 0, length 15888) does not fit in buffers[1] (400 bytes)"},
-    // The decoder's own failure: compressed bytes that are not a meshopt stream.
-    {"sphere_meshopt.gltf", "\"byteOffset\":6420,\"byteLength\":2341", "\"byteOffset\":6419,\"byteLength\":2341", LoadStatus::Input,
-     "bufferViews[1].extensions.EXT_meshopt_compression: the meshopt decoder rejects the ATTRIBUTES data"},
-    // Draco: the declared counts and types against the decoded mesh.
-    {"sphere_draco.gltf", "\"count\":2143,\"max\"", "\"count\":2144,\"max\"", LoadStatus::Input,
-     "differs from the other Draco attributes' 2143"},
-    {"sphere_draco.gltf", "\"componentType\":5123,\"count\":11904", "\"componentType\":5123,\"count\":11901", LoadStatus::Input,
-     "meshes[0].primitives[0].extensions.KHR_draco_mesh_compression: the Draco mesh has 2143 points and 3968 triangles, "
-     "more than the accessors declare (2143 and 3967)"},
-    {"sphere_draco.gltf", "\"POSITION\":1,\"TEXCOORD_0\":2", "\"POSITION\":7,\"TEXCOORD_0\":2", LoadStatus::Input,
-     "meshes[0].primitives[0].extensions.KHR_draco_mesh_compression: the Draco mesh has no attribute of unique id 7"},
-    {"sphere_draco.gltf", "\"componentType\":5126,\"count\":2143,\"type\":\"VEC2\"",
-     "\"componentType\":5126,\"count\":2143,\"type\":\"VEC3\"", LoadStatus::Input,
-     "the Draco attribute of unique id 2 has 2 components, the accessor 3"},
-    {"sphere_draco.gltf", "\"bufferView\":0,\"attributes\"", "\"bufferView\":3,\"attributes\"", LoadStatus::Input,
-     "meshes[0].primitives[0].extensions.KHR_draco_mesh_compression.bufferView: bufferView index 3 is out of range"},
-    {"sphere_draco.gltf", "\"byteLength\":6912}]", "\"byteLength\":6000}]", LoadStatus::Input,
-     "meshes[0].primitives[0].extensions.KHR_draco_mesh_compression: Draco cannot decode the mesh"},
-    {"sphere_draco.gltf", "\"mode\":4", "\"mode\":5", LoadStatus::Unsupported,
-     "meshes[0].primitives[0].mode: Draco primitives are decoded as triangle lists only"},
-    // WebP: the source index, and the image limits as for any image.
-    {"checker_webp.gltf", "\"source\": 1", "\"source\": 9", LoadStatus::Input,
-     "textures[0].extensions.EXT_texture_webp.source: image index 9 is out of range (the file has 2)"},
-};
-
-INSTANTIATE_TEST_SUITE_P(Cases, CompressedHostile, ::testing::ValuesIn(kHostile));
+INSTANTIATE_TEST_SUITE_P(Cases, CompressedHostile, ::testing::ValuesIn(hostileEdits()));
 
 TEST(Compressed, DecodedBytesCountAgainstTheLimit) {
   LoadOptions o;
