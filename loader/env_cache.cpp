@@ -52,6 +52,22 @@ void EnvironmentCache::put(const std::string& key, const Environment& env) {
   auto [it, fresh] = entries_.insert_or_assign(key, env);
   it->second.key = key;
   if (fresh) ++decodes_;
+  ++copies_;
+}
+
+void EnvironmentCache::keepPrepared(const Environment& env) {
+  if (env.key.empty()) return;
+  auto it = entries_.find(env.key);
+  if (it == entries_.end()) return;
+  Environment& kept = it->second;
+  if (kept.rough_levels.empty() && !env.rough_levels.empty()) {
+    kept.rough_levels = env.rough_levels;
+    ++copies_;
+  }
+  if (!kept.irradiance_sh && env.irradiance_sh) {
+    kept.irradiance_sh = env.irradiance_sh;
+    ++copies_;
+  }
 }
 
 }  // namespace gp

@@ -21,12 +21,21 @@ class EnvironmentCache {
   const Environment* find(const std::string& key) const;
   // Keeps a copy of `env` (its key set to `key`) unless `key` is "".
   void put(const std::string& key, const Environment& env);
+  // Adds to the environment kept under env.key what preparing `env` for a file added to it
+  // (environment_prep.h: the prefiltered levels, the irradiance coefficients) where the kept
+  // one lacks it, for the next file of the batch: the faces are not copied again, nor what is
+  // kept already. Nothing when env.key is "" or not kept here.
+  void keepPrepared(const Environment& env);
   // How many environments were decoded and put here.
   int decodes() const { return decodes_; }
+  // How many copies were made into the cache: an environment by put, prefiltered levels or
+  // coefficients by keepPrepared.
+  int copies() const { return copies_; }
 
  private:
   std::map<std::string, Environment> entries_;
   int decodes_ = 0;
+  int copies_ = 0;
 };
 
 }  // namespace gp

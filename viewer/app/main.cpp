@@ -612,11 +612,10 @@ class Headless {
       std::cerr << "warning: " << input << ": --roughness needs a cube environment; the built-in sky stays a mirror\n";
     PrepareOptions po;
     if (!o_.no_cache) po.cache_dir = defaultCacheDir();
+    // A shared --env keeps its levels and coefficients for the next file of the batch.
+    po.env_cache = &env_cache_;
     PrepareInfo info;
     prepareEnvironment(scene, rs, po, &info);
-    // A shared --env keeps its levels and coefficients for the next file of the batch.
-    if (scene->environment && !scene->environment->key.empty())
-      env_cache_.put(scene->environment->key, *scene->environment);
     // One key for the whole preparation of the light (prefilter, irradiance, BRDF table).
     if (info.needs.prefiltered || info.needs.irradiance_sh || info.needs.brdf_table)
       timings_.add("prefilter", info.prefilter_ms + info.irradiance_ms + info.brdf_ms);

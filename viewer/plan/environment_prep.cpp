@@ -193,6 +193,7 @@ void prepareEnvironment(Scene* scene, const RenderSettings& settings, const Prep
     brdfTable(o.cache_dir, &info->brdf_from_cache);
     info->brdf_ms = msSince(t);
   }
+  if (o.env_cache && scene->environment) o.env_cache->keepPrepared(*scene->environment);
 }
 
 }  // namespace gp

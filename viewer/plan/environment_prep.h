@@ -37,6 +37,9 @@ const BrdfTable& brdfTable(const std::string& cache_dir, bool* from_cache = null
 
 struct PrepareOptions {
   std::string cache_dir;  // "" = no cache (--no-cache)
+  // A batch's --env cache (the loader's LoadOptions::env_cache): what is prepared for a kept
+  // environment is kept there too, for the next file (EnvironmentCache::keepPrepared).
+  EnvironmentCache* env_cache = nullptr;
 };
 
 struct PrepareInfo {
@@ -53,7 +56,8 @@ struct PrepareInfo {
 // Fills what environmentNeeds(scene, settings) asks for: scene->environment's rough levels
 // (prefilterEnvironment), its irradiance_sh (the light's coefficients, else the projection of
 // its faces, cached) and the BRDF table; for the built-in sky, a baked cube first
-// (bakeBuiltinEnvironment). Nothing for a scene that needs none of them.
+// (bakeBuiltinEnvironment). Nothing for a scene that needs none of them. Then, with
+// options.env_cache, what it added to a kept environment goes into the cache.
 void prepareEnvironment(Scene* scene, const RenderSettings& settings, const PrepareOptions& options,
                         PrepareInfo* info);
 
