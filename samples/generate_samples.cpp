@@ -24,6 +24,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "panorama.h"
+#include "sh9.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -139,11 +142,6 @@ Image loadImage(const fs::path& path) {
 
 uint8_t toByte(double v) {
     return static_cast<uint8_t>(std::clamp(std::lround(v * 255.0), 0L, 255L));
-}
-
-double srgbToLinear(uint8_t c) {
-    const double v = c / 255.0;
-    return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
 }
 
 // Fixed decimals keep the JSON short and stable.
@@ -394,75 +392,49 @@ Image downscaleSrgb(const Image& src, int size) {
 
 // ---------------------------------------------------------------- SH9 irradiance
 
-// Direction of texel centre (s, t) in [-1, 1] (s right, t down the rows) on GL
-// cube face `face` (the OpenGL cube-map face layout). This is the cube-map
-// lookup direction c of conventions.md, c = transpose(R(q)) * (-d.x, d.y, d.z).
+// Direction of texel centre (s, t) in [-1, 1] (s right, t down the rows) on GL cube face
+// `face`: the cube-map lookup direction c of conventions.md, c = transpose(R(q)) * (-d.x, d.y,
+// d.z), as the tool defines it (loader/panorama.h).
 Vec3 cubeDirection(int face, double s, double t) {
-    switch (face) {
-        case 0: return {1, -t, -s};
-        case 1: return {-1, -t, s};
-        case 2: return {s, 1, t};
-        case 3: return {s, -1, -t};
-        case 4: return {s, -t, 1};
-        default: return {-s, -t, -1};
-    }
+    const glm::dvec3 c = gp::cubeFaceDirection(face, s, t);
+    return {c.x, c.y, c.z};
 }
 
-double areaElement(double x, double y) { return std::atan2(x * y, std::sqrt(x * x + y * y + 1)); }
+using Sh9 = std::array<std::array<double, 3>, 9>;
 
-// The real SH basis of Ramamoorthi and Hanrahan 2001 (conventions.md), no Condon-Shortley
-// phase, in the order Y00, Y1-1, Y10, Y11, Y2-2, Y2-1, Y20, Y21, Y22.
-std::array<double, 9> shBasis(Vec3 d) {
-    const double c0 = std::sqrt(1.0 / (4 * kPi));
-    const double c1 = std::sqrt(3.0 / (4 * kPi));
-    const double c2 = std::sqrt(15.0 / (4 * kPi));
-    const double c20 = std::sqrt(5.0 / (16 * kPi));
-    const double c22 = std::sqrt(15.0 / (16 * kPi));
-    return {c0,
-            c1 * d.y,
-            c1 * d.z,
-            c1 * d.x,
-            c2 * d.x * d.y,
-            c2 * d.y * d.z,
-            c20 * (3 * d.z * d.z - 1),
-            c2 * d.x * d.z,
-            c22 * (d.x * d.x - d.y * d.y)};
+Sh9 toRows(const gp::SH9& sh) {
+    Sh9 rows{};
+    for (int k = 0; k < 9; ++k)
+        for (int c = 0; c < 3; ++c) rows[k][c] = sh[k][c];
+    return rows;
 }
 
 // Irradiance SH coefficients E_lm = A_l * integral(L(c) Y_lm(c) dw), with the
 // clamped-cosine kernel A = (pi, 2pi/3, pi/4): E(n) = integral of L(w) max(0, n.w) dw in the
-// cube's own frame c, before the light's intensity (conventions.md; loader/sh9.cpp computes
-// the same, and tests/unit/pbr_samples_test.cpp checks every sample file against it).
-// L is the linear radiance of the sRGB faces; each texel is weighted by its
-// exact solid angle.
-std::array<std::array<double, 3>, 9> irradianceSh(const std::array<Image, 6>& faces) {
-    std::array<std::array<double, 3>, 9> sh{};
-    std::array<double, 256> lut{};
-    for (int i = 0; i < 256; ++i) lut[i] = srgbToLinear(static_cast<uint8_t>(i));
+// cube's own frame c, before the light's intensity (conventions.md), as the tool computes it
+// (loader/sh9.h projectIrradianceSH; tests/unit/pbr_samples_test.cpp checks every sample
+// file against it). L is the linear radiance of the sRGB faces; each texel is weighted by
+// its exact solid angle.
+Sh9 irradianceSh(const std::array<Image, 6>& faces) {
+    std::array<gp::Image, 6> srgb;
     for (int f = 0; f < 6; ++f) {
-        const Image& img = faces[f];
-        const int n = img.width;
-        const double inv = 2.0 / n;
-        for (int y = 0; y < n; ++y) {
-            const double t0 = y * inv - 1, t1 = (y + 1) * inv - 1;
-            for (int x = 0; x < n; ++x) {
-                const double s0 = x * inv - 1, s1 = (x + 1) * inv - 1;
-                const double solid_angle = areaElement(s0, t0) - areaElement(s0, t1) -
-                                           areaElement(s1, t0) + areaElement(s1, t1);
-                const Vec3 d = normalize(cubeDirection(f, (s0 + s1) * 0.5, (t0 + t1) * 0.5));
-                const auto basis = shBasis(d);
-                const uint8_t* p = img.at(x, y);
-                for (int k = 0; k < 9; ++k)
-                    for (int c = 0; c < 3; ++c) sh[k][c] += lut[p[c]] * basis[k] * solid_angle;
-            }
-        }
+        srgb[f].width = faces[f].width;
+        srgb[f].height = faces[f].height;
+        srgb[f].channels = 3;
+        srgb[f].pixels8 = faces[f].rgb;
     }
-    constexpr std::array<double, 9> kCosKernel = {kPi,         2 * kPi / 3, 2 * kPi / 3,
-                                                  2 * kPi / 3, kPi / 4,     kPi / 4,
-                                                  kPi / 4,     kPi / 4,     kPi / 4};
-    for (int k = 0; k < 9; ++k)
-        for (int c = 0; c < 3; ++c) sh[k][c] *= kCosKernel[k];
-    return sh;
+    return toRows(gp::projectIrradianceSH(srgb));
+}
+
+// Irradiance SH as irradianceSh, from linear float faces of n x n texels.
+Sh9 irradianceShLinear(const std::array<std::vector<float>, 6>& faces, int n) {
+    std::array<gp::Image, 6> linear;
+    for (int f = 0; f < 6; ++f) {
+        linear[f].width = linear[f].height = n;
+        linear[f].channels = 3;
+        linear[f].pixelsf = faces[f];
+    }
+    return toRows(gp::projectIrradianceSH(linear));
 }
 
 // ---------------------------------------------------------------- camera
@@ -576,7 +548,7 @@ struct SceneSpec {
     std::vector<std::string> face_uris;  // px nx py ny pz nz
     std::string face_mime;
     int face_size = 0;
-    std::array<std::array<double, 3>, 9> sh{};
+    Sh9 sh{};
     bool scales = false;  // normal-mapped "mirror_scales" material, else a plain mirror
     bool camera = false;
 };
@@ -884,27 +856,6 @@ std::vector<float> decodeRgbd(const std::vector<uint8_t>& rgba) {
     return rgb;
 }
 
-// Irradiance SH as irradianceSh, from linear float faces.
-std::array<std::array<double, 3>, 9> irradianceShLinear(const std::array<std::vector<float>, 6>& faces, int n) {
-    std::array<std::array<double, 3>, 9> sh{};
-    const double inv = 2.0 / n;
-    for (int f = 0; f < 6; ++f)
-        for (int y = 0; y < n; ++y)
-            for (int x = 0; x < n; ++x) {
-                const double s0 = x * inv - 1, s1 = (x + 1) * inv - 1, t0 = y * inv - 1, t1 = (y + 1) * inv - 1;
-                const double solid_angle = areaElement(s0, t0) - areaElement(s0, t1) - areaElement(s1, t0) +
-                                           areaElement(s1, t1);
-                const auto basis = shBasis(normalize(cubeDirection(f, (s0 + s1) * 0.5, (t0 + t1) * 0.5)));
-                const float* p = &faces[f][(static_cast<size_t>(y) * n + x) * 3];
-                for (int k = 0; k < 9; ++k)
-                    for (int c = 0; c < 3; ++c) sh[k][c] += p[c] * basis[k] * solid_angle;
-            }
-    constexpr std::array<double, 9> kCosKernel = {kPi, 2 * kPi / 3, 2 * kPi / 3, 2 * kPi / 3, kPi / 4,
-                                                  kPi / 4, kPi / 4, kPi / 4, kPi / 4};
-    for (int k = 0; k < 9; ++k)
-        for (int c = 0; c < 3; ++c) sh[k][c] *= kCosKernel[k];
-    return sh;
-}
 
 // samples/hdr: sky.hdr (Radiance RGBE, 1024x512, linear) and hdr.gltf, the mirror sphere
 // without an environment of its own (rendered with --env samples/hdr/sky.hdr).
