@@ -4,23 +4,14 @@
 # samples at 256 x 256 for each pair, in alternating rounds; medians with min..max. Not a test.
 #   bench/batch_split_bench.sh CLI [RUNS]
 set -euo pipefail
-src="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+# shellcheck source=bench/common.sh
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 cli=$(realpath "$1")
 runs="${2:-5}"
-source "$src/bench/stats.sh"
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
-mkdir -p "$tmp/in"
-for ((k = 0; k < 100; k++)); do
-  case $((k % 3)) in
-    0) cp -r "$src/samples/worksheet" "$tmp/in/s$k" ;;
-    1) cp -r "$src/samples/nissibeach" "$tmp/in/s$k" ;;
-    2) cp -r "$src/tests/data/builtin" "$tmp/in/s$k" ;;
-  esac
-done
-echo "machine: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cores," \
-  "Mesa $(dpkg-query -W -f '${Version}' libosmesa6 2>/dev/null || echo '?')"
-echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
+bench_tmp
+sample_copies "$tmp/in" 100
+echo "machine: $(machine)"
+echo "load average before: $(load_average)"
 # "jobs:threads"; threads "-" leaves LP_NUM_THREADS unset (llvmpipe: one per core, or the
 # tool's own default for -j).
 splits=(1:- 1:1 1:2 2:- 2:1 2:2 3:1 4:1 4:0)
@@ -43,4 +34,4 @@ for sp in "${splits[@]}"; do
   # shellcheck disable=SC2086
   printf '| %s | %s | %s |\n' "${sp%:*}" "${sp#*:}" "$(stats ${tp[$sp]})"
 done
-echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "load average after: $(load_average)"

@@ -5,13 +5,12 @@
 # (nissibeach: six JPEG faces), 256x256; plus `info` (parse, probe, no GL) on each.
 #   bench/decoders_bench.sh BEFORE_CLI AFTER_CLI
 set -euo pipefail
-src="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+# shellcheck source=bench/common.sh
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 before="$1"
 after="$2"
-source "$src/bench/stats.sh"
 runs="${RUNS:-11}"
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
+bench_tmp
 echo "machine: $(machine)"
 echo
 declare -A t rss

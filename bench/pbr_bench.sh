@@ -9,13 +9,12 @@
 # metallicRoughness, normal, occlusion, emissive, as the helmet has), under the nissibeach
 # sample's environment. RUNS (default 11) runs of each.
 set -euo pipefail
-src="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+# shellcheck source=bench/common.sh
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 cli="$1"
 shift
-source "$src/bench/stats.sh"
 runs="${RUNS:-11}"
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
+bench_tmp
 scenes=("$@")
 if [[ ${#scenes[@]} -eq 0 ]]; then
   python3 - "$tmp" "$src" <<'EOF'
@@ -86,7 +85,7 @@ print('generated %s: %d triangles, five %dx%d textures' % (os.path.join(out, 'he
 EOF
   scenes=("$tmp/helmet_sized.gltf")
 fi
-echo "machine: $(machine), load average $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "machine: $(machine), load average $(load_average)"
 declare -A t
 for scene in "${scenes[@]}"; do
   for side in part4 pbr; do  # warm the caches

@@ -7,7 +7,8 @@
 #
 #   bench/pbr_sweep.sh [BUILD_DIR]      (default BUILD_DIR: build)
 set -euo pipefail
-src=$(cd "$(dirname "$0")/.." && pwd)
+# shellcheck source=bench/common.sh
+source "$(dirname "$0")/common.sh"
 build=${1:-$src/build}
 cmake -S "$src" -B "$build" >/dev/null
 make -C "$build" -j2 gp_pbr_sweep
@@ -20,10 +21,8 @@ gnuplot -e "dir='$out'; out='$docs'" "$src/bench/pbr_sweep_plot.gp"
 cp "$out/pbr-truth.png" "$docs/pbr_truth.png"
 
 renderer=$(sed -n 's/^renderer: //p' "$out.log" | head -1)
-cpu=$(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo | head -1)
-machine="$(date -u +%Y-%m-%d): $cpu, $(nproc) cores, $renderer; $(uname -sr)"
 {
-  echo "Machine: $machine."
+  echo "Machine: $(dated_machine "$renderer")."
   echo
   echo "Per sphere, default knobs (8-bit sRGB levels unless marked linear):"
   echo
@@ -38,14 +37,4 @@ machine="$(date -u +%Y-%m-%d): $cpu, $(nproc) cores, $renderer; $(uname -sr)"
   cat "$out/pbr-sh9.md"
 } > "$out/generated.md"
 
-doc="$docs/error-vs-time.md"
-if grep -q '<!-- pbr-sweep:begin -->' "$doc"; then
-  awk -v gen="$out/generated.md" '
-    /<!-- pbr-sweep:begin -->/ { print; while ((getline line < gen) > 0) print line; skip = 1; next }
-    /<!-- pbr-sweep:end -->/ { skip = 0 }
-    !skip { print }' "$doc" > "$doc.tmp"
-  mv "$doc.tmp" "$doc"
-  echo "updated $doc"
-else
-  echo "docs/error-vs-time.md has no pbr-sweep markers; generated text is in $out/generated.md"
-fi
+put_generated "$docs/error-vs-time.md" pbr-sweep "$out/generated.md"

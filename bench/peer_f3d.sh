@@ -5,13 +5,12 @@
 # tool's wall time (median, min..max) and the ratio.
 #   bench/peer_f3d.sh [BUILD_DIR] [RUNS]
 set -euo pipefail
-src="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+# shellcheck source=bench/common.sh
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 build="${1:-$src/build}"
 runs="${2:-11}"
-source "$src/bench/stats.sh"
 command -v f3d >/dev/null || { echo "f3d is not installed (apt-get install f3d)"; exit 1; }
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
+bench_tmp
 scene="$src/samples/nissibeach/nissibeach.gltf"
 "$build/bench/equirect_export" "$scene" "$tmp/nissibeach_equirect.png" 1024
 run_f3d=(f3d "$scene" --output "$tmp/f3d.png" --resolution 512,512 --hdri "$tmp/nissibeach_equirect.png" -q)

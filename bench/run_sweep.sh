@@ -7,7 +7,8 @@
 #
 #   bench/run_sweep.sh [BUILD_DIR] [--quick]      (default BUILD_DIR: build)
 set -euo pipefail
-src=$(cd "$(dirname "$0")/.." && pwd)
+# shellcheck source=bench/common.sh
+source "$(dirname "$0")/common.sh"
 build=${1:-$src/build}
 quick=${2:-}
 cmake -S "$src" -B "$build" >/dev/null
@@ -22,10 +23,8 @@ gnuplot -e "dir='$out'; out='$docs'" "$src/bench/sweep_plot.gp"
 
 # The machine the numbers came from.
 renderer=$(sed -n 's/^sweep: //p' "$out.log" | head -1)
-cpu=$(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo | head -1)
-machine="$(date -u +%Y-%m-%d): $cpu, $(nproc) cores, $renderer; $(uname -sr)"
 {
-  echo "Machine: $machine."
+  echo "Machine: $(dated_machine "$renderer")."
   echo
   echo "Tessellation order (least squares of log RMSE on log triangles, meshes up to 5000 triangles):"
   echo
@@ -35,14 +34,4 @@ machine="$(date -u +%Y-%m-%d): $cpu, $(nproc) cores, $renderer; $(uname -sr)"
 } > "$out/generated.md"
 
 # Replace what lies between the markers of docs/error-vs-time.md.
-doc="$docs/error-vs-time.md"
-if [ -f "$doc" ] && grep -q '<!-- sweep:begin -->' "$doc"; then
-  awk -v gen="$out/generated.md" '
-    /<!-- sweep:begin -->/ { print; while ((getline line < gen) > 0) print line; skip = 1; next }
-    /<!-- sweep:end -->/ { skip = 0 }
-    !skip { print }' "$doc" > "$doc.tmp"
-  mv "$doc.tmp" "$doc"
-  echo "updated $doc"
-else
-  echo "docs/error-vs-time.md has no sweep markers; generated text is in $out/generated.md"
-fi
+put_generated "$docs/error-vs-time.md" sweep "$out/generated.md"

@@ -5,13 +5,12 @@
 # (the "sandbox" stage of --timings: both Landlock stages and the seccomp filter).
 #   bench/sandbox_bench.sh [BUILD_DIR]      (RUNS=N, default 21)
 set -euo pipefail
-src="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+# shellcheck source=bench/common.sh
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 build="${1:-$src/build}"
 cli="$build/viewer/gltf-preview"
-source "$src/bench/stats.sh"
 runs="${RUNS:-21}"
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
+bench_tmp
 echo "machine: $(machine), kernel $(uname -r)"
 echo
 

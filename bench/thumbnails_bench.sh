@@ -4,13 +4,12 @@
 # batch process (-j 1) vs two workers (-j 2). Runs alternate; medians with min..max.
 #   bench/thumbnails_bench.sh [BUILD_DIR]
 set -euo pipefail
-src="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+# shellcheck source=bench/common.sh
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 build="${1:-$src/build}"
 cli="$build/viewer/gltf-preview"
-source "$src/bench/stats.sh"
 runs="${RUNS:-11}"
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
+bench_tmp
 echo "machine: $(machine)"
 echo
 
@@ -45,13 +44,7 @@ done
 echo
 
 # Batch throughput over copies of the three samples.
-mkdir -p "$tmp/in"
-for ((k = 0; k < 100; k++)); do
-  case $((k % 3)) in
-    0) d=worksheet ;; 1) d=nissibeach ;; 2) d=builtin ;;
-  esac
-  if [[ $d == builtin ]]; then cp -r "$src/tests/data/builtin" "$tmp/in/s$k"; else cp -r "$src/samples/$d" "$tmp/in/s$k"; fi
-done
+sample_copies "$tmp/in" 100
 mapfile -t all < <(find "$tmp/in" -name '*.gltf' | sort -V)
 echo "## Batch throughput (thumbnails per second, 256x256, auto camera)"
 echo "| files | one process each | one batch, -j 1 | batch, -j 2 | -j 2 vs one each |"

@@ -4,11 +4,13 @@
 # The window runs under Xvfb with vsync off (--frames turns it off); both report the median,
 # min and max frame time in ms over FRAMES frames after warm-up frames.
 set -euo pipefail
+# shellcheck source=bench/common.sh
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 view=$1 headless=$2 src=$3 frames=${4:-150}
 size=1280x720
-echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//')"
+echo "machine: $(machine)"
 echo "size: $size, frames: $frames, part 4 (the default), the scene's default camera"
-echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "load average before: $(load_average)"
 for scene in worksheet/worksheet.gltf nissibeach/nissibeach.gltf; do
   name=$(basename "$scene" .gltf)
   # +10 frames: the window drops its first 10 intervals as warm-up.
@@ -18,4 +20,4 @@ for scene in worksheet/worksheet.gltf nissibeach/nissibeach.gltf; do
   echo "$name window (GLFW/Xvfb, blit + swap): $window"
   echo "$name headless (OSMesa FBO + glFinish): $offscreen"
 done
-echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "load average after: $(load_average)"

@@ -13,13 +13,12 @@
 #   heavy_thumb_256 thumbnail -s 256 of HEAVY_MODEL, warm caches
 #   batch_100_j2    thumbnails per second: 100 copies of the samples at 256 x 256, -j 2
 set -euo pipefail
-src="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+# shellcheck source=bench/common.sh
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 before=$(realpath "$1") after=$(realpath "$2")
 heavy="${3:-}"
 runs="${4:-${RUNS:-7}}"
-source "$src/bench/stats.sh"
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
+bench_tmp
 if [[ -z "$heavy" ]]; then
   gen="$(dirname "$after")/../bench/heavy_textures"
   [[ -x "$gen" ]] || { echo "no HEAVY_MODEL and no $gen (build the heavy_textures target)"; exit 1; }
@@ -29,19 +28,11 @@ if [[ -z "$heavy" ]]; then
 else
   heavy_name="$(basename "$heavy")"
 fi
-echo "machine: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cores, $(free -g | awk '/Mem:/ {print $2}') GiB," \
-  "Mesa $(dpkg-query -W -f '${Version}' libosmesa6 2>/dev/null || echo '?') (llvmpipe)"
-echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "machine: $(machine)"
+echo "load average before: $(load_average)"
 echo "runs: $runs per case and binary, alternating before/after"
 
-mkdir -p "$tmp/in"
-for ((k = 0; k < 100; k++)); do
-  case $((k % 3)) in
-    0) cp -r "$src/samples/worksheet" "$tmp/in/s$k" ;;
-    1) cp -r "$src/samples/nissibeach" "$tmp/in/s$k" ;;
-    2) cp -r "$src/tests/data/builtin" "$tmp/in/s$k" ;;
-  esac
-done
+sample_copies "$tmp/in" 100
 
 # One run of case $1 with binary $2; prints "seconds peak_kb" (batch: "thumbnails/s peak_kb").
 one() {
@@ -90,4 +81,4 @@ for c in "${cases[@]}"; do
     "$(echo "$(median ${t[$c.after]}) / $(median ${t[$c.before]})" | bc -l)" \
     "$(echo "$(median ${m[$c.before]}) / 1024" | bc -l)" "$(echo "$(median ${m[$c.after]}) / 1024" | bc -l)"
 done
-echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "load average after: $(load_average)"

@@ -7,11 +7,12 @@
 #   bench/slurm/slurm_bench.sh [BUILD_DIR]      (FILES=80 TASKS=4 SIZE=128 RUNS=3)
 # Needs slurm-wlm and munge (./setup.sh test installs them).
 set -euo pipefail
-src="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+# shellcheck source=bench/common.sh
+# shellcheck source=bench/common.sh
+source "$(dirname "${BASH_SOURCE[0]}")/../common.sh"
 build="${1:-$src/build}"
 cli="$build/viewer/gltf-preview"
 files=${FILES:-80} tasks=${TASKS:-4} size=${SIZE:-128} runs=${RUNS:-3}
-source "$src/bench/stats.sh"
 work=$(mktemp -d)
 source "$src/bench/slurm/local_cluster.sh"
 cleanup() { cluster_stop; rm -rf "$work"; }
