@@ -198,13 +198,18 @@ TEST(PbrMaterialLoader, ParallelDecodeReportsTheFirstFailingImageInOrder) {
   gp::LoadError e;
   ASSERT_TRUE(load(gltf(kAllMaps), shading(gp::Shading::Pbr), &scene, &e)) << e.message;
   EXPECT_EQ(scene.decoded_images, 5);
+  // (200, 100, 50) everywhere, of which the metallicRoughness map keeps green and blue and
+  // the occlusion map red (channelsRead).
+  const std::vector<std::vector<uint8_t>> texel = {{200, 100, 50}, {100, 50}, {200, 100, 50}, {200}, {200, 100, 50}};
   for (int i = 0; i < 5; ++i) {
     const gp::Image& img = scene.images[size_t(i)];
+    const std::vector<uint8_t>& t = texel[size_t(i)];
     ASSERT_EQ(img.width, 2) << i;
-    ASSERT_EQ(img.pixels8.size(), 12u) << i;
-    EXPECT_EQ(img.pixels8[0], 200) << i;
-    EXPECT_EQ(img.pixels8[1], 100) << i;
-    EXPECT_EQ(img.pixels8[2], 50) << i;
+    ASSERT_EQ(img.channels, int(t.size())) << i;
+    ASSERT_EQ(img.pixels8.size(), 4 * t.size()) << i;
+    for (size_t p = 0; p < 4; ++p)
+      EXPECT_EQ(std::vector<uint8_t>(img.pixels8.begin() + long(p * t.size()), img.pixels8.begin() + long((p + 1) * t.size())), t)
+          << i;
   }
 }
 
