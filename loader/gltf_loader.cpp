@@ -29,6 +29,7 @@ namespace fs = std::filesystem;
 using detail::fail;
 using detail::Failure;
 using detail::idx;
+using detail::CheckedLight;
 namespace {
 
 constexpr const char* kIbl = "EXT_lights_image_based";
@@ -470,34 +471,22 @@ class SceneBuilder {
       return;
     }
     if (v_.ibl_light < 0) return;
-    // validateModel checked every field of the light and the faces' sizes.
-    const int light = v_.ibl_light;
-    const tinygltf::Value& l = m_.extensions.at(kIbl).Get("lights").Get(light);
-    const std::string lpath = std::string("extensions.") + kIbl + ".lights[" + std::to_string(light) + "]";
+    // validateModel checked every field of the light and the faces' sizes, and hands the
+    // values over (detail::CheckedLight): the light's JSON is not read again here.
+    const CheckedLight& light = v_.light;
+    const std::string& lpath = light.path;
     Environment env;
     env.source = lpath;
-    if (const auto* r = member(l, "rotation")) {
-      double q[4];
-      for (int k = 0; k < 4; ++k) q[k] = r->Get(k).GetNumberAsDouble();
-      const double len = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-      env.rotation = glm::dquat(q[3] / len, q[0] / len, q[1] / len, q[2] / len);
-    }
-    if (const auto* in = member(l, "intensity")) env.intensity = float(in->GetNumberAsDouble());
-    if (const auto* sh = member(l, "irradianceCoefficients")) {
-      std::array<glm::dvec3, 9> c;
-      for (int k = 0; k < 9; ++k)
-        for (int ch = 0; ch < 3; ++ch) c[size_t(k)][ch] = sh->Get(k).Get(ch).GetNumberAsDouble();
-      env.irradiance_sh = c;
-    }
-    const int size = l.Get("specularImageSize").GetNumberAsInt();
-    const auto* mips = member(l, "specularImages");
+    env.rotation = light.rotation;
+    env.intensity = light.intensity;
+    env.irradiance_sh = light.irradiance;
+    const int size = light.size;
     // Mip 0 is the mirror environment, all the worksheet path reads.
-    const auto& row0 = mips->Get(0);
     std::vector<DecodeJob> faces;
-    for (int f = 0; f < 6; ++f) faces.emplace_back(row0.Get(f).GetNumberAsInt(), &env.faces[size_t(f)]);
+    for (int f = 0; f < 6; ++f) faces.emplace_back(light.faces[0][size_t(f)], &env.faces[size_t(f)]);
     decodeAll(&faces);
     for (int f = 0; f < 6; ++f) {
-      const int image = row0.Get(f).GetNumberAsInt();
+      const int image = light.faces[0][size_t(f)];
       if (env.faces[size_t(f)].width != size || env.faces[size_t(f)].height != size)
         fail(idx("images", size_t(image)), "face is " + std::to_string(env.faces[size_t(f)].width) + "x" +
                                                std::to_string(env.faces[size_t(f)].height) +
@@ -506,7 +495,7 @@ class SceneBuilder {
     std::string err;
     if (!prepareEnvironmentFaces(&env, lpath, &err)) fail(lpath + ".specularImages[0]", err);
     // The light's own prefiltered mips: for --roughness, and for the pbr model's specular light.
-    if ((opt_.env_mips || v_.any_pbr) && mips->ArrayLen() > 1) loadLightMips(*mips, size, lpath, &env);
+    if ((opt_.env_mips || v_.any_pbr) && light.faces.size() > 1) loadLightMips(light, &env);
     s_->environment = std::move(env);
     s_->env_kind = EnvKind::Cube;
   }
@@ -514,13 +503,14 @@ class SceneBuilder {
   // The light's own prefiltered mips for --roughness: level i is specularImages[i]. A mip
   // that is unreadable or of the wrong size drops them all with a warning; the tool then
   // prefilters a chain of its own (loader/prefilter.h).
-  void loadLightMips(const tinygltf::Value& mips, int size, const std::string& lpath, Environment* env) {
+  void loadLightMips(const CheckedLight& light, Environment* env) {
+    const int size = light.size;
     std::vector<std::array<Image, 6>> levels(1, env->faces);
-    for (int mip = 1; mip < int(mips.ArrayLen()) && (size >> mip) >= 1; ++mip) {
-      const std::string mpath = lpath + ".specularImages[" + std::to_string(mip) + "]";
+    for (int mip = 1; mip < int(light.faces.size()) && (size >> mip) >= 1; ++mip) {
+      const std::string mpath = light.path + ".specularImages[" + std::to_string(mip) + "]";
       Environment level;
       for (int f = 0; f < 6; ++f) {
-        const int image = mips.Get(mip).Get(f).GetNumberAsInt();
+        const int image = light.faces[size_t(mip)][size_t(f)];
         std::string err;
         Image& face = level.faces[size_t(f)];
         // validateModel probed every image: one that failed its probe or the pixels

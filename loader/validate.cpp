@@ -759,6 +759,8 @@ class Validator {
       const tinygltf::Value& l = lights->Get(int(li));
       const std::string lpath = rpath + ".lights[" + str(li) + "]";
       if (!l.IsObject()) fail(lpath, "a light must be an object");
+      CheckedLight checked;
+      checked.path = lpath;
       if (const auto* r = member(l, "rotation")) {
         if (!r->IsArray() || r->ArrayLen() != 4) fail(lpath + ".rotation", "rotation must have 4 numbers");
         double len2 = 0.0;
@@ -770,18 +772,28 @@ class Validator {
         const double len = std::sqrt(len2);
         if (!std::isfinite(len) || len == 0.0) fail(lpath + ".rotation", "rotation is zero or not finite");
         if (std::abs(len - 1.0) > 1e-6) warn(lpath + ".rotation", "rotation is not of unit length; normalised");
+        // glTF writes (x, y, z, w).
+        checked.rotation = glm::dquat(r->Get(3).GetNumberAsDouble() / len, r->Get(0).GetNumberAsDouble() / len,
+                                      r->Get(1).GetNumberAsDouble() / len, r->Get(2).GetNumberAsDouble() / len);
       }
-      if (const auto* in = member(l, "intensity"))
+      if (const auto* in = member(l, "intensity")) {
         if (!finiteNumber(*in) || !(in->GetNumberAsDouble() >= 0.0))
           fail(lpath + ".intensity", "intensity must be a finite number >= 0");
+        checked.intensity = float(in->GetNumberAsDouble());
+      }
       if (const auto* sh = member(l, "irradianceCoefficients")) {
         bool ok = sh->IsArray() && sh->ArrayLen() == 9;
+        std::array<glm::dvec3, 9> c{};
         for (size_t k = 0; ok && k < 9; ++k) {
           const auto& row = sh->Get(int(k));
           ok = row.IsArray() && row.ArrayLen() == 3;
-          for (int c = 0; ok && c < 3; ++c) ok = finiteNumber(row.Get(c));
+          for (int ch = 0; ok && ch < 3; ++ch) {
+            ok = finiteNumber(row.Get(ch));
+            if (ok) c[k][ch] = row.Get(ch).GetNumberAsDouble();
+          }
         }
         if (!ok) fail(lpath + ".irradianceCoefficients", "must be 9 rows of 3 finite numbers");
+        checked.irradiance = c;
       }
       const auto* size_v = member(l, "specularImageSize");
       if (!size_v || !size_v->IsInt()) fail(lpath + ".specularImageSize", "specularImageSize must be an integer");
@@ -791,18 +803,23 @@ class Validator {
       const auto* mips = member(l, "specularImages");
       if (!mips || !mips->IsArray() || mips->ArrayLen() == 0)
         fail(lpath + ".specularImages", "specularImages must hold at least one mip level");
+      checked.size = size;
       for (size_t mip = 0; mip < mips->ArrayLen(); ++mip) {
         const auto& row = mips->Get(int(mip));
         const std::string mpath = lpath + ".specularImages[" + str(mip) + "]";
         if (!row.IsArray() || row.ArrayLen() != 6) fail(mpath, "each mip level needs 6 image indices");
+        std::array<int, 6> faces{};
         for (int f = 0; f < 6; ++f) {
           const auto& iv = row.Get(f);
           if (!iv.IsInt() || iv.GetNumberAsInt() < 0 || size_t(iv.GetNumberAsInt()) >= m_.images.size())
             fail(mpath + "[" + std::to_string(f) + "]", "image index is out of range");
+          faces[size_t(f)] = iv.GetNumberAsInt();
         }
+        checked.faces.push_back(faces);
       }
+      lights_.push_back(std::move(checked));
     }
-    ibl_lights_ = lights;
+    have_lights_ = true;
   }
 
   void chooseScene() {
@@ -826,11 +843,12 @@ class Validator {
     const std::string spath = idx("scenes", size_t(chosen)) + ".extensions." + kIbl;
     const auto* light_v = member(it->second, "light");
     if (!light_v || !light_v->IsInt()) fail(spath + ".light", "light must be an integer");
-    if (!ibl_lights_) fail(std::string("extensions.") + kIbl + ".lights", "the lights array is missing");
+    if (!have_lights_) fail(std::string("extensions.") + kIbl + ".lights", "the lights array is missing");
     const int light = light_v->GetNumberAsInt();
-    if (light < 0 || size_t(light) >= ibl_lights_->ArrayLen())
+    if (light < 0 || size_t(light) >= lights_.size())
       fail(spath + ".light", "light index " + std::to_string(light) + " is out of range");
     v_.ibl_light = light;
+    v_.light = lights_[size_t(light)];
   }
 
   // The images the builder decodes: textures of materials of drawn primitives in
@@ -954,9 +972,8 @@ class Validator {
   // Whether image i is a mip-0 face of the scene's light (the one environment decode).
   bool iblFace(size_t i) const {
     if (v_.ibl_light < 0 || !opt_.env.empty()) return false;
-    const auto& row0 = ibl_lights_->Get(v_.ibl_light).Get("specularImages").Get(0);
-    for (int f = 0; f < 6; ++f)
-      if (size_t(row0.Get(f).GetNumberAsInt()) == i) return true;
+    for (int image : v_.light.faces[0])
+      if (size_t(image) == i) return true;
     return false;
   }
 
@@ -966,12 +983,10 @@ class Validator {
 
   void checkSceneEnvironment() {
     if (v_.ibl_light < 0 || !opt_.env.empty()) return;
-    const std::string lpath = std::string("extensions.") + kIbl + ".lights[" + std::to_string(v_.ibl_light) + "]";
-    const auto& l = ibl_lights_->Get(v_.ibl_light);
-    const int size = l.Get("specularImageSize").GetNumberAsInt();
-    const auto& row0 = l.Get("specularImages").Get(0);
+    const std::string& lpath = v_.light.path;
+    const int size = v_.light.size;
     for (int f = 0; f < 6; ++f) {
-      const size_t image = size_t(row0.Get(f).GetNumberAsInt());
+      const size_t image = size_t(v_.light.faces[0][size_t(f)]);
       const auto& p = probes_[image];
       if (p.width != size || p.height != size)
         fail(idx("images", image), "face is " + std::to_string(p.width) + "x" + std::to_string(p.height) +
@@ -1011,7 +1026,8 @@ class Validator {
   std::vector<int> parent_;
   std::set<std::pair<int, uint64_t>> checked_indices_;
   std::set<int> checked_values_;
-  const tinygltf::Value* ibl_lights_ = nullptr;
+  std::vector<CheckedLight> lights_;  // every light of the file, checked
+  bool have_lights_ = false;         // the file has the lights array
   std::vector<ImageProbe> probes_;
   std::vector<std::pair<const tinygltf::Primitive*, std::string>> reached_primitives_;
   uint64_t decoded_ = 0;

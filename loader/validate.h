@@ -6,7 +6,9 @@
 #include <tiny_gltf.h>
 
 #include <cstdint>
+#include <array>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -64,6 +66,17 @@ class AccessorReader {
 int componentCount(int type);
 int componentSize(int component_type);
 
+// An EXT_lights_image_based light as the validation pass checked it: the builder takes these
+// values and does not walk the light's JSON again.
+struct CheckedLight {
+  std::string path;                         // "extensions.EXT_lights_image_based.lights[i]"
+  glm::dquat rotation{1.0, 0.0, 0.0, 0.0};  // normalised (w, x, y, z)
+  float intensity = 1.0f;
+  std::optional<std::array<glm::dvec3, 9>> irradiance;  // irradianceCoefficients as written
+  int size = 0;                                         // specularImageSize
+  std::vector<std::array<int, 6>> faces;                // specularImages: per mip, each face's image
+};
+
 // What the validation pass found out for the builder.
 struct Validation {
   int scene_index = -1;               // the chosen scene; -1 when the file has none
@@ -71,6 +84,7 @@ struct Validation {
   std::vector<bool> image_used;       // decoded for the chosen scene and options
   bool any_pbr = false;               // a drawn primitive is shaded by the pbr model (LoadOptions::shading)
   int ibl_light = -1;                 // the scene's EXT_lights_image_based light, -1 = none
+  CheckedLight light;                 // that light's checked values (when ibl_light >= 0)
   std::vector<std::pair<int, int>> image_sizes;  // each image's header size; 0x0 when unreadable
 };
 
