@@ -19,7 +19,9 @@ struct LinearCube {
   int size = 0;
   glm::dmat3 rt{1.0};
   float intensity = 1.0f;
-  explicit LinearCube(const gp::Environment& env) : size(env.faces[0].width), intensity(env.intensity) {
+  explicit LinearCube(const gp::Environment& env)
+      : size(env.faces[0].width),
+        intensity(env.intensity) {
     rt = glm::transpose(glm::mat3_cast(env.rotation));
     for (int f = 0; f < 6; ++f) {
       const gp::Image& img = env.faces[size_t(f)];
@@ -40,11 +42,20 @@ struct LinearCube {
     int face;
     double sc, tc, ma;
     if (a.x >= a.y && a.x >= a.z) {
-      face = c.x > 0 ? 0 : 1; ma = a.x; sc = c.x > 0 ? -c.z : c.z; tc = -c.y;
+      face = c.x > 0 ? 0 : 1;
+      ma = a.x;
+      sc = c.x > 0 ? -c.z : c.z;
+      tc = -c.y;
     } else if (a.y >= a.z) {
-      face = c.y > 0 ? 2 : 3; ma = a.y; sc = c.x; tc = c.y > 0 ? c.z : -c.z;
+      face = c.y > 0 ? 2 : 3;
+      ma = a.y;
+      sc = c.x;
+      tc = c.y > 0 ? c.z : -c.z;
     } else {
-      face = c.z > 0 ? 4 : 5; ma = a.z; sc = c.z > 0 ? c.x : -c.x; tc = -c.y;
+      face = c.z > 0 ? 4 : 5;
+      ma = a.z;
+      sc = c.z > 0 ? c.x : -c.x;
+      tc = -c.y;
     }
     const int x = std::clamp(int((sc / ma + 1.0) * 0.5 * size), 0, size - 1);
     const int y = std::clamp(int((tc / ma + 1.0) * 0.5 * size), 0, size - 1);

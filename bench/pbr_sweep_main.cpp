@@ -40,10 +40,10 @@ namespace {
 
 double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
-constexpr int kSize = 160;      // pixels
-constexpr int kTruthSsaa = 3;   // rays per pixel: 3 x 3
+constexpr int kSize = 160;  // pixels
+constexpr int kTruthSsaa = 3;  // rays per pixel: 3 x 3
 constexpr int kTruthSpp = 256;  // environment samples per ray
-constexpr int kRounds = 3;      // prefilter timings per configuration
+constexpr int kRounds = 3;  // prefilter timings per configuration
 
 struct Errors {
   double mean = 0.0, max = 0.0, p99 = 0.0;  // 8-bit sRGB levels, per channel mean; per pixel largest channel
@@ -132,7 +132,9 @@ struct Knob {
 
 class PbrSweep {
  public:
-  PbrSweep(std::string out, std::string source) : out_(std::move(out)), source_(std::move(source)) {}
+  PbrSweep(std::string out, std::string source)
+      : out_(std::move(out)),
+        source_(std::move(source)) {}
 
   int run() {
     fs::create_directories(out_);

@@ -52,7 +52,7 @@ double msSince(Clock::time_point t) { return std::chrono::duration<double, std::
 
 struct Config {
   std::string group;  // tess, aa, size, e2e
-  std::string mesh;   // tetraN, uvSxR, sample
+  std::string mesh;  // tetraN, uvSxR, sample
   int tetra_level = -1, segments = 0, rings = 0;
   int size = 512, msaa = 0, ssaa = 1, part = 4;
   bool per_vertex = false;
@@ -81,7 +81,10 @@ Image toImage(int w, int h, std::vector<uint8_t> rgba) {
 class Sweep {
  public:
   Sweep(std::string out, std::string source, std::string cli, bool quick)
-      : out_(std::move(out)), source_(std::move(source)), cli_(std::move(cli)), quick_(quick) {}
+      : out_(std::move(out)),
+        source_(std::move(source)),
+        cli_(std::move(cli)),
+        quick_(quick) {}
 
   int run() {
     fs::create_directories(out_ + "/ref");
@@ -162,7 +165,7 @@ class Sweep {
     auto it = meshes_.find(c.mesh);
     if (it != meshes_.end()) return it->second;
     Primitive p = c.tetra_level >= 0 ? bench::tetraSphere(c.tetra_level)
-                 : c.segments > 0    ? bench::uvSphere(c.segments, c.rings)
+                  : c.segments > 0   ? bench::uvSphere(c.segments, c.rings)
                                      : original_;
     p.material = original_.material;
     p.path = original_.path;
@@ -385,18 +388,30 @@ class Sweep {
         if (rows.empty()) dat << "nan nan none 0\n";
         dat << "\n\n";
       };
-      series("tess tetra fragment", [](const Config& c) { return c.group == "tess" && c.tetra_level >= 0 && !c.per_vertex; }, false);
-      series("tess tetra vertex", [](const Config& c) { return c.group == "tess" && c.tetra_level >= 0 && c.per_vertex; }, false);
-      series("tess uv fragment", [](const Config& c) { return c.group == "tess" && c.segments > 0 && !c.per_vertex; }, false);
-      series("tess uv vertex", [](const Config& c) { return c.group == "tess" && c.segments > 0 && c.per_vertex; }, false);
-      series("aa finest tetra", [](const Config& c) { return c.group == "aa" && c.tetra_level >= 0; }, false);
-      series("aa uv64x32", [](const Config& c) { return c.group == "aa" && c.segments > 0; }, false);
-      series("size 256", [](const Config& c) { return c.group == "size" && c.size == 256; }, false);
-      series("size 1024", [](const Config& c) { return c.group == "size" && c.size == 1024; }, false);
-      series("pareto 512", [](const Config& c) { return c.pareto && c.size == 512; }, true);
-      series("e2e 256", [](const Config& c) { return c.group == "e2e" && c.size == 256; }, false);
-      series("e2e 512", [](const Config& c) { return c.group == "e2e" && c.size == 512; }, false);
-      series("e2e 1024", [](const Config& c) { return c.group == "e2e" && c.size == 1024; }, false);
+      series(
+          "tess tetra fragment", [](const Config& c) { return c.group == "tess" && c.tetra_level >= 0 && !c.per_vertex; }, false);
+      series(
+          "tess tetra vertex", [](const Config& c) { return c.group == "tess" && c.tetra_level >= 0 && c.per_vertex; }, false);
+      series(
+          "tess uv fragment", [](const Config& c) { return c.group == "tess" && c.segments > 0 && !c.per_vertex; }, false);
+      series(
+          "tess uv vertex", [](const Config& c) { return c.group == "tess" && c.segments > 0 && c.per_vertex; }, false);
+      series(
+          "aa finest tetra", [](const Config& c) { return c.group == "aa" && c.tetra_level >= 0; }, false);
+      series(
+          "aa uv64x32", [](const Config& c) { return c.group == "aa" && c.segments > 0; }, false);
+      series(
+          "size 256", [](const Config& c) { return c.group == "size" && c.size == 256; }, false);
+      series(
+          "size 1024", [](const Config& c) { return c.group == "size" && c.size == 1024; }, false);
+      series(
+          "pareto 512", [](const Config& c) { return c.pareto && c.size == 512; }, true);
+      series(
+          "e2e 256", [](const Config& c) { return c.group == "e2e" && c.size == 256; }, false);
+      series(
+          "e2e 512", [](const Config& c) { return c.group == "e2e" && c.size == 512; }, false);
+      series(
+          "e2e 1024", [](const Config& c) { return c.group == "e2e" && c.size == 1024; }, false);
     }
     // Tessellation order: least squares of log RMSE against log triangles over the coarse
     // levels (below, the no-AA floor of aliasing and mip filtering takes over).

@@ -62,8 +62,9 @@ int main(int argc, char** argv) {
   std::sort(ms.begin(), ms.end());
   const size_t n = ms.size();
   const double median = n % 2 ? ms[n / 2] : 0.5 * (ms[n / 2 - 1] + ms[n / 2]);
-  std::printf("{\"frames\": %zu, \"width\": %d, \"height\": %d, \"frame_ms_median\": %.3f, "
-              "\"frame_ms_min\": %.3f, \"frame_ms_max\": %.3f, \"renderer\": \"%s\"}\n",
-              n, w, h, median, ms.front(), ms.back(), ctx.description().c_str());
+  std::printf(
+      "{\"frames\": %zu, \"width\": %d, \"height\": %d, \"frame_ms_median\": %.3f, "
+      "\"frame_ms_min\": %.3f, \"frame_ms_max\": %.3f, \"renderer\": \"%s\"}\n",
+      n, w, h, median, ms.front(), ms.back(), ctx.description().c_str());
   return 0;
 }

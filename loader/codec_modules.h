@@ -26,8 +26,8 @@ struct DracoRequest {
 
 struct DracoResult {
   uint64_t points = 0;  // the decoded mesh's point count
-  uint64_t faces = 0;   // its triangle count
-  std::vector<uint32_t> indices;                 // faces * 3
+  uint64_t faces = 0;  // its triangle count
+  std::vector<uint32_t> indices;  // faces * 3
   std::vector<std::vector<uint8_t>> attributes;  // per request: points * components values of its type
 };
 

@@ -140,7 +140,11 @@ class Decoder {
  public:
   Decoder(tinygltf::Model* m, const FallbackBuffers& fb, const LoadOptions& opt, std::vector<DecodedStream>* streams,
           std::vector<std::string>* warnings)
-      : m_(*m), fallbacks_(fb), opt_(opt), streams_(streams), warnings_(warnings) {}
+      : m_(*m),
+        fallbacks_(fb),
+        opt_(opt),
+        streams_(streams),
+        warnings_(warnings) {}
 
   uint64_t run() {
     decoded_view_.assign(m_.bufferViews.size(), false);
@@ -267,7 +271,7 @@ class Decoder {
   struct Slot {
     int accessor;
     std::string path;  // the glTF path that names it
-    int unique_id;     // -1 for the indices
+    int unique_id;  // -1 for the indices
   };
 
   void decodeDracoPrimitive(size_t mi, size_t pi) {
@@ -386,7 +390,8 @@ class Decoder {
     };
     {
       const int isize = componentSize(ia.componentType);
-      const uint64_t max_index = isize == 1 ? 0xff : isize == 2 ? 0xffff : 0xffffffffu;
+      const uint64_t max_index = isize == 1 ? 0xff : isize == 2 ? 0xffff
+                                                                : 0xffffffffu;
       for (size_t k = 0; k < result.indices.size(); ++k) {
         const uint32_t v = result.indices[k];
         if (v >= points || v > max_index)

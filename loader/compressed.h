@@ -38,7 +38,7 @@ using FallbackBuffers = std::map<size_t, uint64_t>;
 // without one; decodeCompressed replaces it), and returns true. False, and nothing
 // written, when neither occurs. Throws Failure on a malformed fallback.
 bool prepareCompressedJson(const std::vector<unsigned char>& bytes, std::vector<unsigned char>* out,
-                          FallbackBuffers* fallbacks);
+                           FallbackBuffers* fallbacks);
 
 // Decodes the compressed bufferViews and Draco primitives of `m` into new buffers, points
 // the bufferViews and accessors at them and resolves EXT_texture_webp sources. Throws

@@ -5,13 +5,13 @@
 namespace gp::exit_code {
 
 constexpr int kOk = 0;
-constexpr int kUsage = 1;        // unknown option, bad value
-constexpr int kInput = 2;        // unreadable, invalid, or over a limit
-constexpr int kGl = 3;           // GL, context or backend failure; a crashed worker; a sandbox violation
-constexpr int kMismatch = 4;     // --reference or compare mismatch
+constexpr int kUsage = 1;  // unknown option, bad value
+constexpr int kInput = 2;  // unreadable, invalid, or over a limit
+constexpr int kGl = 3;  // GL, context or backend failure; a crashed worker; a sandbox violation
+constexpr int kMismatch = 4;  // --reference or compare mismatch
 constexpr int kUnsupported = 5;  // a required extension, a feature the tool does not render
-constexpr int kTimeout = 6;      // --timeout ran out
-constexpr int kWrite = 7;        // the output could not be written
+constexpr int kTimeout = 6;  // --timeout ran out
+constexpr int kWrite = 7;  // the output could not be written
 
 // A batch exits with its most severe code, most severe first.
 constexpr int kSeverityOrder[] = {kGl, kTimeout, kWrite, kInput, kUnsupported, kMismatch, kOk};

@@ -4,11 +4,11 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cerrno>
 #include <climits>
 #include <cstdio>
 #include <cstdlib>
-#include <cctype>
 #include <cstring>
 
 namespace gp::detail {
@@ -103,8 +103,7 @@ std::string resolve(const FsConfine& c, const std::string& path, std::string* re
   }
   char resolved[PATH_MAX];
   if (!realpath(path.c_str(), resolved)) {
-    *reason = errno == ENOENT ? "names no existing file" : std::string("cannot be resolved (") +
-                                                               std::strerror(errno) + ")";
+    *reason = errno == ENOENT ? "names no existing file" : std::string("cannot be resolved (") + std::strerror(errno) + ")";
     return "";
   }
   const std::string canonical = resolved;

@@ -12,8 +12,8 @@
 namespace gp::detail {
 
 struct FsConfine {
-  std::string base;              // canonical (realpath) folder of the asset, no trailing '/'
-  uint64_t max_file_bytes = 0;   // cap on each file read through a URI
+  std::string base;  // canonical (realpath) folder of the asset, no trailing '/'
+  uint64_t max_file_bytes = 0;  // cap on each file read through a URI
   // Why a URI was refused, keyed by the percent-decoded URI tinygltf asked for.
   std::map<std::string, std::string> refusals;
   // When set, URIs resolve in these files (relative path -> bytes) instead of the folder,

@@ -26,10 +26,10 @@
 
 namespace gp {
 namespace fs = std::filesystem;
+using detail::CheckedLight;
 using detail::fail;
 using detail::Failure;
 using detail::idx;
-using detail::CheckedLight;
 namespace {
 
 constexpr const char* kIbl = "EXT_lights_image_based";
@@ -150,7 +150,11 @@ class SceneBuilder {
  public:
   // `m` has passed validateModel, whose findings are `v`; the builder trusts them.
   SceneBuilder(const tinygltf::Model& m, const detail::Validation& v, const LoadOptions& opt, Scene* s)
-      : m_(m), v_(v), opt_(opt), s_(s), reader_(m) {}
+      : m_(m),
+        v_(v),
+        opt_(opt),
+        s_(s),
+        reader_(m) {}
 
   void build() {
     for (const auto& e : m_.extensionsUsed) s_->extensions_used.push_back(e);
@@ -217,7 +221,7 @@ class SceneBuilder {
       mat.name = gm.name;
       const auto& pbr = gm.pbrMetallicRoughness;
       mat.base_color_factor = glm::vec4(pbr.baseColorFactor[0], pbr.baseColorFactor[1],
-                                          pbr.baseColorFactor[2], pbr.baseColorFactor[3]);
+                                        pbr.baseColorFactor[2], pbr.baseColorFactor[3]);
       mat.metallic_factor = float(pbr.metallicFactor);
       mat.roughness_factor = float(pbr.roughnessFactor);
       mat.base_color_texture = textureRef(pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord,
@@ -540,7 +544,12 @@ class SceneBuilder {
   struct DecodeJob {
     DecodeJob(int image_, Image* out_, int halvings_ = 0, MipFilter filter_ = MipFilter::Linear, int first_ = 0,
               int count_ = 4)
-        : image(image_), out(out_), halvings(halvings_), filter(filter_), keep_first(first_), keep_count(count_) {}
+        : image(image_),
+          out(out_),
+          halvings(halvings_),
+          filter(filter_),
+          keep_first(first_),
+          keep_count(count_) {}
     int image;
     Image* out;
     int halvings;
@@ -624,7 +633,8 @@ class SceneBuilder {
       // renormalised.
       bool normal = false;
       for (const Material& mat : s_->materials) normal = normal || mat.normal_texture.image == int(i);
-      const MipFilter filter = image_srgb_[i] ? MipFilter::SrgbColor : normal ? MipFilter::NormalMap : MipFilter::Linear;
+      const MipFilter filter = image_srgb_[i] ? MipFilter::SrgbColor : normal ? MipFilter::NormalMap
+                                                                              : MipFilter::Linear;
       // The channels any material reads, over every material (the window can switch to any
       // shading).
       const ChannelRun run = channelsRead(s_->materials, int(i));
@@ -840,7 +850,6 @@ bool loadBytes(const std::string& path, const std::vector<unsigned char>& bytes,
   }
   return true;
 }
-
 
 }  // namespace
 

@@ -3,7 +3,6 @@
 // TIFF, comparison) through the OpenImageIO module, opened on first use (image_oiio.h).
 #include "image.h"
 
-
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -11,12 +10,11 @@
 #include <fstream>
 #include <memory>
 
+#include "codec_modules.h"
 #include "extension.h"
 #include "image_codecs.h"
-#include "codec_modules.h"
 #include "image_oiio.h"
 #include "module_open.h"
-
 
 namespace gp {
 namespace fs = std::filesystem;
@@ -86,7 +84,7 @@ bool webpDecode(const std::vector<uint8_t>& bytes, const std::string& what, Imag
   Image img;
   std::string reason;
   if (!detail::moduleApi<detail::WebpApi>(err)->decode(bytes.data(), bytes.size(), max_pixels, &img.width, &img.height, &img.channels,
-                                    &img.pixels8, &reason)) {
+                                                       &img.pixels8, &reason)) {
     *err = what + ": cannot decode the webp image (" + reason + ")";
     return false;
   }

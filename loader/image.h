@@ -64,7 +64,7 @@ bool writeImage(const std::string& path, int width, int height, int channels,
 
 struct CompareStats {
   int width = 0, height = 0;
-  double max_error = 0.0;      // largest RGB channel difference, in [0, 1]
+  double max_error = 0.0;  // largest RGB channel difference, in [0, 1]
   int64_t failing_pixels = 0;  // pixels with some RGB channel over the threshold
   double failing_percent = 0.0;
   double rms_error = 0.0;

@@ -121,7 +121,8 @@ bool jpegEncode(std::FILE* file, int width, int height, int channels, const uint
     for (size_t i = 0; i < grey.size(); ++i) grey[i] = pixels[2 * i];
     src = grey.data();
   }
-  const int pf = channels <= 2 ? TJPF_GRAY : channels == 3 ? TJPF_RGB : TJPF_RGBX;
+  const int pf = channels <= 2 ? TJPF_GRAY : channels == 3 ? TJPF_RGB
+                                                           : TJPF_RGBX;
   const int pitch = width * (channels == 2 ? 1 : channels);
   Handle h(tjInitCompress());
   if (!h) {

@@ -78,7 +78,7 @@ bool oiioProbe(const std::vector<uint8_t>& bytes, const char* ext, const std::st
 }
 
 bool oiioWrite(const std::string& path, int width, int height, int channels,
-                const uint8_t* pixels, std::string* err) {
+               const uint8_t* pixels, std::string* err) {
   std::string name = path;
   if (OIIO::Filesystem::extension(path).empty()) name += ".png";
   auto output = OIIO::ImageOutput::create(name);
@@ -97,7 +97,7 @@ bool oiioWrite(const std::string& path, int width, int height, int channels,
 }
 
 bool oiioCompare(const std::string& a, const std::string& b, double fail_threshold,
-                       const std::string& diff_path, CompareStats* stats, std::string* err) {
+                 const std::string& diff_path, CompareStats* stats, std::string* err) {
   OIIO::ImageSpec config;
   config.attribute("oiio:UnassociatedAlpha", 1);
   OIIO::ImageBuf ia(a, 0, 0, nullptr, &config), ib(b, 0, 0, nullptr, &config);

@@ -27,5 +27,4 @@ struct OiioApi {
                   const std::string& diff_path, CompareStats* stats, std::string* err);
 };
 
-
 }  // namespace gp

@@ -6,8 +6,8 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <cstdlib>
 #include <csetjmp>
+#include <cstdlib>
 #include <cstring>
 #include <vector>
 

@@ -17,19 +17,19 @@ namespace gp {
 // Caps on what one input may make the loader read or allocate (docs/limits.md);
 // `--limit file=MB,buffer=MB,pixels=N,decoded=MB` raises them.
 struct LoadLimits {
-  uint64_t file_bytes = uint64_t(256) << 20;     // the .gltf / .glb itself
-  uint64_t buffer_bytes = uint64_t(256) << 20;   // each buffer and each file a URI names
-  uint64_t pixels = kDefaultMaxImagePixels;       // each image, from its header
-  uint64_t decoded_bytes = uint64_t(1) << 30;    // decoded images plus vertex data, in total
+  uint64_t file_bytes = uint64_t(256) << 20;  // the .gltf / .glb itself
+  uint64_t buffer_bytes = uint64_t(256) << 20;  // each buffer and each file a URI names
+  uint64_t pixels = kDefaultMaxImagePixels;  // each image, from its header
+  uint64_t decoded_bytes = uint64_t(1) << 30;  // decoded images plus vertex data, in total
 };
 
 struct LoadOptions {
   LoadLimits limits;
-  int scene = -1;             // glTF scene index; -1 = the file's default scene, else 0
-  std::string env;            // "" = the file's environment; "none"; or a folder of six faces
-  int env_size = 0;           // --env cube face size: 0 = a panorama's width / 4, a folder's own
-  bool env_mips = false;      // also decode the light's specularImages mips 1.. (--roughness)
-  bool decode_normal_maps = true;   // false when no rendered feature reads them
+  int scene = -1;  // glTF scene index; -1 = the file's default scene, else 0
+  std::string env;  // "" = the file's environment; "none"; or a folder of six faces
+  int env_size = 0;  // --env cube face size: 0 = a panorama's width / 4, a folder's own
+  bool env_mips = false;  // also decode the light's specularImages mips 1.. (--roughness)
+  bool decode_normal_maps = true;  // false when no rendered feature reads them
   bool decode_base_color = true;
   // --shading: which materials the pbr model shades (scene.h pbrShaded, at `part`); their
   // metallicRoughness, occlusion and emissive maps are decoded when decode_pbr_maps is set,
@@ -47,7 +47,9 @@ struct LoadOptions {
 };
 
 // The exit codes of the command line (exit_codes.h) that a load can end in.
-enum class LoadStatus { Ok = exit_code::kOk, Input = exit_code::kInput, Unsupported = exit_code::kUnsupported };
+enum class LoadStatus { Ok = exit_code::kOk,
+                        Input = exit_code::kInput,
+                        Unsupported = exit_code::kUnsupported };
 constexpr int exitCodeOf(LoadStatus status) { return int(status); }
 
 struct LoadError {

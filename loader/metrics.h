@@ -13,16 +13,19 @@ namespace gp {
 
 struct Metrics {
   int width = 0, height = 0;
-  int64_t counted_pixels = 0;   // pixels inside the mask
-  double rmse = 0.0;            // over the RGB channels, values in [0, 1]
-  double psnr = 0.0;            // 20 log10(1 / rmse) in dB; +inf for identical images
-  double max_error = 0.0;       // largest RGB channel difference, in [0, 1]
-  int64_t over_pixels = 0;      // pixels with some RGB channel over the threshold
-  double over_percent = 0.0;    // over_pixels / counted_pixels * 100
-  double ssim = 1.0;            // mean SSIM of luminance (Wang et al. 2004), Gaussian 11x11
+  int64_t counted_pixels = 0;  // pixels inside the mask
+  double rmse = 0.0;  // over the RGB channels, values in [0, 1]
+  double psnr = 0.0;  // 20 log10(1 / rmse) in dB; +inf for identical images
+  double max_error = 0.0;  // largest RGB channel difference, in [0, 1]
+  int64_t over_pixels = 0;  // pixels with some RGB channel over the threshold
+  double over_percent = 0.0;  // over_pixels / counted_pixels * 100
+  double ssim = 1.0;  // mean SSIM of luminance (Wang et al. 2004), Gaussian 11x11
 };
 
-enum class MaskKind { None, Sphere, Background, Band };
+enum class MaskKind { None,
+                      Sphere,
+                      Background,
+                      Band };
 
 struct MaskSpec {
   MaskKind kind = MaskKind::None;

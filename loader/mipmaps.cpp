@@ -62,7 +62,9 @@ const SrgbTables& srgbTables() {
   return tables;
 }
 
-enum class Role { Srgb, Plain, NormalXyz };
+enum class Role { Srgb,
+                  Plain,
+                  NormalXyz };
 
 uint8_t encodeUnit(float v) { return uint8_t(std::clamp(v * 255.0f + 0.5f, 0.0f, 255.0f)); }
 

@@ -17,7 +17,9 @@ namespace gp {
 //             fourth channel averaged as it is. Images of fewer than three channels: Linear.
 //  Linear:    every channel averaged as it is.
 // Float images are averaged as they are, whatever the filter.
-enum class MipFilter { SrgbColor, NormalMap, Linear };
+enum class MipFilter { SrgbColor,
+                       NormalMap,
+                       Linear };
 
 // The next level of `src`: each side halved (rounded down, at least 1) by a box filter
 // over the source texels each destination texel covers: 2 x 2 texels for even sides, and

@@ -71,7 +71,7 @@ void forEachFace(const std::function<void(int)>& task) {
 
 glm::dvec3 panoramaDirection(double u, double v) {
   const double phi = 2.0 * kPi * (u - 0.5);  // longitude: 0 at -Z, +pi/2 at +X
-  const double lat = kPi * (0.5 - v);        // latitude: +pi/2 at the top row
+  const double lat = kPi * (0.5 - v);  // latitude: +pi/2 at the top row
   return {std::sin(phi) * std::cos(lat), std::sin(lat), -std::cos(phi) * std::cos(lat)};
 }
 

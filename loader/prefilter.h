@@ -10,16 +10,16 @@
 namespace gp {
 
 struct PrefilterOptions {
-  int face_size = 128;    // level 0 (roughness 0); smaller when the environment is smaller
-  int levels = 6;         // roughness 0, 0.2, ..., 1 (fewer where the faces run out)
-  int samples = 64;       // GGX importance samples per texel, from a filtered source
+  int face_size = 128;  // level 0 (roughness 0); smaller when the environment is smaller
+  int levels = 6;  // roughness 0, 0.2, ..., 1 (fewer where the faces run out)
+  int samples = 64;  // GGX importance samples per texel, from a filtered source
   std::string cache_dir;  // "" = no cache; see defaultCacheDir
 };
 
 struct PrefilterInfo {
-  bool computed = false;    // false: the light's own mips, or the cache, supplied them
+  bool computed = false;  // false: the light's own mips, or the cache, supplied them
   bool from_cache = false;
-  std::string cache_file;   // the file read or written; "" when none
+  std::string cache_file;  // the file read or written; "" when none
 };
 
 // $XDG_CACHE_HOME/gltf-preview, else $HOME/.cache/gltf-preview; "" when neither is set.

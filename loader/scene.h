@@ -19,30 +19,35 @@ namespace gp {
 struct Image {
   int width = 0;
   int height = 0;
-  int channels = 0;            // 1..4
-  bool srgb = false;           // LDR colour data (sampled as an sRGB texture)
-  int level = 0;               // times halved at decode (LoadOptions::image_levels): mip level of the file's image
+  int channels = 0;  // 1..4
+  bool srgb = false;  // LDR colour data (sampled as an sRGB texture)
+  int level = 0;  // times halved at decode (LoadOptions::image_levels): mip level of the file's image
   // The channels kept are the file's [first_channel, first_channel + channels): the loader
   // leaves out of an RGB(A) image the channels no material reads (an occlusion map keeps red,
   // a metallicRoughness map green and blue); the renderer puts them back in place.
   int first_channel = 0;
   std::vector<uint8_t> pixels8;  // width * height * channels, LDR
-  std::vector<float> pixelsf;    // width * height * channels, linear HDR
+  std::vector<float> pixelsf;  // width * height * channels, linear HDR
   bool isFloat() const { return !pixelsf.empty(); }
 };
 
-enum class TangentFrameRequest { Auto, Worksheet, Uv, Gltf };
+enum class TangentFrameRequest { Auto,
+                                 Worksheet,
+                                 Uv,
+                                 Gltf };
 
 // --shading (docs/pbr.md): Worksheet is the worksheet's path (Parts 1-4); Pbr is the glTF
 // metallic-roughness model lit by the environment; Auto chooses per material (worksheet for a
 // perfect mirror or extras.tangentFrame = "worksheet", pbr otherwise: worksheetMaterial).
 // The front ends turn Auto into Worksheet when --part is given explicitly.
-enum class Shading { Auto, Worksheet, Pbr };
+enum class Shading { Auto,
+                     Worksheet,
+                     Pbr };
 
 struct Sampler {
   int min_filter = 0x2703;  // GL_LINEAR_MIPMAP_LINEAR
   int mag_filter = 0x2601;  // GL_LINEAR
-  int wrap_s = 0x2901;      // GL_REPEAT
+  int wrap_s = 0x2901;  // GL_REPEAT
   int wrap_t = 0x2901;
 };
 
@@ -56,7 +61,9 @@ struct TextureRef {
   bool present() const { return image >= 0; }
 };
 
-enum class AlphaMode { Opaque, Mask, Blend };
+enum class AlphaMode { Opaque,
+                       Mask,
+                       Blend };
 
 struct Material {
   std::string name;
@@ -68,17 +75,17 @@ struct Material {
   float roughness_factor = 1.0f;
   // The rest of glTF's metallic-roughness model, read by --shading pbr (docs/pbr.md).
   TextureRef metallic_roughness_texture;  // blue = metal, green = roughness (linear)
-  TextureRef occlusion_texture;           // red (linear)
+  TextureRef occlusion_texture;  // red (linear)
   float occlusion_strength = 1.0f;
-  TextureRef emissive_texture;            // sRGB
+  TextureRef emissive_texture;  // sRGB
   glm::vec3 emissive_factor{0.0f};
-  float emissive_strength = 1.0f;         // KHR_materials_emissive_strength
+  float emissive_strength = 1.0f;  // KHR_materials_emissive_strength
   // extras.tangentFrame of the material ("worksheet" selects rotate_to_normal).
   TangentFrameRequest tangent_frame = TangentFrameRequest::Auto;
   bool double_sided = false;  // false: back faces culled; true: drawn, normal toward the eye
   AlphaMode alpha_mode = AlphaMode::Opaque;
   float alpha_cutoff = 0.5f;  // MASK: fragments with alpha below it are discarded
-  bool unlit = false;         // KHR_materials_unlit: the base colour as is
+  bool unlit = false;  // KHR_materials_unlit: the base colour as is
 };
 
 // --shading auto's rule (docs/pbr.md): a material the worksheet path renders as its author
@@ -129,17 +136,17 @@ inline ChannelRun channelsRead(const std::vector<Material>& materials, int image
 // One drawable primitive, already expanded to triangles, attributes as float.
 struct Primitive {
   std::vector<glm::vec3> positions;
-  std::vector<glm::vec3> normals;     // same count as positions
+  std::vector<glm::vec3> normals;  // same count as positions
   std::vector<glm::vec2> texcoords0;  // empty when absent
   std::vector<glm::vec2> texcoords1;  // TEXCOORD_1; empty when absent
-  std::vector<glm::vec4> tangents;    // empty when absent (xyz, w = handedness)
-  std::vector<glm::vec4> colors0;     // COLOR_0 as linear RGBA (a VEC3 gets alpha 1); empty when absent
+  std::vector<glm::vec4> tangents;  // empty when absent (xyz, w = handedness)
+  std::vector<glm::vec4> colors0;  // COLOR_0 as linear RGBA (a VEC3 gets alpha 1); empty when absent
   // Tangents generated from POSITION, NORMAL and TEXCOORD_0 (loader/tangents.h), the Uv
   // frame; filled when the primitive has TEXCOORD_0 and its material a normal map.
   std::vector<glm::vec4> uv_tangents;
-  std::vector<uint32_t> indices;      // triangle list
-  int material = -1;                  // -1 = default material
-  std::string path;                   // glTF path, e.g. "meshes[0].primitives[0]"
+  std::vector<uint32_t> indices;  // triangle list
+  int material = -1;  // -1 = default material
+  std::string path;  // glTF path, e.g. "meshes[0].primitives[0]"
   bool hasTexcoords() const { return !texcoords0.empty(); }
   // Whether TEXCOORD_<set> (0 or 1) is present.
   bool hasTexcoordSet(int set) const { return set == 0 ? !texcoords0.empty() : set == 1 && !texcoords1.empty(); }
@@ -153,14 +160,15 @@ struct Mesh {
 };
 
 struct Camera {
-  enum class Type { Perspective, Orthographic };
+  enum class Type { Perspective,
+                    Orthographic };
   Type type = Type::Perspective;
   std::string name;
   double yfov = 0.7853981633974483;  // radians
-  double aspect_ratio = 0.0;         // 0 = not given
+  double aspect_ratio = 0.0;  // 0 = not given
   double znear = 0.1;
-  double zfar = 0.0;                 // 0 = infinite (glTF zfar absent)
-  double xmag = 1.0, ymag = 1.0;     // orthographic half extents
+  double zfar = 0.0;  // 0 = infinite (glTF zfar absent)
+  double xmag = 1.0, ymag = 1.0;  // orthographic half extents
 };
 
 // A mesh placed in the world by its node.
@@ -197,7 +205,9 @@ struct Environment {
   std::string key;
 };
 
-enum class EnvKind { BuiltIn, Cube, None };
+enum class EnvKind { BuiltIn,
+                     Cube,
+                     None };
 
 // One object a compression extension decoded (for `info`): the extension, the glTF path
 // of the compressed object, the bytes it takes in the file and the bytes it decodes to.
@@ -237,7 +247,7 @@ struct Scene {
 // the box's centre that reaches the farthest vertex.
 struct BoundingSphere {
   glm::dvec3 min{0.0}, max{0.0};  // the world-space box of the drawn vertices
-  glm::dvec3 center{0.0};         // the box's centre
+  glm::dvec3 center{0.0};  // the box's centre
   double radius = 0.0;
   bool empty = true;
 };

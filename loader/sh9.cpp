@@ -69,7 +69,8 @@ SH9 projectIrradianceSH(const std::array<Image, 6>& faces) {
   for (const SH9& acc : per_face)
     for (size_t k = 0; k < 9; ++k) sh[k] += acc[k];
   const double band[3] = {kPi, 2.0 * kPi / 3.0, kPi / 4.0};
-  for (size_t k = 0; k < 9; ++k) sh[k] *= band[k == 0 ? 0 : k < 4 ? 1 : 2];
+  for (size_t k = 0; k < 9; ++k) sh[k] *= band[k == 0 ? 0 : k < 4 ? 1
+                                                                  : 2];
   return sh;
 }
 

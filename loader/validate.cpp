@@ -48,7 +48,8 @@ std::string refusedRequired(const std::string& e) {
   if (e == kBasisu)
     return "required extension " + e + " is not supported (KTX2 / Basis Universal textures: no Debian package decodes them)";
   if (unmodelledMaterialExtension(e))
-    return "required extension " + e + " is not supported (the material model is glTF's metallic-roughness with "
+    return "required extension " + e +
+           " is not supported (the material model is glTF's metallic-roughness with "
            "KHR_materials_emissive_strength and KHR_materials_unlit only)";
   return "required extension " + e + " is not supported";
 }
@@ -269,7 +270,12 @@ namespace {
 class Validator {
  public:
   Validator(const tinygltf::Model& m, const ValidationInput& in, std::vector<std::string>* warnings)
-      : m_(m), opt_(*in.options), in_(in), warnings_(warnings), reader_(m), decoded_(in.predecoded_bytes) {}
+      : m_(m),
+        opt_(*in.options),
+        in_(in),
+        warnings_(warnings),
+        reader_(m),
+        decoded_(in.predecoded_bytes) {}
 
   Validation run() {
     checkExtensions();
@@ -313,8 +319,9 @@ class Validator {
     for (const auto& e : m_.extensionsUsed) {
       if (e == kQuantization) quantized_ = true;
       if (e == kBasisu && warned.insert(e).second)
-        warn("extensionsUsed", "extension " + e + " (KTX2) is not decoded (no Debian package decodes Basis Universal); "
-                               "textures use their fallback source");
+        warn("extensionsUsed", "extension " + e +
+                                   " (KTX2) is not decoded (no Debian package decodes Basis Universal); "
+                                   "textures use their fallback source");
       else if (unmodelledMaterialExtension(e) && warned.insert(e).second)
         warn("extensionsUsed", "extension " + e + " is not modelled: its materials render as plain metallic-roughness");
       else if (!implementedExtension(e) && warned.insert(e).second)
@@ -482,7 +489,8 @@ class Validator {
       const int ct = a.componentType;
       if (a.type != TINYGLTF_TYPE_SCALAR) fail(ipath + ".type", "indices must be SCALAR (used as " + path + ".indices)");
       if ((ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
-           ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) || a.normalized)
+           ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) ||
+          a.normalized)
         fail(ipath + ".componentType", std::string("indices must be unsigned byte, short or int, not ") +
                                            (a.normalized ? "normalized " : "") + componentName(ct) + " (used as " +
                                            path + ".indices)");
@@ -834,7 +842,7 @@ class Validator {
     }
     if (size_t(chosen) >= m_.scenes.size())
       fail(opt_.scene >= 0 ? "scenes" : "scene", "scene " + std::to_string(chosen) + " does not exist (the file has " +
-                                                    str(m_.scenes.size()) + ")");
+                                                     str(m_.scenes.size()) + ")");
     v_.scene_index = chosen;
     v_.roots = m_.scenes[size_t(chosen)].nodes;
     const auto& sc = m_.scenes[size_t(chosen)];
@@ -1027,7 +1035,7 @@ class Validator {
   std::set<std::pair<int, uint64_t>> checked_indices_;
   std::set<int> checked_values_;
   std::vector<CheckedLight> lights_;  // every light of the file, checked
-  bool have_lights_ = false;         // the file has the lights array
+  bool have_lights_ = false;  // the file has the lights array
   std::vector<ImageProbe> probes_;
   std::vector<std::pair<const tinygltf::Primitive*, std::string>> reached_primitives_;
   uint64_t decoded_ = 0;

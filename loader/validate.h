@@ -5,8 +5,8 @@
 
 #include <tiny_gltf.h>
 
-#include <cstdint>
 #include <array>
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
@@ -19,7 +19,7 @@ namespace gp::detail {
 // Thrown inside the loader only; loadScene turns it into a LoadError.
 struct Failure {
   LoadStatus status;
-  std::string path;     // glTF path of the object
+  std::string path;  // glTF path of the object
   std::string message;  // what is wrong
 };
 
@@ -54,7 +54,8 @@ void prescan(const std::vector<unsigned char>& bytes);
 // [0, 1] or [-1, 1], sparse substitution applied). Bounds are re-checked cheaply.
 class AccessorReader {
  public:
-  explicit AccessorReader(const tinygltf::Model& m) : m_(m) {}
+  explicit AccessorReader(const tinygltf::Model& m)
+      : m_(m) {}
   // `count` x componentCount doubles of accessor `index`.
   std::vector<double> read(int index) const;
 
@@ -69,22 +70,22 @@ int componentSize(int component_type);
 // An EXT_lights_image_based light as the validation pass checked it: the builder takes these
 // values and does not walk the light's JSON again.
 struct CheckedLight {
-  std::string path;                         // "extensions.EXT_lights_image_based.lights[i]"
+  std::string path;  // "extensions.EXT_lights_image_based.lights[i]"
   glm::dquat rotation{1.0, 0.0, 0.0, 0.0};  // normalised (w, x, y, z)
   float intensity = 1.0f;
   std::optional<std::array<glm::dvec3, 9>> irradiance;  // irradianceCoefficients as written
-  int size = 0;                                         // specularImageSize
-  std::vector<std::array<int, 6>> faces;                // specularImages: per mip, each face's image
+  int size = 0;  // specularImageSize
+  std::vector<std::array<int, 6>> faces;  // specularImages: per mip, each face's image
 };
 
 // What the validation pass found out for the builder.
 struct Validation {
-  int scene_index = -1;               // the chosen scene; -1 when the file has none
-  std::vector<int> roots;             // its root nodes
-  std::vector<bool> image_used;       // decoded for the chosen scene and options
-  bool any_pbr = false;               // a drawn primitive is shaded by the pbr model (LoadOptions::shading)
-  int ibl_light = -1;                 // the scene's EXT_lights_image_based light, -1 = none
-  CheckedLight light;                 // that light's checked values (when ibl_light >= 0)
+  int scene_index = -1;  // the chosen scene; -1 when the file has none
+  std::vector<int> roots;  // its root nodes
+  std::vector<bool> image_used;  // decoded for the chosen scene and options
+  bool any_pbr = false;  // a drawn primitive is shaded by the pbr model (LoadOptions::shading)
+  int ibl_light = -1;  // the scene's EXT_lights_image_based light, -1 = none
+  CheckedLight light;  // that light's checked values (when ibl_light >= 0)
   std::vector<std::pair<int, int>> image_sizes;  // each image's header size; 0x0 when unreadable
 };
 

@@ -87,7 +87,8 @@ TEST(AssimpCorpus, EveryModelRendersOrFailsCleanly) {
     EXPECT_FALSE(r.signaled) << r.output;
     auto it = kRefused.find(rel);
     const bool broken = kBroken.count(rel) > 0;
-    const Expect expect = it != kRefused.end() ? it->second : broken ? kBroken.at(rel) : Expect{0, ""};
+    const Expect expect = it != kRefused.end() ? it->second : broken ? kBroken.at(rel)
+                                                                     : Expect{0, ""};
     EXPECT_EQ(r.code, expect.code) << r.output;
     if (expect.code != 0) {
       // One line naming the file, then the glTF path and what is wrong.

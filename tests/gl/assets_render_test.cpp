@@ -259,7 +259,8 @@ TEST(AssetsRender, MaterialVariantsCompile) {
     m.normal_texture.texcoord = on(2) ? 1 : 0;
     m.normal_texture.has_uv_transform = on(3);
     m.double_sided = on(4);
-    m.alpha_mode = on(5) ? AlphaMode::Mask : on(6) ? AlphaMode::Blend : AlphaMode::Opaque;
+    m.alpha_mode = on(5) ? AlphaMode::Mask : on(6) ? AlphaMode::Blend
+                                                   : AlphaMode::Opaque;
     m.unlit = on(7);
     m.tangent_frame = frame;
     return m;

@@ -32,12 +32,12 @@ std::vector<RenderSettings> keySettings() {
   using T = TangentFrameRequest;
   const Shading W = Shading::Worksheet;
   const BackgroundMode env = BackgroundMode::Env, colour = BackgroundMode::Color;
-  return {settingsOf(1, W, T::Auto, colour),        settingsOf(2, W, T::Auto, env),
-          settingsOf(3, W, T::Auto, env),           settingsOf(4, W, T::Auto, env),
-          settingsOf(4, W, T::Auto, colour),        settingsOf(4, W, T::Worksheet, env),
-          settingsOf(4, W, T::Uv, env),             settingsOf(4, W, T::Gltf, env),
+  return {settingsOf(1, W, T::Auto, colour), settingsOf(2, W, T::Auto, env),
+          settingsOf(3, W, T::Auto, env), settingsOf(4, W, T::Auto, env),
+          settingsOf(4, W, T::Auto, colour), settingsOf(4, W, T::Worksheet, env),
+          settingsOf(4, W, T::Uv, env), settingsOf(4, W, T::Gltf, env),
           settingsOf(4, Shading::Pbr, T::Auto, env), settingsOf(4, Shading::Auto, T::Auto, env),
-          settingsOf(3, W, T::Uv, env, true),       settingsOf(1, Shading::Pbr, T::Auto, colour)};
+          settingsOf(3, W, T::Uv, env, true), settingsOf(1, Shading::Pbr, T::Auto, colour)};
 }
 
 std::vector<uint8_t> draw(Renderer& r, const Scene& scene) {
@@ -117,13 +117,15 @@ TEST(Configure, WorksheetNormalMapAndCube) { checkScene("samples/worksheet/works
 // must read its own data.
 TEST(Configure, GltfAndUvTangentFrames) {
   std::vector<std::vector<uint8_t>> pictures;
-  checkScene("samples/worksheet/worksheet.gltf", [](Scene* s) {
-    for (Mesh& m : s->meshes)
-      for (Primitive& p : m.primitives) {
-        p.tangents = generateUvTangents(p);
-        for (glm::vec4& t : p.tangents) t = -t;
-      }
-  }, &pictures);
+  checkScene(
+      "samples/worksheet/worksheet.gltf", [](Scene* s) {
+        for (Mesh& m : s->meshes)
+          for (Primitive& p : m.primitives) {
+            p.tangents = generateUvTangents(p);
+            for (glm::vec4& t : p.tangents) t = -t;
+          }
+      },
+      &pictures);
   ASSERT_EQ(pictures.size(), keySettings().size());
   EXPECT_TRUE(pictures[6] != pictures[7]) << "the uv and gltf frames draw the same: the test proves nothing";
 }

@@ -127,9 +127,10 @@ TEST(NumericsTangentFrame, SeamJumpOfTheWorksheetFrame) {
   for (int f = 0; f < 3; ++f) {
     const Audit a = renderAudit(oneMesh(uvSphere(128, 64), &map), mirrorSettings(frames[f]), pose, size, size);
     jump[f] = maxAdjacentJump(a, radius_px, 0.9);
-    std::printf("[numerics] 30-degree normal map, max adjacent-pixel reflection jump, %s frame: %.2f deg "
-                "(un-bumped %.2f deg, bound %.2f)\n",
-                names[f], jump[f], base, 1.5 * base);
+    std::printf(
+        "[numerics] 30-degree normal map, max adjacent-pixel reflection jump, %s frame: %.2f deg "
+        "(un-bumped %.2f deg, bound %.2f)\n",
+        names[f], jump[f], base, 1.5 * base);
   }
   EXPECT_LE(jump[0], 1.5 * base) << "uv frame";
   EXPECT_LE(jump[1], 1.5 * base) << "gltf frame";
@@ -213,7 +214,11 @@ TEST(NumericsTangentFrame, NormalTangentMirrorTest) {
 
   // Bumps: connected regions where the bumped normal leans more than 8 degrees.
   std::vector<int> label(size_t(w) * size_t(h), -1);
-  struct Blob { double sx = 0, sy = 0; int n = 0; std::vector<int> pixels; };
+  struct Blob {
+    double sx = 0, sy = 0;
+    int n = 0;
+    std::vector<int> pixels;
+  };
   std::vector<Blob> blobs;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
@@ -281,9 +286,10 @@ TEST(NumericsTangentFrame, NormalTangentMirrorTest) {
   double mean = 0.0;
   for (double d : diffs) mean += d;
   mean /= double(diffs.size());
-  std::printf("[numerics] NormalTangentMirrorTest, uv (TANGENT stripped) vs gltf bumped normals: mean %.3f, "
-              "99th percentile %.3f, 99.9th %.3f, max %.2f deg\n",
-              mean, p99, p999, diffs.back());
+  std::printf(
+      "[numerics] NormalTangentMirrorTest, uv (TANGENT stripped) vs gltf bumped normals: mean %.3f, "
+      "99th percentile %.3f, 99.9th %.3f, max %.2f deg\n",
+      mean, p99, p999, diffs.back());
   EXPECT_LE(p99, 2.0);
   EXPECT_LE(mean, 0.5);
 }
@@ -346,9 +352,10 @@ TEST(NumericsNormals, InterpolatedNormalIsNormalisedFirst) {
         worst = std::max(worst, angleDeg(a.dir(x, y), want));
         worst_unnormalised = std::max(worst_unnormalised, angleDeg(wrong, want));
       }
-    std::printf("[numerics] interpolated normal of length 0.5..1, %s frame: reflection error %.3f deg "
-                "(unnormalised it would be %.1f deg)\n",
-                frame == TangentFrameRequest::Worksheet ? "worksheet" : "uv", worst, worst_unnormalised);
+    std::printf(
+        "[numerics] interpolated normal of length 0.5..1, %s frame: reflection error %.3f deg "
+        "(unnormalised it would be %.1f deg)\n",
+        frame == TangentFrameRequest::Worksheet ? "worksheet" : "uv", worst, worst_unnormalised);
     EXPECT_LE(worst, 0.5);
     EXPECT_GT(worst_unnormalised, 5.0);
   }
@@ -359,8 +366,7 @@ TEST(NumericsNormals, InterpolatedNormalIsNormalisedFirst) {
 TEST(NumericsNormals, ZeroAndNanNormalsGiveNoNan) {
   const float nan = std::nanf("");
   const Image map = constantImage(tiltedTexel(30.0));
-  const glm::vec3 bad[][2] = {{{0, 0, 0}, {0, 0, 0}}, {{nan, nan, nan}, {nan, nan, nan}}, {{0, 0, 0}, {0, 0, 1}},
-                              {{1e-30f, 0, 0}, {0, 0, 1e-30f}}};
+  const glm::vec3 bad[][2] = {{{0, 0, 0}, {0, 0, 0}}, {{nan, nan, nan}, {nan, nan, nan}}, {{0, 0, 0}, {0, 0, 1}}, {{1e-30f, 0, 0}, {0, 0, 1e-30f}}};
   for (const auto& normals : bad)
     for (const Image* m : {static_cast<const Image*>(nullptr), &map})
       for (TangentFrameRequest frame : {TangentFrameRequest::Worksheet, TangentFrameRequest::Uv, TangentFrameRequest::Gltf})
@@ -535,9 +541,10 @@ TEST(NumericsLargeOffset, MirrorBallAt1e5) {
         float_world = std::max(float_world, angleDeg(r, want));
       }
   }
-  std::printf("[numerics] mirror ball at 1e5: reflection vs the same ball at the origin %.4f deg, vs the exact sphere "
-              "%.3f deg (%d px); float world coordinates would give %.3f deg\n",
-              vs_origin, vs_exact, n, float_world);
+  std::printf(
+      "[numerics] mirror ball at 1e5: reflection vs the same ball at the origin %.4f deg, vs the exact sphere "
+      "%.3f deg (%d px); float world coordinates would give %.3f deg\n",
+      vs_origin, vs_exact, n, float_world);
   EXPECT_LT(vs_origin, 0.1);
   EXPECT_LT(vs_exact, 0.5);
 }
@@ -682,9 +689,10 @@ TEST(NumericsTextures, NormalMapSeamShowsNoWrongMipLine) {
       good = std::max(good, angleDeg(seam_in_view.dir(x, y), seam_behind.dir(x, y)));
       if (wrapped.covered(x, y)) bad = std::max(bad, angleDeg(wrapped.dir(x, y), seam_behind.dir(x, y)));
     }
-  std::printf("[numerics] normal-map seam seen head-on vs the same surface with the seam behind: max %.3f deg "
-              "(a mesh whose seam triangle wraps u: %.1f deg)\n",
-              good, bad);
+  std::printf(
+      "[numerics] normal-map seam seen head-on vs the same surface with the seam behind: max %.3f deg "
+      "(a mesh whose seam triangle wraps u: %.1f deg)\n",
+      good, bad);
   EXPECT_LE(good, 3.0);  // float rounding of the rebuilt vertices on a 2-texel checker
   EXPECT_GT(bad, 10.0) << "the comparison must see a wrong-mip line";
 }
@@ -722,9 +730,11 @@ TEST(NumericsNanAudit, SamplesAndExtremesHaveNoNanOrInf) {
   // Extreme cameras on the worksheet sample: near 1e-6 / far 1e9, infinite far, fov 179.9
   // and 0.01 degrees, aspect 1e-4 / 1e4 (as 1 x 200 and 200 x 1 pixel views, rounded).
   Scene ws = test::loadSource("samples/worksheet/worksheet.gltf");
-  struct Cam { double fov, znear, zfar; int w, h; } cams[] = {
-      {45, 1e-6, 1e9, 64, 64}, {45, 0.1, 0.0, 64, 64}, {179.9, 0.1, 100, 64, 64},
-      {0.01, 0.1, 100, 64, 64}, {45, 0.1, 100, 1, 200}, {45, 0.1, 100, 200, 1}};
+  struct Cam {
+    double fov, znear, zfar;
+    int w, h;
+  } cams[] = {
+      {45, 1e-6, 1e9, 64, 64}, {45, 0.1, 0.0, 64, 64}, {179.9, 0.1, 100, 64, 64}, {0.01, 0.1, 100, 64, 64}, {45, 0.1, 100, 1, 200}, {45, 0.1, 100, 200, 1}};
   for (const Cam& c : cams)
     for (AuditOutput out : {AuditOutput::LinearColor, AuditOutput::Reflection}) {
       const CameraPose pose = lookAt({0.3, 0.2, 3}, {0, 0, 0}, {0, 1, 0}, c.fov, c.znear, c.zfar);

@@ -46,7 +46,8 @@ FrameColumns runShader(const std::vector<glm::vec3>& normals) {
   const std::string fs =
       "#version 330 core\nuniform sampler2D u_normals;\n"
       "layout(location = 0) out vec4 o_b1;\nlayout(location = 1) out vec4 o_b2;\n"
-      "layout(location = 2) out vec4 o_b3;\n" + fn +
+      "layout(location = 2) out vec4 o_b3;\n" +
+      fn +
       "void main() {\n"
       "  vec3 n = texelFetch(u_normals, ivec2(gl_FragCoord.xy), 0).xyz;\n"
       "  o_b1 = vec4(rotate_to_normal(n, vec3(1.0, 0.0, 0.0)), 1.0);\n"
@@ -54,7 +55,8 @@ FrameColumns runShader(const std::vector<glm::vec3>& normals) {
       "  o_b3 = vec4(rotate_to_normal(n, vec3(0.0, 0.0, 1.0)), 1.0);\n}\n";
   std::string err;
   const GLuint prog = linkProgram(vs, fs, &err);
-  if (!prog) ADD_FAILURE() << err << "\n" << fs;
+  if (!prog) ADD_FAILURE() << err << "\n"
+                           << fs;
 
   std::vector<float> texels(size_t(width) * size_t(height) * 4, 0.0f);
   for (size_t i = 0; i < normals.size(); ++i)
@@ -89,7 +91,8 @@ FrameColumns runShader(const std::vector<glm::vec3>& normals) {
   for (int i = 0; i < 3; ++i) {
     glReadBuffer(GLenum(GL_COLOR_ATTACHMENT0 + i));
     glReadPixels(0, 0, width, height, GL_RGBA, GL_FLOAT, px.data());
-    std::vector<glm::vec3>& col = i == 0 ? out.b1 : i == 1 ? out.b2 : out.b3;
+    std::vector<glm::vec3>& col = i == 0 ? out.b1 : i == 1 ? out.b2
+                                                           : out.b3;
     for (size_t k = 0; k < normals.size(); ++k) col.emplace_back(px[4 * k], px[4 * k + 1], px[4 * k + 2]);
   }
   EXPECT_EQ(glGetError(), GLenum(GL_NO_ERROR));
@@ -154,8 +157,7 @@ TEST(NumericsShader, UniformNormalsAndSouthCap) {
 
 TEST(NumericsShader, MapsZToNormalWithOrthonormalFrame) {
   ASSERT_TRUE(test::ensureContext());
-  const std::vector<glm::vec3> normals = {{0, 0, 1}, {0, 0, -1}, {1, 0, 0}, {0, -1, 0}, {0.48f, 0.6f, 0.64f},
-                                          {0.48f, -0.6f, -0.64f}};
+  const std::vector<glm::vec3> normals = {{0, 0, 1}, {0, 0, -1}, {1, 0, 0}, {0, -1, 0}, {0.48f, 0.6f, 0.64f}, {0.48f, -0.6f, -0.64f}};
   const FrameColumns f = runShader(normals);
   ASSERT_EQ(f.b3.size(), normals.size());
   for (size_t i = 0; i < normals.size(); ++i) {

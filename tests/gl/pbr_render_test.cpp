@@ -300,8 +300,8 @@ TEST(PbrNanAudit, EveryVariantAndExtreme) {
   const Environment black = functionEnvironment([](glm::dvec3) { return glm::vec3(0.0f); });
   const float nan = std::nanf("");
   Primitive bad = uvSphere(16, 8);
-  for (size_t i = 0; i < bad.normals.size(); i += 3) bad.normals[i] = glm::vec3(0.0f);   // zero-length normals
-  for (size_t i = 1; i < bad.normals.size(); i += 7) bad.normals[i] = glm::vec3(nan);    // NaN normals
+  for (size_t i = 0; i < bad.normals.size(); i += 3) bad.normals[i] = glm::vec3(0.0f);  // zero-length normals
+  for (size_t i = 1; i < bad.normals.size(); i += 7) bad.normals[i] = glm::vec3(nan);  // NaN normals
   Primitive colored = uvSphere(16, 8);
   colored.colors0.assign(colored.positions.size(), glm::vec4(0.5f, 1.0f, 0.25f, 1.0f));
   const Image mr = constantImage({0, 255, 255}), occ = constantImage({0, 0, 0}), half = constantImage({128, 128, 255});
@@ -311,7 +311,8 @@ TEST(PbrNanAudit, EveryVariantAndExtreme) {
         for (int variant = 0; variant < 4; ++variant) {
           Material m = material(metallic, roughness);
           std::vector<Image> images;
-          Primitive prim = variant == 1 ? bad : variant == 2 ? colored : uvSphere(16, 8);
+          Primitive prim = variant == 1 ? bad : variant == 2 ? colored
+                                                             : uvSphere(16, 8);
           if (variant == 3) {  // every map: metallicRoughness, occlusion 0, emission, a 0.5 normal texel
             images = {mr, occ, half};
             m.metallic_roughness_texture.image = 0;

@@ -22,8 +22,8 @@ namespace gp {
 namespace {
 
 struct Errors {
-  double mean = 0.0;       // mean |GL - truth| over the RGB channels, 8-bit sRGB levels
-  double p99 = 0.0;        // 99th percentile of the per-pixel largest channel error
+  double mean = 0.0;  // mean |GL - truth| over the RGB channels, 8-bit sRGB levels
+  double p99 = 0.0;  // 99th percentile of the per-pixel largest channel error
   int pixels = 0;
 };
 

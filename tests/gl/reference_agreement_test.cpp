@@ -8,8 +8,8 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "gl_support.h"
-#include "orientation_cases.h"
 #include "metrics.h"
+#include "orientation_cases.h"
 #include "reference/cpu_renderer.h"
 
 namespace gp {

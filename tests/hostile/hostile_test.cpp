@@ -260,23 +260,27 @@ TEST(Hostile, Limits) {
   o = LoadOptions();
   o.limits.buffer_bytes = 64;
   ASSERT_FALSE(load(kDir + "buffer_uri_ok.gltf", o, &scene, &err));
-  EXPECT_EQ(err.message, kDir + "buffer_uri_ok.gltf: buffers[0].uri: cannot read buffer file 'triangle.bin': it is 104 "
-                                "bytes, over the buffer limit of 64 bytes (raise it with --limit buffer=MB)");
+  EXPECT_EQ(err.message, kDir +
+                             "buffer_uri_ok.gltf: buffers[0].uri: cannot read buffer file 'triangle.bin': it is 104 "
+                             "bytes, over the buffer limit of 64 bytes (raise it with --limit buffer=MB)");
   ASSERT_FALSE(load(kDir + "texture_ok.gltf", o, &scene, &err));  // a data: URI buffer
-  EXPECT_EQ(err.message, kDir + "texture_ok.gltf: buffers[0]: the buffer is 104 bytes, over the buffer limit of 64 "
-                                "bytes (raise it with --limit buffer=MB)");
+  EXPECT_EQ(err.message, kDir +
+                             "texture_ok.gltf: buffers[0]: the buffer is 104 bytes, over the buffer limit of 64 "
+                             "bytes (raise it with --limit buffer=MB)");
   o = LoadOptions();
   o.limits.pixels = 15;
   ASSERT_FALSE(load(kDir + "texture_ok.gltf", o, &scene, &err));
-  EXPECT_EQ(err.message, kDir + "texture_ok.gltf: images[0]: image is 4x4 pixels, over the pixels limit of 15 (raise "
-                                "it with --limit pixels=N)");
+  EXPECT_EQ(err.message, kDir +
+                             "texture_ok.gltf: images[0]: image is 4x4 pixels, over the pixels limit of 15 (raise "
+                             "it with --limit pixels=N)");
   o.limits.pixels = 16;
   EXPECT_TRUE(load(kDir + "texture_ok.gltf", o, &scene, &err)) << err.message;
   o = LoadOptions();
   o.limits.decoded_bytes = 200;
   ASSERT_FALSE(load(kDir + "texture_ok.gltf", o, &scene, &err));
-  EXPECT_EQ(err.message, kDir + "texture_ok.gltf: meshes[0].primitives[0]: decoding the scene needs more than the "
-                                "decoded limit of 200 bytes (raise it with --limit decoded=MB)");
+  EXPECT_EQ(err.message, kDir +
+                             "texture_ok.gltf: meshes[0].primitives[0]: decoding the scene needs more than the "
+                             "decoded limit of 200 bytes (raise it with --limit decoded=MB)");
 }
 
 // --- The command line: exit codes, --limit, --timeout and the supervisor.
@@ -292,14 +296,16 @@ TEST(HostileCli, ExitCodesAndMessages) {
   const fs::path d = scratch("codes");
   Result r = run("render " + kDir + "indices_out_of_range.gltf -o " + (d / "a.png").string());
   EXPECT_EQ(r.code, 2);
-  EXPECT_EQ(r.output, kDir + "indices_out_of_range.gltf: accessors[3]: index 7 at position 2 is not below the vertex "
-                             "count 3 of meshes[0].primitives[0]\n");
+  EXPECT_EQ(r.output, kDir +
+                          "indices_out_of_range.gltf: accessors[3]: index 7 at position 2 is not below the vertex "
+                          "count 3 of meshes[0].primitives[0]\n");
   r = run("render " + kDir + "required_extension_unsupported.gltf -o " + (d / "a.png").string());
   EXPECT_EQ(r.code, 5);
   r = run("render " + kDir + "image_unused_broken.gltf --size 16 -o " + (d / "a.png").string());
   EXPECT_EQ(r.code, 0) << r.output;
-  EXPECT_EQ(r.output, "warning: " + kDir + "image_unused_broken.gltf: images[0]: not a PNG, JPEG, WebP, HDR or EXR image "
-                                           "(the image is not used)\n");
+  EXPECT_EQ(r.output, "warning: " + kDir +
+                          "image_unused_broken.gltf: images[0]: not a PNG, JPEG, WebP, HDR or EXR image "
+                          "(the image is not used)\n");
   EXPECT_TRUE(fs::exists(d / "a.png"));
 }
 
@@ -307,14 +313,16 @@ TEST(HostileCli, LimitOption) {
   const fs::path d = scratch("limit");
   Result r = run("render " + kDir + "texture_ok.gltf --limit pixels=0 -o " + (d / "a.png").string());
   EXPECT_EQ(r.code, 1);
-  EXPECT_EQ(r.output, "gltf-preview: --limit pixels=0: expected file=MB, buffer=MB, decoded=MB or pixels=N with a "
-                      "positive whole number (see --help)\n");
+  EXPECT_EQ(r.output,
+            "gltf-preview: --limit pixels=0: expected file=MB, buffer=MB, decoded=MB or pixels=N with a "
+            "positive whole number (see --help)\n");
   r = run("render " + kDir + "texture_ok.gltf --limit size=3 -o " + (d / "a.png").string());
   EXPECT_EQ(r.code, 1);
   r = run("render " + kDir + "texture_ok.gltf --limit file=1,pixels=15 -o " + (d / "a.png").string());
   EXPECT_EQ(r.code, 2);
-  EXPECT_EQ(r.output, kDir + "texture_ok.gltf: images[0]: image is 4x4 pixels, over the pixels limit of 15 (raise it "
-                             "with --limit pixels=N)\n");
+  EXPECT_EQ(r.output, kDir +
+                          "texture_ok.gltf: images[0]: image is 4x4 pixels, over the pixels limit of 15 (raise it "
+                          "with --limit pixels=N)\n");
   r = run("render " + kDir + "image_too_many_pixels.gltf --limit pixels=100000000 -o " + (d / "a.png").string());
   EXPECT_EQ(r.code, 2);  // past the limit, the header-only PNG then fails to decode
   EXPECT_NE(r.output.find("image_too_many_pixels.gltf: images[0]: "), std::string::npos) << r.output;

@@ -66,7 +66,7 @@ TEST(Sandbox, ReadingOutsideTheAssetFolderIsRefused) {
 // output. The filter covers the threads that existed before it (llvmpipe's):
 // SCMP_FLTATR_CTL_TSYNC, hence exec-thread.
 struct Violation {
-  const char* hook;     // GP_TEST_SANDBOX_ESCAPE
+  const char* hook;  // GP_TEST_SANDBOX_ESCAPE
   const char* syscall;  // what the line names
 };
 
@@ -194,8 +194,9 @@ TEST(Sandbox, CameraAllHasNoLandlock) {
   const fs::path d = scratchDir("sandbox", "camera_all");
   auto r = runCli("render " + kSphere + " --camera all --size 16 --sandbox on -o " + (d / "a.png").string());
   EXPECT_EQ(r.code, 3) << r.output;
-  EXPECT_EQ(r.output, kSphere + ": --sandbox on: --camera all writes a file per camera, which the sandbox cannot "
-                                "name before the scene is read (use --sandbox auto or off)\n");
+  EXPECT_EQ(r.output, kSphere +
+                          ": --sandbox on: --camera all writes a file per camera, which the sandbox cannot "
+                          "name before the scene is read (use --sandbox auto or off)\n");
   r = runCli("render " + kSphere + " --camera all --size 16 --timeout 60 -o " + (d / "a.png").string(),
              "GP_TEST_SANDBOX_ESCAPE=exec");
   EXPECT_EQ(r.code, 3) << r.output;

@@ -93,9 +93,12 @@ TEST(Shard, ParsesKOfNAndRefusesTheRest) {
   EXPECT_NE(r.output.find("--skip-unchanged is for render, not info"), std::string::npos) << r.output;
   // --skip-unchanged with --reference or --camera all: exit 1.
   EXPECT_EQ(runCli("render " + kSphere + "/sphere.gltf --skip-unchanged --reference " + kSphere + "/x.png -o " +
-                   (d / "a.png").string()).code, 1);
+                   (d / "a.png").string())
+                .code,
+            1);
   EXPECT_EQ(runCli("render " + kSphere + "/sphere.gltf --skip-unchanged --camera all -o " + (d / "a.png").string())
-                .code, 1);
+                .code,
+            1);
   EXPECT_TRUE(fs::is_empty(d));
 }
 
@@ -231,7 +234,7 @@ TEST(SkipUnchanged, CorruptManifestIsOneLineAndAFullRender) {
                            out.string() + " --report " + rep.string();
   ASSERT_EQ(runCli(base).code, 0);
   for (const std::string& bad : {std::string("{\"entries\": [1, 2"), std::string("[]"), std::string("\x89PNG\0\0", 6),
-                                std::string("{\"entries\": {\"worksheet.png\": 7, \"x\": {\"files\": null}}}")}) {
+                                 std::string("{\"entries\": {\"worksheet.png\": 7, \"x\": {\"files\": null}}}")}) {
     { std::ofstream(out / ".gltf-preview-manifest.json", std::ios::binary) << bad; }
     const auto r = runCli(base, "", "2>&1");
     EXPECT_EQ(r.code, 0) << r.output;
@@ -371,11 +374,10 @@ TEST(Atomic, TemporaryNamesAndStaleOnes) {
 void writeReport(const fs::path& p, int code, const std::string& shard, int files, int failed) {
   nlohmann::json fl = nlohmann::json::array();
   for (int i = 0; i < files; ++i)
-    fl.push_back({{"input", shard + "/" + std::to_string(i)}, {"status", i < failed ? "failed" : "ok"},
-                  {"exit_code", i < failed ? code : 0}});
+    fl.push_back({{"input", shard + "/" + std::to_string(i)}, {"status", i < failed ? "failed" : "ok"}, {"exit_code", i < failed ? code : 0}});
   std::ofstream(p) << nlohmann::json{{"files", fl},
-                                     {"summary", {{"files", files}, {"exit_code", code}, {"shard", shard},
-                                                  {"jobs", 1}, {"total_ms", 10.0}}}}.dump();
+                                     {"summary", {{"files", files}, {"exit_code", code}, {"shard", shard}, {"jobs", 1}, {"total_ms", 10.0}}}}
+                          .dump();
 }
 
 TEST(ReportMerge, TotalsAndTheMostSevereCode) {

@@ -12,9 +12,9 @@
 namespace gp::test {
 
 struct CliResult {
-  int code = -1;          // exit status, or 128 + the signal that ended it
+  int code = -1;  // exit status, or 128 + the signal that ended it
   bool signaled = false;  // a signal ended it
-  std::string output;     // what the redirection sent to the pipe
+  std::string output;  // what the redirection sent to the pipe
 };
 
 // Runs `env BINARY args redirect`. `env` is prepended as shell variable assignments

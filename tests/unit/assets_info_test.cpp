@@ -19,7 +19,8 @@ nlohmann::json parse(const Result& r) {
   try {
     return nlohmann::json::parse(r.output);
   } catch (const std::exception& e) {
-    ADD_FAILURE() << "not JSON: " << e.what() << "\n" << r.output;
+    ADD_FAILURE() << "not JSON: " << e.what() << "\n"
+                  << r.output;
     return {};
   }
 }

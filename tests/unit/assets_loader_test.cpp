@@ -81,7 +81,7 @@ TEST(AssetsQuantization, IntegerPositionsNormalizedNormalsAndTexcoords) {
   EXPECT_EQ(p.positions[1], glm::vec3(100, -100, 0));
   EXPECT_EQ(p.positions[3], glm::vec3(-100, 100, 0));
   for (const auto& n : p.normals) EXPECT_EQ(n, glm::vec3(0, 0, 1));  // BYTE 127 normalized
-  EXPECT_NEAR(p.texcoords0[1].x, 1.0f, 1e-6f);                        // USHORT 65535 normalized
+  EXPECT_NEAR(p.texcoords0[1].x, 1.0f, 1e-6f);  // USHORT 65535 normalized
   EXPECT_NEAR(p.texcoords0[1].y, 1.0f, 1e-6f);
   const BoundingSphere b = worldBoundingSphere(s);
   EXPECT_NEAR(b.radius, std::sqrt(2.0), 1e-6);
@@ -221,8 +221,8 @@ TEST(AssetsMaterials, DoubleSidedAlphaModesAndUnlit) {
 TEST(AssetsMaterials, SamplerFieldsReachTheTextureRef) {
   const Scene s = load("samplers.gltf");
   const Sampler& m = s.materials[0].base_color_texture.sampler;
-  EXPECT_EQ(m.wrap_s, 0x8370);      // MIRRORED_REPEAT
-  EXPECT_EQ(m.wrap_t, 0x812F);      // CLAMP_TO_EDGE
+  EXPECT_EQ(m.wrap_s, 0x8370);  // MIRRORED_REPEAT
+  EXPECT_EQ(m.wrap_t, 0x812F);  // CLAMP_TO_EDGE
   EXPECT_EQ(m.min_filter, 0x2700);  // NEAREST_MIPMAP_NEAREST
   EXPECT_EQ(m.mag_filter, 0x2600);  // NEAREST
   const Sampler& p = s.materials[1].base_color_texture.sampler;

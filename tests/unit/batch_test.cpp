@@ -48,10 +48,16 @@ TEST(Batch, ReusesTheContextAndCompiledVariants) {
   fs::copy(GP_SOURCE_DIR "/samples/worksheet", d / "in" / "sub" / "d_worksheet");
   std::string out;
   ASSERT_EQ(run("render " + (d / "in/a_worksheet/worksheet.gltf").string() + " --size 32 --timings -o " +
-                    (d / "w.png").string(), &out), 0) << out;
+                    (d / "w.png").string(),
+                &out),
+            0)
+      << out;
   const nlohmann::json one = timingsOf(out);
   ASSERT_EQ(run("render " + (d / "in/sub/c_builtin/sphere.gltf").string() + " --size 32 --timings -o " +
-                    (d / "s.png").string(), &out), 0) << out;
+                    (d / "s.png").string(),
+                &out),
+            0)
+      << out;
   const nlohmann::json other = timingsOf(out);
   EXPECT_EQ(one["gl_contexts"], 1);
   EXPECT_EQ(one["images_decoded"], 7);  // the normal map and six faces

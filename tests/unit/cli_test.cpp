@@ -120,7 +120,9 @@ TEST(Cli, ReferenceMismatchWritesActualAndDiff) {
   // The same render against its own baseline passes and writes no difference image.
   fs::remove(d / "out.diff.png");
   EXPECT_EQ(run("render " + scene + " --part 3 --ssaa 1 -o " + (d / "out.png").string() + " --reference " +
-                gp::test::sourcePath("tests/baselines/worksheet_part3.png")).code, 0);
+                gp::test::sourcePath("tests/baselines/worksheet_part3.png"))
+                .code,
+            0);
   EXPECT_FALSE(fs::exists(d / "out.diff.png"));
 }
 
@@ -147,8 +149,7 @@ TEST(Cli, CameraAllNamesEachCamera) {
   const double fov = 0.7853981634;
   g["cameras"] = {{{"type", "perspective"}, {"perspective", {{"yfov", fov}, {"znear", 0.1}, {"zfar", 100.0}}}},
                   {{"type", "perspective"}, {"perspective", {{"yfov", fov}, {"znear", 0.1}, {"zfar", 100.0}}}}};
-  g["nodes"] = {g["nodes"][0], {{"camera", 0}, {"translation", {0.0, 0.0, 3.0}}},
-                {{"camera", 1}, {"translation", {0.0, 0.0, 6.0}}}};
+  g["nodes"] = {g["nodes"][0], {{"camera", 0}, {"translation", {0.0, 0.0, 3.0}}}, {{"camera", 1}, {"translation", {0.0, 0.0, 6.0}}}};
   g["scenes"][0]["nodes"] = {0, 1, 2};
   std::ofstream(d / "two.gltf") << g.dump();
   const int size = 128;

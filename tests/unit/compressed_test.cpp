@@ -135,14 +135,16 @@ TEST(Compressed, BasisuRefusedWhenRequiredAndFallsBackWithOneWarning) {
   EXPECT_FALSE(loadScene(kDir + "checker_basisu_required.gltf", LoadOptions(), &s, &e));
   EXPECT_EQ(e.status, LoadStatus::Unsupported);
   EXPECT_NE(e.message.find("extensionsRequired: required extension KHR_texture_basisu is not supported (KTX2"),
-            std::string::npos) << e.message;
+            std::string::npos)
+      << e.message;
   const Scene f = loadOk(kDir + "checker_basisu.gltf");
   EXPECT_EQ(f.materials.at(0).base_color_texture.image, 0);
   EXPECT_FALSE(f.images[0].pixels8.empty());
   ASSERT_EQ(f.warnings.size(), 1u) << f.warnings[1];
   EXPECT_NE(f.warnings[0].find("KHR_texture_basisu (KTX2) is not decoded"), std::string::npos) << f.warnings[0];
   const auto r = test::runCli("render " + kDir + "checker_basisu_required.gltf -o " +
-                              (fs::path(GP_BINARY_DIR) / "basisu.png").string(), "", "2>&1");
+                                  (fs::path(GP_BINARY_DIR) / "basisu.png").string(),
+                              "", "2>&1");
   EXPECT_EQ(r.code, 5) << r.output;
 }
 
@@ -200,7 +202,9 @@ TEST(Compressed, DecodedBytesCountAgainstTheLimit) {
   LoadError e;
   EXPECT_FALSE(loadText("sphere_meshopt.gltf", readText(kDir + "sphere_meshopt.gltf"), &s, &e, o));
   EXPECT_NE(e.message.find("bufferViews[1].extensions.EXT_meshopt_compression: decoding it needs more than the "
-                           "decoded limit of 20000 bytes"), std::string::npos) << e.message;
+                           "decoded limit of 20000 bytes"),
+            std::string::npos)
+      << e.message;
   o.limits.pixels = 3;  // the checker is 2x2
   o.limits.decoded_bytes = LoadLimits().decoded_bytes;
   EXPECT_FALSE(loadText("checker_webp_only.gltf", readText(kDir + "checker_webp_only.gltf"), &s, &e, o));
@@ -218,7 +222,8 @@ TEST(Compressed, AFallbackBufferIsNeverRead) {
   text = replaced(text, "\"bufferViews\":[", "\"bufferViews\":[{\"buffer\":1,\"byteLength\":4},");
   EXPECT_FALSE(loadText("sphere_meshopt.gltf", text, &s, &e));
   EXPECT_NE(e.message.find("bufferViews[0].buffer: buffers[1] is an EXT_meshopt_compression fallback buffer"),
-            std::string::npos) << e.message;
+            std::string::npos)
+      << e.message;
 }
 
 std::string base64(const std::vector<unsigned char>& d) {
@@ -274,15 +279,21 @@ TEST(Compressed, MeshoptExponentialQuaternionAndIndicesModes) {
   const std::string gltf =
       "{\"asset\":{\"version\":\"2.0\"},\"extensionsUsed\":[\"EXT_meshopt_compression\",\"KHR_mesh_quantization\"],"
       "\"extensionsRequired\":[\"EXT_meshopt_compression\",\"KHR_mesh_quantization\"],"
-      "\"buffers\":[{\"byteLength\":" + std::to_string(data.size()) + ",\"uri\":\"data:application/octet-stream;base64," +
-      base64(data) + "\"},{\"byteLength\":92,\"extensions\":{\"EXT_meshopt_compression\":{\"fallback\":true}}}],"
+      "\"buffers\":[{\"byteLength\":" +
+      std::to_string(data.size()) + ",\"uri\":\"data:application/octet-stream;base64," +
+      base64(data) +
+      "\"},{\"byteLength\":92,\"extensions\":{\"EXT_meshopt_compression\":{\"fallback\":true}}}],"
       "\"bufferViews\":["
       "{\"buffer\":1,\"byteOffset\":0,\"byteLength\":48,\"byteStride\":12,\"extensions\":" +
-      ext(pos_at, pos_c.size(), 12, 4, "ATTRIBUTES", "EXPONENTIAL") + "},"
+      ext(pos_at, pos_c.size(), 12, 4, "ATTRIBUTES", "EXPONENTIAL") +
+      "},"
       "{\"buffer\":1,\"byteOffset\":48,\"byteLength\":32,\"byteStride\":8,\"extensions\":" +
-      ext(tan_at, tan_c.size(), 8, 4, "ATTRIBUTES", "QUATERNION") + "},"
-      "{\"buffer\":1,\"byteOffset\":80,\"byteLength\":12,\"extensions\":" + ext(idx_at, idx_c.size(), 2, 6, "INDICES", "NONE") +
-      "},{\"buffer\":0,\"byteOffset\":" + std::to_string(nrm_at) + ",\"byteLength\":48}],"
+      ext(tan_at, tan_c.size(), 8, 4, "ATTRIBUTES", "QUATERNION") +
+      "},"
+      "{\"buffer\":1,\"byteOffset\":80,\"byteLength\":12,\"extensions\":" +
+      ext(idx_at, idx_c.size(), 2, 6, "INDICES", "NONE") +
+      "},{\"buffer\":0,\"byteOffset\":" + std::to_string(nrm_at) +
+      ",\"byteLength\":48}],"
       "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":4,\"type\":\"VEC3\"},"
       "{\"bufferView\":1,\"componentType\":5122,\"normalized\":true,\"count\":4,\"type\":\"VEC4\"},"
       "{\"bufferView\":2,\"componentType\":5123,\"count\":6,\"type\":\"SCALAR\"},"

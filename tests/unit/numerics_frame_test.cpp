@@ -16,7 +16,8 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kU = 1.0 / 16777216.0;  // 2^-24, the unit roundoff of float32
 
 // GLSL sign(): -1, 0 or +1.
-float glslSign(float x) { return x > 0.0f ? 1.0f : x < 0.0f ? -1.0f : 0.0f; }
+float glslSign(float x) { return x > 0.0f ? 1.0f : x < 0.0f ? -1.0f
+                                                            : 0.0f; }
 
 // The port of shaders/preview.frag's rotate_to_normal, float32 throughout. `worksheet_sign`
 // selects the worksheet's sign(n.z + 1.0e-12) (the float literal: in double the sum is never

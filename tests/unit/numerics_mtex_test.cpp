@@ -32,8 +32,7 @@ glm::dvec3 analyticDirection(const CameraPose& pose, double aspect, double x, do
   return glm::dmat3(pose.world) * cam;
 }
 
-const glm::vec4 kClipPoints[] = {{-1, -1, 0.999f, 1}, {1, -1, 0.999f, 1}, {-1, 1, 0.999f, 1}, {1, 1, 0.999f, 1},
-                                 {0, 0, 0.999f, 1},   {1, 0, 0.999f, 1},  {0, -1, 0.999f, 1}, {0.3f, -0.7f, 0.999f, 1}};
+const glm::vec4 kClipPoints[] = {{-1, -1, 0.999f, 1}, {1, -1, 0.999f, 1}, {-1, 1, 0.999f, 1}, {1, 1, 0.999f, 1}, {0, 0, 0.999f, 1}, {1, 0, 0.999f, 1}, {0, -1, 0.999f, 1}, {0.3f, -0.7f, 0.999f, 1}};
 
 TEST(NumericsMtex, IndependentOfTheEyePosition) {
   CameraPose a;
@@ -83,9 +82,12 @@ struct Extreme {
 
 TEST(NumericsMtex, FloatDirectionErrorAtExtremes) {
   const Extreme cases[] = {
-      {"near 1e-6 far 1e9", 60.0, 1.0, 1e-6, 1e9}, {"infinite far", 60.0, 1.0, 1e-3, 0.0},
-      {"fov 0.01 deg", 0.01, 1.0, 0.1, 100.0},    {"fov 179.9 deg", 179.9, 1.0, 0.1, 100.0},
-      {"aspect 1e-4", 60.0, 1e-4, 0.1, 100.0},    {"aspect 1e4", 60.0, 1e4, 0.1, 100.0},
+      {"near 1e-6 far 1e9", 60.0, 1.0, 1e-6, 1e9},
+      {"infinite far", 60.0, 1.0, 1e-3, 0.0},
+      {"fov 0.01 deg", 0.01, 1.0, 0.1, 100.0},
+      {"fov 179.9 deg", 179.9, 1.0, 0.1, 100.0},
+      {"aspect 1e-4", 60.0, 1e-4, 0.1, 100.0},
+      {"aspect 1e4", 60.0, 1e4, 0.1, 100.0},
       {"all at once", 179.9, 1e4, 1e-6, 0.0},
   };
   const glm::dmat4 rotated = glm::rotate(glm::translate(glm::dmat4(1.0), glm::dvec3(1e5, 2.0, -3e4)), 2.1,

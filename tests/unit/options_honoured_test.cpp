@@ -76,8 +76,8 @@ TEST(OptionsHonoured, TonemapClampIsTheEncodesClamp) {
 }
 
 struct Refused {
-  const char* args;     // after `render SCENE`
-  int code;             // cli.md
+  const char* args;  // after `render SCENE`
+  int code;  // cli.md
   const char* message;  // names the option
 };
 

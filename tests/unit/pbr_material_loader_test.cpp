@@ -37,9 +37,15 @@ std::string gltf(const std::string& material, const std::string& extensions = ""
          "\"scene\": 0, \"scenes\": [{\"nodes\": [0]}], \"nodes\": [{\"mesh\": 0}],"
          "\"meshes\": [{\"primitives\": [{\"attributes\": {\"POSITION\": 0, \"NORMAL\": 1, \"TEXCOORD_0\": 2, "
          "\"COLOR_0\": 3}, \"material\": 0}]}],"
-         "\"materials\": [" + material + "],"
-         "\"textures\": [" + textures + "], \"images\": [" + images + "],"
-         "\"buffers\": [{\"uri\": \"" + kBuffer + "\", \"byteLength\": 108}],"
+         "\"materials\": [" +
+         material +
+         "],"
+         "\"textures\": [" +
+         textures + "], \"images\": [" + images +
+         "],"
+         "\"buffers\": [{\"uri\": \"" +
+         kBuffer +
+         "\", \"byteLength\": 108}],"
          "\"bufferViews\": [{\"buffer\": 0, \"byteOffset\": 0, \"byteLength\": 36}, {\"buffer\": 0, \"byteOffset\": 36, "
          "\"byteLength\": 36}, {\"buffer\": 0, \"byteOffset\": 72, \"byteLength\": 24}, {\"buffer\": 0, \"byteOffset\": 96, "
          "\"byteLength\": 12, \"byteStride\": 4}],"
@@ -163,8 +169,9 @@ TEST(PbrMaterialLoader, UnmodelledMaterialExtensionsAreRefusedWhenRequired) {
   // emissive_strength and unlit are modelled: required, they load.
   gp::Scene s;
   gp::LoadError e;
-  EXPECT_TRUE(load(gltf(kAllMaps, "\"extensionsUsed\": [\"KHR_materials_emissive_strength\"], \"extensionsRequired\": "
-                                  "[\"KHR_materials_emissive_strength\"],"),
+  EXPECT_TRUE(load(gltf(kAllMaps,
+                        "\"extensionsUsed\": [\"KHR_materials_emissive_strength\"], \"extensionsRequired\": "
+                        "[\"KHR_materials_emissive_strength\"],"),
                    shading(gp::Shading::Pbr), &s, &e))
       << e.message;
 }

@@ -88,9 +88,10 @@ TEST(PbrReference, WhiteFurnace) {
           }
         }
       }
-  std::printf("furnace: |MIS - quadrature| %.4f (n.v >= 0.3), %.4f (n.v 0.1); brightest metal %.6f, "
-              "dielectric at normal incidence %.6f\n",
-              worst, worst_grazing, brightest_metal, brightest_dielectric_normal);
+  std::printf(
+      "furnace: |MIS - quadrature| %.4f (n.v >= 0.3), %.4f (n.v 0.1); brightest metal %.6f, "
+      "dielectric at normal incidence %.6f\n",
+      worst, worst_grazing, brightest_metal, brightest_dielectric_normal);
 }
 
 // A sky lit from above with a bright band, a coloured base: the estimate converges to the

@@ -15,13 +15,20 @@ namespace gp {
 namespace {
 
 const char* const kLitSamples[] = {
-    "samples/worksheet/worksheet.gltf",         "samples/nissibeach/nissibeach.gltf",
-    "samples/rough/rough.gltf",                 "tests/data/orientation/orientation.gltf",
-    "samples/pbr/pbr_dielectric_r000.gltf",     "samples/pbr/pbr_dielectric_r025.gltf",
-    "samples/pbr/pbr_dielectric_r050.gltf",     "samples/pbr/pbr_dielectric_r075.gltf",
-    "samples/pbr/pbr_dielectric_r100.gltf",     "samples/pbr/pbr_metal_r000.gltf",
-    "samples/pbr/pbr_metal_r025.gltf",          "samples/pbr/pbr_metal_r050.gltf",
-    "samples/pbr/pbr_metal_r075.gltf",          "samples/pbr/pbr_metal_r100.gltf",
+    "samples/worksheet/worksheet.gltf",
+    "samples/nissibeach/nissibeach.gltf",
+    "samples/rough/rough.gltf",
+    "tests/data/orientation/orientation.gltf",
+    "samples/pbr/pbr_dielectric_r000.gltf",
+    "samples/pbr/pbr_dielectric_r025.gltf",
+    "samples/pbr/pbr_dielectric_r050.gltf",
+    "samples/pbr/pbr_dielectric_r075.gltf",
+    "samples/pbr/pbr_dielectric_r100.gltf",
+    "samples/pbr/pbr_metal_r000.gltf",
+    "samples/pbr/pbr_metal_r025.gltf",
+    "samples/pbr/pbr_metal_r050.gltf",
+    "samples/pbr/pbr_metal_r075.gltf",
+    "samples/pbr/pbr_metal_r100.gltf",
     "samples/pbr/pbr_spheres.gltf",
 };
 

@@ -10,8 +10,8 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "loader.h"
-#include "reference/cpu_renderer.h"
 #include "orientation_cases.h"
+#include "reference/cpu_renderer.h"
 #include "run_cli.h"
 #include "test_files.h"
 
@@ -362,7 +362,7 @@ TEST(ReferenceRenderer, TransparentBackgroundHasCoverageAlpha) {
     full += img.coverage[i] == 255;
   }
   EXPECT_EQ(img.rgba[3], 0);  // corner: background
-  EXPECT_GT(partial, 20);     // the silhouette is antialiased by the 4 x 4 rays
+  EXPECT_GT(partial, 20);  // the silhouette is antialiased by the 4 x 4 rays
   // Sphere of angular radius asin(1/5) in a 30-degree field: ~pi (64 * tan(asin 0.2) / (2 tan 15))^2.
   const double r_px = 32.0 * std::tan(std::asin(0.2)) / std::tan(glm::radians(15.0));
   EXPECT_NEAR(full + 0.5 * partial, 3.14159 * r_px * r_px, 0.03 * 3.14159 * r_px * r_px);
@@ -390,13 +390,18 @@ TEST(ReferenceRenderer, CommandLineRendersAThirdPartyUvSphere) {
   std::ofstream(dir / "sphere.gltf")
       << R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
   "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1}, "indices": 2}]}],
-  "accessors": [{"bufferView": 0, "componentType": 5126, "count": )" << n << R"(, "type": "VEC3", )" << bounds << R"(},
-                {"bufferView": 1, "componentType": 5126, "count": )" << n << R"(, "type": "VEC3"},
-                {"bufferView": 2, "componentType": 5125, "count": )" << prim.indices.size() << R"(, "type": "SCALAR"}],
-  "bufferViews": [{"buffer": 0, "byteLength": )" << v << R"(}, {"buffer": 0, "byteOffset": )" << v
+  "accessors": [{"bufferView": 0, "componentType": 5126, "count": )"
+      << n << R"(, "type": "VEC3", )" << bounds << R"(},
+                {"bufferView": 1, "componentType": 5126, "count": )"
+      << n << R"(, "type": "VEC3"},
+                {"bufferView": 2, "componentType": 5125, "count": )"
+      << prim.indices.size() << R"(, "type": "SCALAR"}],
+  "bufferViews": [{"buffer": 0, "byteLength": )"
+      << v << R"(}, {"buffer": 0, "byteOffset": )" << v
       << R"(, "byteLength": )" << v << R"(}, {"buffer": 0, "byteOffset": )" << 2 * vbytes << R"(, "byteLength": )"
       << ibytes << R"(}],
-  "buffers": [{"byteLength": )" << 2 * vbytes + ibytes << R"(, "uri": "sphere.bin"}]})";
+  "buffers": [{"byteLength": )"
+      << 2 * vbytes + ibytes << R"(, "uri": "sphere.bin"}]})";
   const std::string out = (dir / "sphere.png").string();
   const test::CliResult r =
       test::runCli("render " + (dir / "sphere.gltf").string() + " --renderer cpu --size 32 --ssaa 1 -o " + out);
@@ -409,7 +414,8 @@ TEST(ReferenceRenderer, CommandLine) {
   const std::string out = std::string(GP_BINARY_DIR) + "/reference_cli_test.png";
   const test::CliResult r = test::runCli(std::string("render ") + GP_SOURCE_DIR +
                                          "/samples/worksheet/worksheet.gltf --renderer cpu --size 32 --ssaa 2"
-                                         " --timings -o " + out);
+                                         " --timings -o " +
+                                         out);
   const std::string& text = r.output;
   EXPECT_EQ(r.code, 0) << text;
   EXPECT_NE(text.find("\"gl_context\": 0,"), std::string::npos) << text;
@@ -424,7 +430,8 @@ TEST(ReferenceRenderer, CommandLine) {
     "bufferViews": [{"buffer": 0, "byteLength": 36}],
     "buffers": [{"byteLength": 36, "uri": "data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}]})";
   const int rc = std::system((std::string(GP_CLI) + " render " + gltf + " --renderer cpu -q -o " +
-                              GP_BINARY_DIR + "/reference_triangle.png 2>/dev/null").c_str());
+                              GP_BINARY_DIR + "/reference_triangle.png 2>/dev/null")
+                                 .c_str());
   EXPECT_EQ(WEXITSTATUS(rc), 5);
 }
 

@@ -16,7 +16,7 @@ namespace gp {
 // link is followed: the temporary file goes beside its target, which the rename replaces.
 // `owner_pid` is the process that will rename it (0: this one).
 struct AtomicTarget {
-  std::string dest;   // the file readers see (a link's target where dest is a link)
+  std::string dest;  // the file readers see (a link's target where dest is a link)
   std::string write;  // the path to write: a temporary file, or dest itself
   bool direct() const { return write == dest; }
 };

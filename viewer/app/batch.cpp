@@ -192,9 +192,9 @@ std::string reportJson(const std::vector<FileRecord>& records, double total_ms, 
   for (const auto& r : records) {
     if (r.exit_code != 0) ++failed;
     else if (r.skipped) ++skipped;
-    const char* status = r.exit_code != 0 ? "failed" : r.skipped ? "skipped" : "ok";
-    nlohmann::json f = {{"input", r.input}, {"output", r.output}, {"status", status},
-                        {"exit_code", r.exit_code}, {"ms", r.ms}, {"worker", r.worker}};
+    const char* status = r.exit_code != 0 ? "failed" : r.skipped ? "skipped"
+                                                                 : "ok";
+    nlohmann::json f = {{"input", r.input}, {"output", r.output}, {"status", status}, {"exit_code", r.exit_code}, {"ms", r.ms}, {"worker", r.worker}};
     if (r.environment_decodes >= 0) f["environment_decodes"] = r.environment_decodes;
     if (r.environment_uploads >= 0) f["environment_uploads"] = r.environment_uploads;
     if (r.shader_variants_compiled >= 0) f["shader_variants_compiled"] = r.shader_variants_compiled;

@@ -24,8 +24,8 @@ struct FileRecord {
   int exit_code = 0;
   double ms = 0.0;
   int worker = 0;  // which worker process rendered it (0 without -j)
-  bool skipped = false;   // --skip-unchanged: its output was up to date, nothing rendered
-  std::string manifest;   // --skip-unchanged: its manifest entry as JSON ("" when none)
+  bool skipped = false;  // --skip-unchanged: its output was up to date, nothing rendered
+  std::string manifest;  // --skip-unchanged: its manifest entry as JSON ("" when none)
   // What the file cost its worker, -1 when unknown (a supervised worker per file): --env
   // environments decoded, cube maps uploaded, shader variants compiled. A worker sharing
   // one --env decodes and uploads it for its first file only.

@@ -80,9 +80,7 @@ std::string sceneInfoJson(const Scene& scene, const Options& options) {
   for (size_t i = 0; i < scene.image_sizes.size(); ++i) {
     // The channels the materials read (kept of an RGB(A) image at decode): "RGBA", "GB", "R".
     const ChannelRun run = channelsRead(scene.materials, int(i));
-    images.push_back({{"index", i}, {"width", scene.image_sizes[i].first}, {"height", scene.image_sizes[i].second},
-                      {"level", i < levels.size() ? levels[i] : 0},
-                      {"channels_read", std::string("RGBA").substr(size_t(run.first), size_t(run.count))}});
+    images.push_back({{"index", i}, {"width", scene.image_sizes[i].first}, {"height", scene.image_sizes[i].second}, {"level", i < levels.size() ? levels[i] : 0}, {"channels_read", std::string("RGBA").substr(size_t(run.first), size_t(run.count))}});
   }
   j["images"] = images;
   j["extensions_used"] = scene.extensions_used;
@@ -90,16 +88,14 @@ std::string sceneInfoJson(const Scene& scene, const Options& options) {
   // What the compression extensions decoded: each object, its bytes in the file and decoded.
   Json compressed = Json::array();
   for (const auto& d : scene.decoded_streams)
-    compressed.push_back({{"extension", d.extension}, {"path", d.path}, {"compressed_bytes", d.compressed_bytes},
-                          {"decoded_bytes", d.decoded_bytes}});
+    compressed.push_back({{"extension", d.extension}, {"path", d.path}, {"compressed_bytes", d.compressed_bytes}, {"decoded_bytes", d.decoded_bytes}});
   j["compressed"] = compressed;
 
   const BoundingSphere sphere = worldBoundingSphere(scene);
   if (sphere.empty) {
     j["bounds"] = nullptr;
   } else {
-    j["bounds"] = {{"min", vec3Json(sphere.min)}, {"max", vec3Json(sphere.max)}, {"center", vec3Json(sphere.center)},
-                   {"radius", sphere.radius}};
+    j["bounds"] = {{"min", vec3Json(sphere.min)}, {"max", vec3Json(sphere.max)}, {"center", vec3Json(sphere.center)}, {"radius", sphere.radius}};
   }
 
   // The variants the renderer compiles for these options (viewer/plan/settings.h).
@@ -126,11 +122,13 @@ std::string sceneInfoJson(const Scene& scene, const Options& options) {
       prims.push_back(e);
     }
   j["part"] = options.part;
-  j["shading"] = settings.shading == Shading::Pbr ? "pbr" : settings.shading == Shading::Worksheet ? "worksheet" : "auto";
+  j["shading"] = settings.shading == Shading::Pbr ? "pbr" : settings.shading == Shading::Worksheet ? "worksheet"
+                                                                                                   : "auto";
   j["primitives"] = prims;
   // The environment the load chose: the file's light, --env (at --env-size), the built-in
   // sky or none.
-  Json env = {{"kind", scene.env_kind == EnvKind::Cube ? "cube" : scene.env_kind == EnvKind::BuiltIn ? "builtin" : "none"}};
+  Json env = {{"kind", scene.env_kind == EnvKind::Cube ? "cube" : scene.env_kind == EnvKind::BuiltIn ? "builtin"
+                                                                                                     : "none"}};
   if (scene.env_kind == EnvKind::Cube && scene.environment) {
     env["source"] = scene.environment->source;
     env["face_size"] = scene.environment->faces[0].width;

@@ -1,13 +1,13 @@
 // gltf-preview: the headless tool (render, thumbnail, compare, info, view).
 // It never links GLFW; `view` execs gltf-preview-view from beside this executable.
-#include <sys/resource.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -20,28 +20,28 @@
 #include <sstream>
 #include <thread>
 
-#include "image.h"
-#include "huge_pages.h"
-#include "info_command.h"
-#include "loader.h"
-#include "metrics.h"
-#include "options.h"
 #include "atomic_write.h"
 #include "batch.h"
 #include "extension.h"
+#include "huge_pages.h"
+#include "image.h"
 #include "image_levels.h"
+#include "info_command.h"
+#include "loader.h"
 #include "manifest.h"
-#include "report_merge.h"
-#include "sandbox.h"
-#include "shader_cache.h"
-#include "supervisor.h"
-#include "platform/headless_context.h"
+#include "metrics.h"
+#include "options.h"
 #include "plan/environment_prep.h"
+#include "platform/headless_context.h"
 #include "prefilter.h"
 #include "reference/cpu_renderer.h"
 #include "render/offscreen.h"
 #include "render/renderer.h"
 #include "render/window_target.h"
+#include "report_merge.h"
+#include "sandbox.h"
+#include "shader_cache.h"
+#include "supervisor.h"
 
 #ifndef GP_VERSION
 #define GP_VERSION "0.0.0"
@@ -241,7 +241,8 @@ std::string stemPath(const std::string& path) {
 
 class Headless {
  public:
-  explicit Headless(const Options& o) : o_(o) {}
+  explicit Headless(const Options& o)
+      : o_(o) {}
 
   int run() {
     const auto t0 = Clock::now();
@@ -425,7 +426,7 @@ class Headless {
       // Landlock names each file a worker may write before the scene is read.
       if (o_.sandbox == "on") {
         std::cerr << first_input << ": --sandbox on: --camera all writes a file per camera, which the sandbox "
-                     "cannot name before the scene is read (use --sandbox auto or off)\n";
+                                    "cannot name before the scene is read (use --sandbox auto or off)\n";
         return false;
       }
       sandbox_.landlock_abi = 0;
@@ -638,16 +639,16 @@ class Headless {
       std::cerr << "gltf-preview: prefiltered environment: "
                 << (info.builtin_baked ? std::string("the built-in sky baked into 128-pixel faces, ") : std::string())
                 << (pi.from_cache ? "read from " + pi.cache_file
-                                  : pi.computed ? (pi.cache_file.empty() ? std::string("computed, not cached")
-                                                                         : "computed, cached in " + pi.cache_file)
-                                                : std::string("the light's own mips"))
+                    : pi.computed ? (pi.cache_file.empty() ? std::string("computed, not cached")
+                                                           : "computed, cached in " + pi.cache_file)
+                                  : std::string("the light's own mips"))
                 << "\n";
     if (*info.irradiance)
       std::cerr << "gltf-preview: irradiance coefficients: "
-                << (std::string(info.irradiance) == "light" ? std::string("the light's irradianceCoefficients")
+                << (std::string(info.irradiance) == "light"   ? std::string("the light's irradianceCoefficients")
                     : std::string(info.irradiance) == "cache" ? "read from " + info.irradiance_cache_file
-                    : info.irradiance_cache_file.empty()       ? std::string("projected from the faces, not cached")
-                                                               : "projected from the faces, cached in " + info.irradiance_cache_file)
+                    : info.irradiance_cache_file.empty()      ? std::string("projected from the faces, not cached")
+                                                              : "projected from the faces, cached in " + info.irradiance_cache_file)
                 << "\n";
     if (info.needs.brdf_table)
       std::cerr << "gltf-preview: BRDF table " << kBrdfTableSize << "x" << kBrdfTableSize << ", " << kBrdfTableSamples
@@ -898,10 +899,10 @@ class Headless {
   Timings timings_;
   SandboxSupport sandbox_;  // what the kernel offers each worker's sandbox
   std::map<std::string, std::string> outputs_;  // a batch's output path of each input
-  bool sampling_warned_ = false;                 // the lowered --ssaa / --msaa warning is given once
-  int owner_pid_ = 0;        // the process that renames temporary outputs (0: the writer)
+  bool sampling_warned_ = false;  // the lowered --ssaa / --msaa warning is given once
+  int owner_pid_ = 0;  // the process that renames temporary outputs (0: the writer)
   bool defer_commit_ = false;  // in a sandboxed worker: the supervisor renames them
-  Manifest manifest_;        // --skip-unchanged: what the output folder's manifests say
+  Manifest manifest_;  // --skip-unchanged: what the output folder's manifests say
   EnvironmentCache env_cache_;  // the --env environments this process decoded
   std::string options_hash_;  // --skip-unchanged: pixelOptionsHash of this run
 };
@@ -939,7 +940,7 @@ int compareCommand(const Options& o) {
     if (opaque(coverage)) coverage = coverageFromAlpha(b);
     if (opaque(coverage)) {
       std::cerr << o.inputs[0] << ": --mask needs coverage: A or B must have transparent pixels "
-                   "(a --background none render)\n";
+                                  "(a --background none render)\n";
       return kInput;
     }
     mask = makeMask(coverage, a.width, a.height, spec);

@@ -120,17 +120,10 @@ std::string pixelOptionsHash(const Options& o, const std::string& version) {
     bg = std::to_string(int(o.background->mode));
     for (int i = 0; i < 3; ++i) bg += "," + std::to_string(o.background->color[i]);
   }
-  const nlohmann::json key = {{"version", version},   {"size", {o.width, o.height}},
-                              {"scene", o.scene},     {"camera", o.camera},
-                              {"part", o.part},       {"env", o.env},
-                              {"background", bg},     {"tangent_frame", int(o.tangent_frame)},
-                              {"msaa", o.msaa},       {"ssaa", o.ssaa},
-                              {"backend", o.backend}, {"renderer", o.renderer},
-                              {"env_size", o.env_size}, {"env_rotate", o.env_rotate},
-                              {"exposure", o.exposure}, {"tonemap", int(o.tone_map)},
-                              {"roughness", o.roughness},
+  const nlohmann::json key = {{"version", version}, {"size", {o.width, o.height}}, {"scene", o.scene}, {"camera", o.camera}, {"part", o.part}, {"env", o.env}, {"background", bg}, {"tangent_frame", int(o.tangent_frame)}, {"msaa", o.msaa}, {"ssaa", o.ssaa}, {"backend", o.backend}, {"renderer", o.renderer}, {"env_size", o.env_size}, {"env_rotate", o.env_rotate}, {"exposure", o.exposure}, {"tonemap", int(o.tone_map)}, {"roughness", o.roughness},
                               // --shading as it resolves (an explicit --part means worksheet).
-                              {"shading", int(renderSettings(o).shading)}, {"spp", o.spp}};
+                              {"shading", int(renderSettings(o).shading)},
+                              {"spp", o.spp}};
   return hex(stableHash(key.dump()));
 }
 

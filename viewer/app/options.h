@@ -13,20 +13,20 @@ namespace gp {
 
 struct Options {
   std::vector<std::string> inputs;
-  std::string output;   // -o FILE
+  std::string output;  // -o FILE
   std::string out_dir;  // --out-dir DIR
   int width = 512, height = 512;
   int scene = -1;
   std::string camera;  // "" = default, "auto", "all", or an index
   int part = 4;
-  std::string env;     // "" = the scene's, "none", or a folder
+  std::string env;  // "" = the scene's, "none", or a folder
   std::optional<Background> background;  // unset: Part 1 #000000, Parts 2-4 env
   TangentFrameRequest tangent_frame = TangentFrameRequest::Auto;
   int msaa = -1;  // -1 = default
   int ssaa = -1;
   std::string reference;
-  double tolerance_level = 5.0;     // in 8-bit levels
-  double tolerance_percent = 0.1;   // share of pixels allowed over it
+  double tolerance_level = 5.0;  // in 8-bit levels
+  double tolerance_percent = 0.1;  // share of pixels allowed over it
   bool timings = false;
   // Safety (docs/limits.md): --limit raises the loader's caps; --timeout bounds each
   // render, run in a supervised worker process (viewer/app/supervisor.h); 0 = none.
@@ -36,21 +36,21 @@ struct Options {
   // given (auto). `on` also parses every file in a worker when there is no --timeout.
   std::string sandbox;
   std::string backend = "auto";  // headless context: auto, osmesa or egl
-  int jobs = 1;                  // -j N: worker processes for a batch
-  std::string report;            // --report FILE: per-file JSON report
-  Shard shard;                   // --shard K/N: this batch task's share (docs/scale.md)
-  bool skip_unchanged = false;   // --skip-unchanged: the output folder's manifest
+  int jobs = 1;  // -j N: worker processes for a batch
+  std::string report;  // --report FILE: per-file JSON report
+  Shard shard;  // --shard K/N: this batch task's share (docs/scale.md)
+  bool skip_unchanged = false;  // --skip-unchanged: the output folder's manifest
   std::string renderer = "gl";  // --renderer gl|cpu: the GL path or the CPU reference
-  std::string mask;             // compare --mask sphere|background|band:N ("" = all pixels)
+  std::string mask;  // compare --mask sphere|background|band:N ("" = all pixels)
   // Environments and HDR (docs/environments.md).
-  int env_size = 0;                  // --env-size N: cube face size of a panorama; 0 = width / 4
-  double env_rotate = 0.0;           // --env-rotate DEG: about +Y, counter-clockwise from above
-  double exposure = 0.0;             // --exposure EV
+  int env_size = 0;  // --env-size N: cube face size of a panorama; 0 = width / 4
+  double env_rotate = 0.0;  // --env-rotate DEG: about +Y, counter-clockwise from above
+  double exposure = 0.0;  // --exposure EV
   ToneMap tone_map = ToneMap::None;  // --tonemap none|clamp|neutral
-  bool roughness = false;            // --roughness: rough metals read a prefiltered environment
-  bool no_cache = false;             // --no-cache: no prefilter cache on disk
-  Shading shading = Shading::Auto;   // --shading auto|worksheet|pbr (an explicit --part: worksheet)
-  int spp = 0;                       // --spp N: CPU reference environment samples per ray; 0 = default
+  bool roughness = false;  // --roughness: rough metals read a prefiltered environment
+  bool no_cache = false;  // --no-cache: no prefilter cache on disk
+  Shading shading = Shading::Auto;  // --shading auto|worksheet|pbr (an explicit --part: worksheet)
+  int spp = 0;  // --spp N: CPU reference environment samples per ray; 0 = default
   int verbosity = 1;  // 0 = -q, 1 = warnings, 2 = -v
   // view only
   std::string screenshot;
@@ -79,9 +79,9 @@ RenderSettings renderSettings(const Options& options);
 // What a front end reads of a scene: the loader's side of the one translation.
 enum class LoadPurpose {
   Render,  // render and thumbnail: what the chosen part and shading read (planLoad), and the
-           // GL path no finer a level than its views can read (image_levels.h)
+  // GL path no finer a level than its views can read (image_levels.h)
   Window,  // the window: what any part or shading reads, since a key can choose each
-  Info,    // info: the headers only (the validation probes every image); nothing decoded
+  Info,  // info: the headers only (the validation probes every image); nothing decoded
 };
 
 // The loader's options for `purpose`: --scene, --env, --env-size and --limit for every front

@@ -90,8 +90,7 @@ int reportCommand(const std::vector<std::string>& args) {
     longest_ms = std::max(longest_ms, ms);
     jobs += s.value("jobs", 1);
     code = worseExitCode(code, s.value("exit_code", 0));
-    parts.push_back({{"report", path}, {"shard", s.value("shard", "")}, {"files", s.value("files", 0)},
-                     {"exit_code", s.value("exit_code", 0)}, {"total_ms", ms}});
+    parts.push_back({{"report", path}, {"shard", s.value("shard", "")}, {"files", s.value("files", 0)}, {"exit_code", s.value("exit_code", 0)}, {"total_ms", ms}});
   }
   // A shard that left no report may have rendered nothing: the merge says so in its code.
   code = worseExitCode(code, merge_code);

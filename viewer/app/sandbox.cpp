@@ -175,7 +175,7 @@ bool addPathRule(int ruleset, const std::string& path, uint64_t file_access, uin
                  std::string* err) {
   const int fd = open(path.c_str(), O_PATH | O_CLOEXEC);
   if (fd < 0) return true;  // nothing there to allow
-  struct stat st{};
+  struct stat st {};
   if (fstat(fd, &st) != 0) {
     *err = errnoText(("Landlock: fstat " + path).c_str());
     close(fd);
@@ -269,7 +269,7 @@ bool applySeccomp(std::string* err) {
   deny(SCMP_SYS(io_uring_enter), "io_uring_enter");
   deny(SCMP_SYS(io_uring_register), "io_uring_register");
 
-  struct sigaction sa{};
+  struct sigaction sa {};
   sa.sa_sigaction = onSigsys;
   sa.sa_flags = SA_SIGINFO;
   sigemptyset(&sa.sa_mask);

@@ -10,14 +10,16 @@
 
 namespace gp {
 
-enum class SandboxMode { Auto, On, Off };
+enum class SandboxMode { Auto,
+                         On,
+                         Off };
 
 // What the running kernel offers. landlock_abi 0: no Landlock (the reason says why).
 struct SandboxSupport {
   int landlock_abi = 0;
   bool seccomp = false;
   std::string landlock_reason;  // "" when available
-  std::string seccomp_reason;   // "" when available
+  std::string seccomp_reason;  // "" when available
   bool complete() const { return landlock_abi > 0 && seccomp; }
   // What is missing, for the warning of --sandbox auto or the refusal of --sandbox on.
   std::string missing() const;

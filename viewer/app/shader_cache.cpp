@@ -43,7 +43,8 @@ std::string chooseShaderCacheDir() {
   if (std::string d = env("MESA_SHADER_CACHE_DIR"); !d.empty()) return d;
   const std::string xdg = env("XDG_CACHE_HOME"), home = env("HOME");
   const std::string mesa_default =
-      !xdg.empty() ? xdg + "/mesa_shader_cache" : !home.empty() ? home + "/.cache/mesa_shader_cache" : "";
+      !xdg.empty() ? xdg + "/mesa_shader_cache" : !home.empty() ? home + "/.cache/mesa_shader_cache"
+                                                                : "";
   if (usable(mesa_default)) return mesa_default;
   if (const std::string project = defaultCacheDir(); !project.empty() && usable(project + "/mesa_shader_cache"))
     return project + "/mesa_shader_cache";

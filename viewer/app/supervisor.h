@@ -12,7 +12,7 @@
 namespace gp {
 
 // Exit codes of cli.md that the supervisor itself produces.
-constexpr int kSupervisorCrash = exit_code::kGl;         // the worker died from a signal
+constexpr int kSupervisorCrash = exit_code::kGl;  // the worker died from a signal
 constexpr int kSupervisorTimeout = exit_code::kTimeout;  // the worker ran past the deadline (killed)
 
 // Forks a worker that runs `work` and exits with its result; waits at most

@@ -13,11 +13,13 @@
 
 namespace gp {
 
-enum class DropKind { Scene, Environment, Rejected };
+enum class DropKind { Scene,
+                      Environment,
+                      Rejected };
 
 struct DropAction {
   DropKind kind = DropKind::Rejected;
-  std::string path;     // the scene file or the environment folder
+  std::string path;  // the scene file or the environment folder
   std::string message;  // why it was rejected, or what else was ignored
 };
 
@@ -34,7 +36,8 @@ std::vector<std::string> sceneDependencies(const std::string& path);
 class ViewDocument {
  public:
   // `base` carries the options every load uses (scene index, which images to decode).
-  explicit ViewDocument(const LoadOptions& base) : base_(base) {}
+  explicit ViewDocument(const LoadOptions& base)
+      : base_(base) {}
 
   // --roughness: every later load prefilters its cube environment with `options` (the light's
   // own mips, the cache, or a GGX prefilter computed here), as `render --roughness` does.

@@ -107,20 +107,24 @@ TangentFrameRequest nextTangentFrame(TangentFrameRequest t) {
   }
 }
 
-
 // Scripted input for tests: what a person would do, applied before the first frame.
 struct ViewScript {
   int resize_w = 0, resize_h = 0;  // --resize WxH (after the first frame)
   std::vector<std::string> drops;  // --drop PATH, each as one drop
-  std::string keys;                // --keys KEYS, pressed in order
-  int until_reloads = 0;           // --until-reloads K
+  std::string keys;  // --keys KEYS, pressed in order
+  int until_reloads = 0;  // --until-reloads K
 };
 
 class Viewer {
  public:
   Viewer(const Options& o, const ViewScript& script)
-      : o_(o), script_(script), resize_w_(script.resize_w), resize_h_(script.resize_h),
-        doc_(loadOptions(o, LoadPurpose::Window)), settings_(renderSettings(o)), bg_(o.background) {
+      : o_(o),
+        script_(script),
+        resize_w_(script.resize_w),
+        resize_h_(script.resize_h),
+        doc_(loadOptions(o, LoadPurpose::Window)),
+        settings_(renderSettings(o)),
+        bg_(o.background) {
     if (o.roughness) {
       PrefilterOptions po;
       if (!o.no_cache) po.cache_dir = defaultCacheDir();
@@ -167,12 +171,12 @@ class Viewer {
   int resize_w_, resize_h_;
   GlfwWindow window_;
   Renderer renderer_;
-  OffscreenTarget target_;   // the picture while it changes: one sample per pixel
+  OffscreenTarget target_;  // the picture while it changes: one sample per pixel
   SupersampledTarget full_;  // the picture at rest: --ssaa / --msaa, as `render` draws it
-  StillPicture still_pic_;   // full_'s picture, presented until the picture changes
-  bool still_ = false;       // still_pic_ holds the picture at rest and is what is presented
+  StillPicture still_pic_;  // full_'s picture, presented until the picture changes
+  bool still_ = false;  // still_pic_ holds the picture at rest and is what is presented
   int still_failed_w_ = 0, still_failed_h_ = 0;  // the size whose full-quality frame failed
-  double still_ms_ = 0;      // the last full-quality frame: draw, read back, upload
+  double still_ms_ = 0;  // the last full-quality frame: draw, read back, upload
   Clock::time_point changed_at_ = Clock::now();
   ViewDocument doc_;
   ViewCamera camera_;
@@ -242,7 +246,8 @@ void Viewer::reportUploads(const char* after) {
   const Renderer::Uploads& u = renderer_.uploads();
   std::ostringstream m;
   m << "uploads after " << after << " (part " << settings_.part << ", shading "
-    << (settings_.shading == Shading::Pbr ? "pbr" : settings_.shading == Shading::Worksheet ? "worksheet" : "auto")
+    << (settings_.shading == Shading::Pbr ? "pbr" : settings_.shading == Shading::Worksheet ? "worksheet"
+                                                                                            : "auto")
     << ", tangents " << tangentName(settings_.tangent_frame) << ", background "
     << (settings_.background.mode == BackgroundMode::Env ? "env" : "colour") << "): meshes " << u.meshes
     << ", vertex attributes " << u.vertex_attributes << ", textures " << u.textures << ", environments "
@@ -321,7 +326,8 @@ void Viewer::updateTitle() {
   t << "gltf-preview - " << (doc_.path().empty() ? "(no scene)" : fs::path(doc_.path()).filename().string())
     << " - part " << settings_.part << " - " << camera_.label() << " - tangents "
     << tangentName(settings_.tangent_frame) << " - shading "
-    << (settings_.shading == Shading::Pbr ? "pbr" : settings_.shading == Shading::Worksheet ? "worksheet" : "auto");
+    << (settings_.shading == Shading::Pbr ? "pbr" : settings_.shading == Shading::Worksheet ? "worksheet"
+                                                                                            : "auto");
   // Which picture is shown, and the time of the last frame of that kind.
   char q[96];
   if (still_)
@@ -445,7 +451,10 @@ void Viewer::present(int w, int h) {
 void Viewer::onKey(int key) {
   const int w = fb_w_, h = fb_h_;
   switch (key) {
-    case '1': case '2': case '3': case '4':
+    case '1':
+    case '2':
+    case '3':
+    case '4':
       settings_.part = key - '0';
       // A part chosen explicitly is the worksheet's, as --part N on the command line.
       if (settings_.shading == Shading::Auto) settings_.shading = Shading::Worksheet;
@@ -479,12 +488,25 @@ void Viewer::onKey(int key) {
       settings_.tangent_frame = nextTangentFrame(settings_.tangent_frame);
       updateSettings();
       break;
-    case 'F': camera_.frame(w, h); pictureChanged(); updateTitle(); break;
-    case 'R': camera_.reset(); pictureChanged(); updateTitle(); break;
-    case 'C': camera_.cycle(); pictureChanged(); updateTitle(); break;
+    case 'F':
+      camera_.frame(w, h);
+      pictureChanged();
+      updateTitle();
+      break;
+    case 'R':
+      camera_.reset();
+      pictureChanged();
+      updateTitle();
+      break;
+    case 'C':
+      camera_.cycle();
+      pictureChanged();
+      updateTitle();
+      break;
     case 'S': screenshot_requested_ = true; break;
     case 'H': std::cout << kKeysText << std::flush; break;
-    case kKeyEscape: case 'Q': window_.requestClose(); break;
+    case kKeyEscape:
+    case 'Q': window_.requestClose(); break;
     default: break;
   }
 }
@@ -577,11 +599,14 @@ int Viewer::run() {
 
   // Scripted resize: after frame 1 the window is resized; the run ends once a frame has been
   // drawn at the new framebuffer size.
-  enum class Resize { None, Pending, Waiting, Done } resize = resize_w_ > 0 ? Resize::Pending : Resize::None;
+  enum class Resize { None,
+                      Pending,
+                      Waiting,
+                      Done } resize = resize_w_ > 0 ? Resize::Pending : Resize::None;
   int frames_at_final_size = 0;
   int frame = 0;
   int shown_w = 0, shown_h = 0;  // the framebuffer size of the last frame
-  bool last_moving = false;      // the last frame drew one sample per pixel
+  bool last_moving = false;  // the last frame drew one sample per pixel
   Clock::time_point last_swap = Clock::now();
   while (!window_.shouldClose()) {
     // At rest nothing is drawn until an event (or a file change, polled) changes the picture.
@@ -633,7 +658,8 @@ int Viewer::run() {
     // Screenshots are of the picture at rest: S waits for it.
     const bool capture = rest && (screenshot_requested_ || (last && !o_.screenshot.empty()));
     const std::string shot_path =
-        !capture ? "" : last && !o_.screenshot.empty() ? o_.screenshot : nextScreenshotPath();
+        !capture ? "" : last && !o_.screenshot.empty() ? o_.screenshot
+                                                       : nextScreenshotPath();
     if (capture) screenshot_requested_ = false;
     std::vector<uint8_t> shot;
     if (capture && !front_readable_) shot = readWindow(WindowBuffer::Back, fb_w_, fb_h_);
@@ -738,7 +764,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   for (const auto& a : args)
     if (a == "-h" || a == "--help") {
-      std::cout << kUsageText << "\n" << kKeysText;
+      std::cout << kUsageText << "\n"
+                << kKeysText;
       return kOk;
     }
   ViewScript script;

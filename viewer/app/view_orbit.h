@@ -71,8 +71,8 @@ class ViewCamera {
   void pan(double dx, double dy, int width, int height);
   void dolly(double steps, int width, int height);
   void frame(int width, int height);  // F
-  void reset();                       // R: back to the camera's own pose
-  void cycle();                       // C: next glTF camera, then auto, then the first again
+  void reset();  // R: back to the camera's own pose
+  void cycle();  // C: next glTF camera, then auto, then the first again
 
   std::string label() const;  // "auto" or "cameras[N]"
   bool moved() const { return moved_; }

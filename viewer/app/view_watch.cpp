@@ -11,7 +11,8 @@ namespace fs = std::filesystem;
 
 namespace gp {
 
-FileWatcher::FileWatcher() : fd_(inotify_init1(IN_NONBLOCK | IN_CLOEXEC)) {}
+FileWatcher::FileWatcher()
+    : fd_(inotify_init1(IN_NONBLOCK | IN_CLOEXEC)) {}
 
 FileWatcher::~FileWatcher() {
   if (fd_ >= 0) close(fd_);

@@ -26,7 +26,7 @@ class FileWatcher {
 
  private:
   int fd_ = -1;
-  std::map<int, std::string> folders_;          // watch descriptor -> folder
+  std::map<int, std::string> folders_;  // watch descriptor -> folder
   std::set<std::pair<std::string, std::string>> files_;  // (folder, file name)
 };
 

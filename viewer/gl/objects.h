@@ -12,8 +12,10 @@ template <void (*Delete)(GLuint)>
 class Name {
  public:
   Name() = default;
-  explicit Name(GLuint id) : id_(id) {}
-  Name(Name&& o) noexcept : id_(std::exchange(o.id_, 0)) {}
+  explicit Name(GLuint id)
+      : id_(id) {}
+  Name(Name&& o) noexcept
+      : id_(std::exchange(o.id_, 0)) {}
   Name& operator=(Name&& o) noexcept {
     if (this != &o) {
       reset();
@@ -49,10 +51,30 @@ using Framebuffer = Name<deleteFramebuffer>;
 using Renderbuffer = Name<deleteRenderbuffer>;
 using Program = Name<deleteProgram>;
 
-inline Buffer makeBuffer() { GLuint id = 0; glGenBuffers(1, &id); return Buffer(id); }
-inline VertexArray makeVertexArray() { GLuint id = 0; glGenVertexArrays(1, &id); return VertexArray(id); }
-inline Texture makeTexture() { GLuint id = 0; glGenTextures(1, &id); return Texture(id); }
-inline Framebuffer makeFramebuffer() { GLuint id = 0; glGenFramebuffers(1, &id); return Framebuffer(id); }
-inline Renderbuffer makeRenderbuffer() { GLuint id = 0; glGenRenderbuffers(1, &id); return Renderbuffer(id); }
+inline Buffer makeBuffer() {
+  GLuint id = 0;
+  glGenBuffers(1, &id);
+  return Buffer(id);
+}
+inline VertexArray makeVertexArray() {
+  GLuint id = 0;
+  glGenVertexArrays(1, &id);
+  return VertexArray(id);
+}
+inline Texture makeTexture() {
+  GLuint id = 0;
+  glGenTextures(1, &id);
+  return Texture(id);
+}
+inline Framebuffer makeFramebuffer() {
+  GLuint id = 0;
+  glGenFramebuffers(1, &id);
+  return Framebuffer(id);
+}
+inline Renderbuffer makeRenderbuffer() {
+  GLuint id = 0;
+  glGenRenderbuffers(1, &id);
+  return Renderbuffer(id);
+}
 
 }  // namespace gp::gl

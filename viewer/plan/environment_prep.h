@@ -44,11 +44,11 @@ struct PrepareOptions {
 
 struct PrepareInfo {
   EnvironmentNeeds needs;
-  bool prefiltered = false;     // rough levels are there (the light's, the cache's or computed)
+  bool prefiltered = false;  // rough levels are there (the light's, the cache's or computed)
   PrefilterInfo prefilter;
   const char* irradiance = "";  // "light" (irradianceCoefficients), "cache", "projected" or ""
   std::string irradiance_cache_file;
-  bool builtin_baked = false;   // the built-in sky was baked into a cube for pbr
+  bool builtin_baked = false;  // the built-in sky was baked into a cube for pbr
   bool brdf_from_cache = false;
   double prefilter_ms = 0.0, irradiance_ms = 0.0, brdf_ms = 0.0;
 };

@@ -70,7 +70,8 @@ ShaderKey backgroundKey(EnvKind env) {
 
 std::string ShaderKey::defines() const {
   std::string d;
-  d += env == EnvKind::Cube ? "#define ENV_CUBE\n" : env == EnvKind::BuiltIn ? "#define ENV_BUILTIN\n" : "#define ENV_NONE\n";
+  d += env == EnvKind::Cube ? "#define ENV_CUBE\n" : env == EnvKind::BuiltIn ? "#define ENV_BUILTIN\n"
+                                                                             : "#define ENV_NONE\n";
   if (normal_map) d += tangent_worksheet ? "#define HAS_NORMAL_MAP\n#define TANGENT_WORKSHEET\n"
                                          : "#define HAS_NORMAL_MAP\n#define TANGENT_VERTEX\n";
   if (texcoord) d += "#define HAS_TEXCOORD\n";

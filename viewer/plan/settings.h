@@ -11,7 +11,9 @@
 
 namespace gp {
 
-enum class BackgroundMode { Env, Transparent, Color };
+enum class BackgroundMode { Env,
+                            Transparent,
+                            Color };
 
 struct Background {
   BackgroundMode mode = BackgroundMode::Env;
@@ -23,12 +25,14 @@ struct Background {
 enum class AuditOutput {
   None,
   LinearColor,  // the linear colour before the clamp and the sRGB encode
-  Reflection,   // the world-space environment lookup direction (reflection or background ray)
+  Reflection,  // the world-space environment lookup direction (reflection or background ray)
 };
 
 // --tonemap: None is the plain clamp inside the sRGB encode; Clamp states it explicitly
 // (the same pixels); Neutral is the Khronos PBR Neutral curve.
-enum class ToneMap { None, Clamp, Neutral };
+enum class ToneMap { None,
+                     Clamp,
+                     Neutral };
 
 struct RenderSettings {
   int part = 4;  // worksheet part 1..4
@@ -37,9 +41,9 @@ struct RenderSettings {
   AuditOutput audit = AuditOutput::None;
   bool audit_unguarded = false;  // audit only: drop the shader's NaN guards (plants NaN)
   // Environments and HDR (docs/environments.md).
-  float exposure = 0.0f;             // --exposure EV: the linear colour times 2^EV
+  float exposure = 0.0f;  // --exposure EV: the linear colour times 2^EV
   ToneMap tone_map = ToneMap::None;  // --tonemap, just before the one sRGB encode
-  double env_rotate_deg = 0.0;       // --env-rotate: about +Y, counter-clockwise from above
+  double env_rotate_deg = 0.0;  // --env-rotate: about +Y, counter-clockwise from above
   // --roughness: materials with roughness > 0 read Environment::rough_levels (Cube only).
   bool roughness = false;
   Shading shading = Shading::Auto;  // --shading auto|worksheet|pbr
@@ -52,46 +56,49 @@ struct RenderSettings {
 // primitiveShaderKey / backgroundShaderKey (pure functions).
 struct ShaderKey {
   EnvKind env = EnvKind::BuiltIn;
-  bool normal_map = false;        // Part 4 with a usable normal map (needs TEXCOORD_0)
-  bool tangent_worksheet = false; // rotate_to_normal, else the per-vertex tangent
+  bool normal_map = false;  // Part 4 with a usable normal map (needs TEXCOORD_0)
+  bool tangent_worksheet = false;  // rotate_to_normal, else the per-vertex tangent
   bool texcoord = false;
   bool tangent_attribute = false;
   bool base_color_map = false;
   bool bench_per_vertex_normals = false;  // benchmark only (bench/sweep_*), never from the CLI
   // Material variants (issue 9): each adds a define only when a primitive needs it.
-  bool texcoord1 = false;                // TEXCOORD_1 is read (a map uses set 1)
-  bool base_color_uv1 = false;           // the base colour map reads TEXCOORD_1
-  bool normal_uv1 = false;               // the normal map reads TEXCOORD_1
+  bool texcoord1 = false;  // TEXCOORD_1 is read (a map uses set 1)
+  bool base_color_uv1 = false;  // the base colour map reads TEXCOORD_1
+  bool normal_uv1 = false;  // the normal map reads TEXCOORD_1
   bool base_color_uv_transform = false;  // KHR_texture_transform on the base colour map
-  bool normal_uv_transform = false;      // KHR_texture_transform on the normal map
-  bool double_sided = false;             // back faces drawn, the normal turned toward the eye
+  bool normal_uv_transform = false;  // KHR_texture_transform on the normal map
+  bool double_sided = false;  // back faces drawn, the normal turned toward the eye
   AlphaMode alpha_mode = AlphaMode::Opaque;  // Parts 3-4: MASK discards, BLEND outputs alpha
-  bool unlit = false;                    // Parts 3-4: KHR_materials_unlit, the base colour as is
+  bool unlit = false;  // Parts 3-4: KHR_materials_unlit, the base colour as is
   AuditOutput audit = AuditOutput::None;
   bool audit_unguarded = false;
-  bool exposure = false;             // EXPOSURE: --exposure is not 0
+  bool exposure = false;  // EXPOSURE: --exposure is not 0
   ToneMap tone_map = ToneMap::None;  // TONEMAP_CLAMP / TONEMAP_NEUTRAL
-  bool env_rough = false;            // ENV_ROUGH: --roughness and a material roughness > 0
+  bool env_rough = false;  // ENV_ROUGH: --roughness and a material roughness > 0
   // The pbr model (--shading, docs/pbr.md): PBR, and only what the material uses.
-  bool pbr = false;                       // PBR: glTF metallic-roughness lit by the environment
-  bool metallic_roughness_map = false;    // METALLIC_ROUGHNESS_MAP (unit 4)
-  bool metallic_roughness_uv1 = false;    // MR_UV1
+  bool pbr = false;  // PBR: glTF metallic-roughness lit by the environment
+  bool metallic_roughness_map = false;  // METALLIC_ROUGHNESS_MAP (unit 4)
+  bool metallic_roughness_uv1 = false;  // MR_UV1
   bool metallic_roughness_uv_transform = false;  // MR_UV_TRANSFORM
-  bool occlusion_map = false;             // OCCLUSION_MAP (unit 5; strength != 0)
-  bool occlusion_uv1 = false;             // OCCLUSION_UV1
-  bool occlusion_uv_transform = false;    // OCCLUSION_UV_TRANSFORM
-  bool emissive = false;                  // EMISSIVE: factor x strength is not black
-  bool emissive_map = false;              // EMISSIVE_MAP (unit 6)
-  bool emissive_uv1 = false;              // EMISSIVE_UV1
-  bool emissive_uv_transform = false;     // EMISSIVE_UV_TRANSFORM
-  bool vertex_color = false;              // VERTEX_COLOR: COLOR_0 multiplies the base colour
+  bool occlusion_map = false;  // OCCLUSION_MAP (unit 5; strength != 0)
+  bool occlusion_uv1 = false;  // OCCLUSION_UV1
+  bool occlusion_uv_transform = false;  // OCCLUSION_UV_TRANSFORM
+  bool emissive = false;  // EMISSIVE: factor x strength is not black
+  bool emissive_map = false;  // EMISSIVE_MAP (unit 6)
+  bool emissive_uv1 = false;  // EMISSIVE_UV1
+  bool emissive_uv_transform = false;  // EMISSIVE_UV_TRANSFORM
+  bool vertex_color = false;  // VERTEX_COLOR: COLOR_0 multiplies the base colour
   auto operator<=>(const ShaderKey&) const = default;
   std::string defines() const;  // the #define lines of this variant
 };
 
 // Which frame a primitive's normal map uses: worksheet (rotate_to_normal), gltf (its
 // TANGENT attribute) or uv (tangents generated from TEXCOORD_0).
-enum class TangentFrame { None, Worksheet, Gltf, Uv };
+enum class TangentFrame { None,
+                          Worksheet,
+                          Gltf,
+                          Uv };
 TangentFrame tangentFrameFor(const Primitive& prim, const Material* mat, TangentFrameRequest req);
 
 // The material part of a mesh primitive's variant for `part` and the scene's environment
@@ -128,9 +135,9 @@ bool roughEnvironment(const Scene& scene, const RenderSettings& settings);
 // each only where some drawn primitive's variant reads it.
 struct EnvironmentNeeds {
   bool irradiance_sh = false;  // a lit pbr primitive under a cube or the built-in sky
-  bool brdf_table = false;     // a lit pbr primitive
-  bool prefiltered = false;    // --roughness on a rough worksheet metal, or a lit pbr primitive (cube or built-in)
-  bool builtin_cube = false;   // the built-in sky baked into a cube for the above (EnvKind::BuiltIn)
+  bool brdf_table = false;  // a lit pbr primitive
+  bool prefiltered = false;  // --roughness on a rough worksheet metal, or a lit pbr primitive (cube or built-in)
+  bool builtin_cube = false;  // the built-in sky baked into a cube for the above (EnvKind::BuiltIn)
 };
 EnvironmentNeeds environmentNeeds(const Scene& scene, const RenderSettings& settings);
 

@@ -24,7 +24,8 @@ struct EglContext::Impl {
   PFNEGLDESTROYCONTEXTPROC destroy = nullptr;
 };
 
-EglContext::EglContext() : impl_(std::make_unique<Impl>()) {}
+EglContext::EglContext()
+    : impl_(std::make_unique<Impl>()) {}
 
 EglContext::~EglContext() {
   if (impl_->context != EGL_NO_CONTEXT) impl_->destroy(impl_->display, impl_->context);

@@ -60,7 +60,8 @@ int keyCode(int glfw_key) {
 }
 }  // namespace
 
-GlfwWindow::GlfwWindow() : impl_(std::make_unique<Impl>()) {}
+GlfwWindow::GlfwWindow()
+    : impl_(std::make_unique<Impl>()) {}
 
 GlfwWindow::~GlfwWindow() {
   if (impl_->window) glfwDestroyWindow(impl_->window);

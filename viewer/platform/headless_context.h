@@ -15,7 +15,7 @@ class HeadlessContext {
   // functions. False + `err` when no such context can be made.
   virtual bool create(std::string* err) = 0;
   virtual std::string backend() const = 0;  // "osmesa" or "egl"
-  std::string description() const;         // backend, renderer and version strings
+  std::string description() const;  // backend, renderer and version strings
 };
 
 class OsmesaContext : public HeadlessContext {

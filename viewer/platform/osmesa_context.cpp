@@ -29,7 +29,8 @@ struct OsmesaContext::Impl {
   std::vector<unsigned char> buffer;  // the context's own 1x1 surface; drawing goes to FBOs
 };
 
-OsmesaContext::OsmesaContext() : impl_(std::make_unique<Impl>()) {}
+OsmesaContext::OsmesaContext()
+    : impl_(std::make_unique<Impl>()) {}
 
 OsmesaContext::~OsmesaContext() {
   if (impl_->ctx) impl_->destroy(impl_->ctx);

@@ -108,7 +108,8 @@ void cubeFace(const glm::dvec3& c, int* face, double* s, double* t) {
 
 // The worksheet's rotate_to_normal (spec/worksheet.md Part 4) in double.
 glm::dvec3 rotateToNormal(const glm::dvec3& n, const glm::dvec3& v) {
-  const double sgn_nz = (n.z + 1.0e-12) > 0.0 ? 1.0 : (n.z + 1.0e-12) < 0.0 ? -1.0 : 0.0;
+  const double sgn_nz = (n.z + 1.0e-12) > 0.0 ? 1.0 : (n.z + 1.0e-12) < 0.0 ? -1.0
+                                                                            : 0.0;
   const double a = -1.0 / (1.0 + std::abs(n.z));
   const double b = n.x * n.y * a;
   return glm::dvec3(1.0 + n.x * n.x * a, b, -sgn_nz * n.x) * v.x +
@@ -135,14 +136,14 @@ glm::dvec3 pbrNeutral(glm::dvec3 color) {
 struct RefShading {
   const Scene* scene = nullptr;
   int part = 4;
-  double exposure_scale = 1.0;        // --exposure: 2^EV
-  ToneMap tone_map = ToneMap::None;   // --tonemap
+  double exposure_scale = 1.0;  // --exposure: 2^EV
+  ToneMap tone_map = ToneMap::None;  // --tonemap
   glm::dvec3 background_linear{0.0};  // the clear colour, decoded
   bool transparent = false;
-  bool env_background = false;        // misses show the environment
-  std::array<LinearImage, 6> faces;   // linear cube faces (EnvKind::Cube)
-  glm::dmat3 env_rotation_t{1.0};       // cube: transpose(R(q)) * Ry(--env-rotate)
-  glm::dmat3 builtin_rotation_t{1.0};   // built-in sky: transpose(Ry(--env-rotate))
+  bool env_background = false;  // misses show the environment
+  std::array<LinearImage, 6> faces;  // linear cube faces (EnvKind::Cube)
+  glm::dmat3 env_rotation_t{1.0};  // cube: transpose(R(q)) * Ry(--env-rotate)
+  glm::dmat3 builtin_rotation_t{1.0};  // built-in sky: transpose(Ry(--env-rotate))
   double env_intensity = 1.0;
   glm::dvec3 base_factor{1.0};
   bool has_base_map = false;

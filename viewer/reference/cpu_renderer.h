@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "render/camera.h"
 #include "plan/settings.h"
+#include "render/camera.h"
 #include "scene.h"
 
 namespace gp {
@@ -21,8 +21,8 @@ struct SphereFit {
   glm::dvec3 center{0.0};
   double radius = 0.0;
   double max_deviation = 0.0;  // largest |distance - radius| over the vertices, world units
-  int mesh_instance = -1;      // the instance that carries it
-  int primitive = -1;          // its primitive (the material comes from it)
+  int mesh_instance = -1;  // the instance that carries it
+  int primitive = -1;  // its primitive (the material comes from it)
 };
 
 // Fits a sphere to the world-space vertices of every drawn primitive: centre = the
@@ -36,7 +36,7 @@ bool fitSphere(const Scene& scene, double tolerance, SphereFit* out, std::string
 
 struct ReferenceImage {
   int width = 0, height = 0;
-  std::vector<uint8_t> rgba;    // sRGB-encoded RGBA8, top row first, alpha as the GL path
+  std::vector<uint8_t> rgba;  // sRGB-encoded RGBA8, top row first, alpha as the GL path
   std::vector<uint8_t> coverage;  // share of sub-pixel rays that hit the sphere, 0..255
 };
 
@@ -68,7 +68,7 @@ glm::dvec3 environmentReference(const Scene& scene, const glm::dvec3& d,
 struct PbrPoint {
   glm::dvec3 base_color{1.0};  // linear
   double metallic = 1.0;
-  double roughness = 1.0;      // perceptual; alpha = roughness^2
+  double roughness = 1.0;  // perceptual; alpha = roughness^2
 };
 
 // The default of --spp: environment samples per ray for --shading pbr.

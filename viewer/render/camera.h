@@ -12,11 +12,11 @@ struct CameraPose {
 };
 
 struct CameraMatrices {
-  glm::dvec3 eye{0.0};        // world position of the eye (translation of the pose)
-  glm::dmat4 view{1.0};       // inverse of the camera node's world matrix
-  glm::dmat4 view_rel{1.0};   // view with the eye at the origin: view * translate(eye)
-  glm::dmat4 proj{1.0};       // projection (reversed-Z [0,1] depth, or OpenGL [-1,1])
-  glm::dmat4 mtex{1.0};       // M_tex = R^-1 * P^-1: clip position -> world direction
+  glm::dvec3 eye{0.0};  // world position of the eye (translation of the pose)
+  glm::dmat4 view{1.0};  // inverse of the camera node's world matrix
+  glm::dmat4 view_rel{1.0};  // view with the eye at the origin: view * translate(eye)
+  glm::dmat4 proj{1.0};  // projection (reversed-Z [0,1] depth, or OpenGL [-1,1])
+  glm::dmat4 mtex{1.0};  // M_tex = R^-1 * P^-1: clip position -> world direction
   bool reversed_z = true;
 };
 
@@ -42,7 +42,7 @@ namespace gp {
 struct NamedPose {
   CameraPose pose;
   std::string label;  // "auto" or "cameras[N]"
-  int index = -1;     // glTF camera index, -1 for auto
+  int index = -1;  // glTF camera index, -1 for auto
 };
 
 // The cameras `request` names for `scene` ("" = the scene's first camera node, else auto;

@@ -178,7 +178,9 @@ GLuint Renderer::textureFor(int image, bool srgb, const Sampler& sampler, bool n
   GLenum internal;
   if (img.isFloat()) internal = img.channels == 4 ? GL_RGBA16F : GL_RGB16F;
   else if (srgb) internal = img.channels == 4 ? GL_SRGB8_ALPHA8 : GL_SRGB8;
-  else internal = img.channels == 4 ? GL_RGBA8 : img.channels == 3 ? GL_RGB8 : img.channels == 2 ? GL_RG8 : GL_R8;
+  else internal = img.channels == 4 ? GL_RGBA8 : img.channels == 3 ? GL_RGB8
+                                             : img.channels == 2   ? GL_RG8
+                                                                   : GL_R8;
   if (srgb && img.channels < 3 && !img.isFloat()) internal = GL_SRGB8;  // grey sRGB
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   // Uploaded unflipped: texture coordinate (0, 0) is the image's first row.
@@ -208,7 +210,8 @@ GLuint Renderer::textureFor(int image, bool srgb, const Sampler& sampler, bool n
   if (mip) {
     // The levels are made on the CPU (loader/mipmaps.h): glGenerateMipmap would have
     // llvmpipe compile a blit shader in every process.
-    const MipFilter filter = srgb ? MipFilter::SrgbColor : normal_map ? MipFilter::NormalMap : MipFilter::Linear;
+    const MipFilter filter = srgb ? MipFilter::SrgbColor : normal_map ? MipFilter::NormalMap
+                                                                      : MipFilter::Linear;
     const std::vector<Image> levels = mipChain(img, filter);
     for (size_t l = 0; l < levels.size(); ++l) upload(int(l + 1), levels[l]);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, GLint(levels.size()));
@@ -449,7 +452,8 @@ bool Renderer::configure(const RenderSettings& settings, std::string* err) {
             generated = generateUvTangents(from);
           }
           const std::vector<glm::vec4>& t =
-              !uv_frame ? prim.tangents : prim.uv_tangents.empty() ? generated : prim.uv_tangents;
+              !uv_frame ? prim.tangents : prim.uv_tangents.empty() ? generated
+                                                                   : prim.uv_tangents;
           attribute(b, 3, 4, t.data(), t.size() * sizeof(glm::vec4));
         } else {
           glBindBuffer(GL_ARRAY_BUFFER, b->id());

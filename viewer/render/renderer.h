@@ -46,12 +46,12 @@ class Renderer {
 
   // What setScene and configure have uploaded since init, counted per object.
   struct Uploads {
-    int meshes = 0;             // primitives' geometry (positions, normals, indices)
+    int meshes = 0;  // primitives' geometry (positions, normals, indices)
     int vertex_attributes = 0;  // texture coordinates, colours and tangent frames, each once
-    int textures = 0;           // 2D textures of scene images
-    int environments = 0;       // cube environments
-    int prefiltered = 0;        // prefiltered cubes (--roughness, pbr)
-    int brdf_tables = 0;        // the split-sum table (pbr)
+    int textures = 0;  // 2D textures of scene images
+    int environments = 0;  // cube environments
+    int prefiltered = 0;  // prefiltered cubes (--roughness, pbr)
+    int brdf_tables = 0;  // the split-sum table (pbr)
   };
   const Uploads& uploads() const { return uploads_; }
 
@@ -97,9 +97,9 @@ class Renderer {
   };
   struct GpuPrimitive {
     gl::VertexArray vao;
-    gl::Buffer positions, normals, indices;   // setScene
+    gl::Buffer positions, normals, indices;  // setScene
     gl::Buffer texcoord0, texcoord1, colors;  // configure, when a variant first reads them
-    gl::Buffer gltf_tangents, uv_tangents;    // configure: each frame's TANGENT data, once
+    gl::Buffer gltf_tangents, uv_tangents;  // configure: each frame's TANGENT data, once
     GLsizei index_count = 0;
     const Primitive* source = nullptr;  // in scene_
     int material = -1;
@@ -132,10 +132,10 @@ class Renderer {
   gl::Texture env_cube_;
   gl::Texture env_rough_;  // the prefiltered levels (--roughness, pbr), unit 3
   float env_rough_max_lod_ = 0.0f;
-  gl::Texture brdf_lut_;   // the split-sum table (pbr), unit 7
+  gl::Texture brdf_lut_;  // the split-sum table (pbr), unit 7
   EnvironmentNeeds needs_;
-  std::array<glm::vec3, 9> sh_{};           // irradiance coefficients (pbr), before intensity
-  glm::mat3 ibl_rotation_t_{1.0f};          // the lookup matrix of the prefiltered cube
+  std::array<glm::vec3, 9> sh_{};  // irradiance coefficients (pbr), before intensity
+  glm::mat3 ibl_rotation_t_{1.0f};  // the lookup matrix of the prefiltered cube
   float ibl_intensity_ = 1.0f;
   gl::VertexArray quad_vao_;
   gl::Buffer quad_vbo_;

@@ -15,9 +15,9 @@ namespace gp {
 // The context's size limits, for the sampling of `render` (main.cpp's sampling()).
 struct ContextLimits {
   int renderbuffer_size = 0;  // GL_MAX_RENDERBUFFER_SIZE
-  int texture_size = 0;       // GL_MAX_TEXTURE_SIZE
+  int texture_size = 0;  // GL_MAX_TEXTURE_SIZE
   int viewport_width = 0, viewport_height = 0;  // GL_MAX_VIEWPORT_DIMS
-  int samples = 0;            // GL_MAX_SAMPLES
+  int samples = 0;  // GL_MAX_SAMPLES
 };
 ContextLimits contextLimits();  // needs a current context
 
@@ -29,7 +29,8 @@ unsigned takeRenderError();
 
 // Which buffer of the window's default framebuffer a read sees: the front one (the frame
 // just presented, after the swap) or the back one (before it).
-enum class WindowBuffer { Front, Back };
+enum class WindowBuffer { Front,
+                          Back };
 
 // Reads width x height RGBA8 pixels of the window's framebuffer, top row first. Empty + `err`
 // on a GL error.
