@@ -1,5 +1,7 @@
 cmake_minimum_required(VERSION 3.25)
 project(gltf-preview VERSION 0.1.0 LANGUAGES C CXX)
+# compile_commands.json: tests/boundaries checks which files are built without GL.
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

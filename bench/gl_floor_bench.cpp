@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "gl/gl.h"
 #include "platform/headless_context.h"
 #include "render/offscreen.h"
 #include "render/renderer.h"

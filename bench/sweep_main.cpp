@@ -31,6 +31,7 @@
 #include <string>
 #include <vector>
 
+#include "gl/gl.h"
 #include "image.h"
 #include "loader.h"
 #include "metrics.h"

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "gl/gl.h"
 #include "loader.h"
 #include "platform/osmesa_context.h"
 #include "render/offscreen.h"

@@ -2,6 +2,7 @@ add_library(gp_loader STATIC gltf_loader.cpp image.cpp image_png.cpp image_jpeg.
   validate.cpp fs_confine.cpp panorama.cpp prefilter.cpp cache_file.cpp sh9.cpp compressed.cpp module_open.cpp mipmaps.cpp env_cache.cpp)
 target_include_directories(gp_loader PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(gp_loader PRIVATE ${GP_WARNINGS})
+target_compile_definitions(gp_loader PRIVATE GP_NO_GL_HEADERS)  # viewer/gl/gl.h
 # PNG and JPEG: libpng and libjpeg-turbo, security-maintained and fuzzed upstream.
 target_link_libraries(gp_loader PUBLIC glm::glm PRIVATE TinyGLTF::TinyGLTF PNG::PNG PkgConfig::TURBOJPEG
                       meshoptimizer::meshoptimizer ${CMAKE_DL_LIBS})
@@ -12,6 +13,7 @@ add_library(gltf-preview-oiio MODULE image_oiio.cpp)
 set_target_properties(gltf-preview-oiio PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/viewer
                       CXX_VISIBILITY_PRESET hidden)
 target_compile_options(gltf-preview-oiio PRIVATE ${GP_WARNINGS})
+target_compile_definitions(gltf-preview-oiio PRIVATE GP_NO_GL_HEADERS)
 target_include_directories(gltf-preview-oiio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gltf-preview-oiio PRIVATE PkgConfig::OIIO glm::glm)
 add_dependencies(gp_loader gltf-preview-oiio)
@@ -26,6 +28,7 @@ foreach(codec draco webp)
   set_target_properties(gltf-preview-${codec} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/viewer
                         CXX_VISIBILITY_PRESET hidden)
   target_compile_options(gltf-preview-${codec} PRIVATE ${GP_WARNINGS})
+  target_compile_definitions(gltf-preview-${codec} PRIVATE GP_NO_GL_HEADERS)
   target_include_directories(gltf-preview-${codec} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   add_dependencies(gp_loader gltf-preview-${codec})
   install(TARGETS gltf-preview-${codec} LIBRARY DESTINATION lib/gltf-preview)

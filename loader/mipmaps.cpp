@@ -200,4 +200,29 @@ std::vector<Image> mipChain(const Image& level0, MipFilter filter) {
   return levels;
 }
 
+UploadLevels uploadLevels(const Image& level0, MipFilter filter, bool chain) {
+  UploadLevels out;
+  if (!level0.isFloat() && level0.channels == 3) {
+    Image& w = out.widened;
+    w.width = level0.width;
+    w.height = level0.height;
+    w.channels = 4;
+    w.srgb = level0.srgb;
+    w.level = level0.level;
+    w.first_channel = level0.first_channel;
+    const size_t n = size_t(level0.width) * size_t(level0.height);
+    w.pixels8.resize(n * 4);
+    const uint8_t* s = level0.pixels8.data();
+    uint8_t* d = w.pixels8.data();
+    for (size_t p = 0; p < n; ++p, s += 3, d += 4) {
+      d[0] = s[0];
+      d[1] = s[1];
+      d[2] = s[2];
+      d[3] = 255;
+    }
+  }
+  if (chain) out.below = mipChain(out.level0(level0), filter);
+  return out;
+}
+
 }  // namespace gp

@@ -38,4 +38,17 @@ Image halveImage(const Image& src, MipFilter filter, bool even_fast_path);
 // Levels 1 .. down to 1 x 1 below `level0` (empty for a 1 x 1 image).
 std::vector<Image> mipChain(const Image& level0, MipFilter filter);
 
+// What the renderer uploads of an image: its level 0 and, with `chain`, the levels below it,
+// in the layout a texture upload copies as it is. An 8-bit three-channel image is widened to
+// four channels, alpha 255: llvmpipe converts three-channel texels one by one at upload (about
+// 5x the time of a four-channel copy, docs/performance.md) and the texture reads the same
+// colours and alpha 1 either way. The chain is made from the widened level, which gives the
+// same colours as mipChain of the source (alpha, averaged as it is, stays 255).
+struct UploadLevels {
+  Image widened;  // level 0 when it differs from the source's (else empty)
+  std::vector<Image> below;  // levels 1 .. (empty without a chain)
+  const Image& level0(const Image& source) const { return widened.width > 0 ? widened : source; }
+};
+UploadLevels uploadLevels(const Image& level0, MipFilter filter, bool chain);
+
 }  // namespace gp

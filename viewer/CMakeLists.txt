@@ -11,14 +11,18 @@ set_target_properties(gp_glad PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The plan: render settings and shader variants from the options and the scene. No GL header:
 # the CPU-only code (options, info, the CPU reference) includes this, not the renderer.
-add_library(gp_plan STATIC plan/settings.cpp plan/environment_prep.cpp plan/levels.cpp)
+add_library(gp_plan STATIC plan/settings.cpp plan/environment_prep.cpp plan/levels.cpp plan/camera.cpp)
 target_include_directories(gp_plan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(gp_plan PRIVATE ${GP_WARNINGS})
 target_link_libraries(gp_plan PUBLIC gp_loader glm::glm)
+# The CPU-only targets are built with GP_NO_GL_HEADERS: viewer/gl/gl.h, the one include of
+# the OpenGL loader, stops their build if one of their files reaches it (and they do not
+# link gp_glad, so glad's own header is not on their path either).
+target_compile_definitions(gp_plan PRIVATE GP_NO_GL_HEADERS)
 
 # The renderer: never includes GLFW or OSMesa.
 add_library(gp_render STATIC
-  render/camera.cpp render/renderer.cpp render/offscreen.cpp render/window_target.cpp)
+  render/renderer.cpp render/offscreen.cpp render/window_target.cpp gl/objects.cpp)
 target_include_directories(gp_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(gp_render PRIVATE ${GP_WARNINGS})
 target_link_libraries(gp_render PUBLIC gp_plan gp_loader gp_glad gp_shaders glm::glm)
@@ -35,17 +39,20 @@ add_library(gp_app STATIC app/options.cpp app/supervisor.cpp app/batch.cpp app/s
 target_include_directories(gp_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/app)
 target_compile_options(gp_app PRIVATE ${GP_WARNINGS})
 find_package(nlohmann_json 3 REQUIRED)
-target_link_libraries(gp_app PUBLIC gp_render PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(gp_app PUBLIC gp_plan PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(gp_app PRIVATE GP_NO_GL_HEADERS)
 
 find_package(nlohmann_json 3 REQUIRED)
 set(GP_CLI_SOURCES app/main.cpp app/info_command.cpp app/sandbox.cpp)
 add_executable(gltf-preview ${GP_CLI_SOURCES})
 target_compile_options(gltf-preview PRIVATE ${GP_WARNINGS})
 target_compile_definitions(gltf-preview PRIVATE GP_VERSION="${PROJECT_VERSION}")
-target_link_libraries(gltf-preview PRIVATE gp_app gp_osmesa nlohmann_json::nlohmann_json PkgConfig::SECCOMP)
+target_link_libraries(gltf-preview PRIVATE gp_app gp_render gp_osmesa nlohmann_json::nlohmann_json PkgConfig::SECCOMP)
+# The app files call no GL: they reach it through viewer/render, whose headers have no GL.
+set_property(SOURCE ${GP_CLI_SOURCES} APPEND PROPERTY COMPILE_DEFINITIONS GP_NO_GL_HEADERS)
 if(GP_SANITIZE)
   # LeakSanitizer stops the threads with ptrace at exit (viewer/app/sandbox.cpp).
-  set_source_files_properties(app/sandbox.cpp PROPERTIES COMPILE_DEFINITIONS GP_SANITIZE_BUILD=1)
+  set_property(SOURCE app/sandbox.cpp APPEND PROPERTY COMPILE_DEFINITIONS GP_SANITIZE_BUILD=1)
 endif()
 install(TARGETS gltf-preview RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
@@ -68,12 +75,14 @@ endif()
 add_library(gp_view STATIC app/view_orbit.cpp app/view_document.cpp app/view_watch.cpp)
 target_include_directories(gp_view PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/app)
 target_compile_options(gp_view PRIVATE ${GP_WARNINGS})
-target_link_libraries(gp_view PUBLIC gp_render gp_loader)
+target_link_libraries(gp_view PUBLIC gp_plan gp_loader)
+target_compile_definitions(gp_view PRIVATE GP_NO_GL_HEADERS)
 
 # gltf-preview-view: the GLFW window. The headless gltf-preview never links GLFW.
 if(GP_BUILD_VIEWER)
   find_package(glfw3 3.3 REQUIRED)
   add_executable(gltf-preview-view app/view_main.cpp platform/glfw_context.cpp)
+  set_property(SOURCE app/view_main.cpp APPEND PROPERTY COMPILE_DEFINITIONS GP_NO_GL_HEADERS)
   target_compile_options(gltf-preview-view PRIVATE ${GP_WARNINGS})
   target_link_libraries(gltf-preview-view PRIVATE gp_view gp_app gp_render glfw)
   if(GP_SANITIZE)

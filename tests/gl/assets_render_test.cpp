@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <set>
 
+#include "gl/gl.h"
 #include "gl_support.h"
 #include "loader.h"
 #include "render/offscreen.h"

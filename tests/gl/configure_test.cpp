@@ -6,6 +6,7 @@
 
 #include <functional>
 
+#include "gl/gl.h"
 #include "gl_support.h"
 #include "plan/environment_prep.h"
 #include "render/offscreen.h"

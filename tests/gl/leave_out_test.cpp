@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "gl/gl.h"
 #include "gl_support.h"
 #include "render/offscreen.h"
 

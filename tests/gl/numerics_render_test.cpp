@@ -15,6 +15,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "gl/gl.h"
 #include "gl_support.h"
 #include "loader.h"
 #include "plan/environment_prep.h"
@@ -568,7 +569,8 @@ TEST(NumericsTextures, NormalMapIsLinearAndEnvironmentTrilinear) {
   glBindTexture(GL_TEXTURE_2D, r.textureId(image));
   GLint internal = 0;
   glGetTexLevelParameteriv(GL_TEXTURE_2D, 0, GL_TEXTURE_INTERNAL_FORMAT, &internal);
-  EXPECT_EQ(internal, GL_RGB8) << "a normal map is linear data, never sRGB-decoded";
+  // An RGB map is uploaded as four channels (loader/mipmaps.h uploadLevels), linear.
+  EXPECT_EQ(internal, GL_RGBA8) << "a normal map is linear data, never sRGB-decoded";
   glBindTexture(GL_TEXTURE_2D, 0);
 
   EXPECT_TRUE(glIsEnabled(GL_TEXTURE_CUBE_MAP_SEAMLESS));

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "embedded_shaders.h"
+#include "gl/gl.h"
 #include "gl_support.h"
 
 namespace gp {

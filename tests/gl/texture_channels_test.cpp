@@ -10,8 +10,8 @@
 
 #include "gl_support.h"
 #include "loader.h"
+#include "plan/camera.h"
 #include "plan/environment_prep.h"
-#include "render/camera.h"
 
 namespace gp {
 namespace {

@@ -10,7 +10,7 @@ target_compile_options(gp_sandbox_tests PRIVATE ${GP_WARNINGS})
 target_compile_definitions(gp_sandbox_tests PRIVATE GP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   GP_BINARY_DIR="${CMAKE_BINARY_DIR}" GP_CLI="$<TARGET_FILE:gltf-preview-sandbox-test>"
   GP_SHIPPED_CLI="$<TARGET_FILE:gltf-preview>" GP_WITHOUT="$<TARGET_FILE:gp_without_kernel_feature>"
-  $<$<BOOL:${GP_SANITIZE}>:GP_SANITIZE_BUILD=1>)
+  $<$<BOOL:${GP_SANITIZE}>:GP_SANITIZE_BUILD=1> GP_NO_GL_HEADERS)
 target_include_directories(gp_sandbox_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests/support ${CMAKE_SOURCE_DIR}/viewer/app
   ${CMAKE_SOURCE_DIR}/loader)
 target_link_libraries(gp_sandbox_tests PRIVATE GTest::gtest_main PkgConfig::SECCOMP)

@@ -7,7 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "render/camera.h"
+#include "gl/gl.h"
+#include "plan/camera.h"
 #include "render/renderer.h"
 
 namespace gp::test {

@@ -6,7 +6,7 @@
 #include <glm/glm.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "render/camera.h"
+#include "plan/camera.h"
 
 namespace gp::test {
 

@@ -3,7 +3,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "render/camera.h"
+#include "plan/camera.h"
 
 namespace gp {
 namespace {

@@ -122,5 +122,47 @@ TEST(Mipmaps, TheEvenSidesLoopGivesTheGeneralLoopsBytes) {
   EXPECT_EQ(compared, 4 * 3 * 6 * 5);
 }
 
+// What the renderer uploads: an 8-bit RGB image widened to RGBA with alpha 255, every level
+// of its chain holding mipChain's colours of the RGB source (and alpha 255); other images
+// (grey, RGBA, float) not copied, their chain mipChain's.
+TEST(Mipmaps, UploadLevelsWidenRgbAndKeepTheChainsColours) {
+  uint32_t state = 777u;
+  auto next = [&] { return state = state * 1664525u + 1013904223u; };
+  for (MipFilter f : {MipFilter::SrgbColor, MipFilter::NormalMap, MipFilter::Linear})
+    for (auto [w, h] : {std::pair{64, 64}, std::pair{130, 66}, std::pair{7, 5}}) {
+      Image img = rgb(w, h, std::vector<uint8_t>(size_t(w) * size_t(h) * 3));
+      for (uint8_t& b : img.pixels8) b = uint8_t(next() >> 24);
+      const UploadLevels up = uploadLevels(img, f, true);
+      ASSERT_EQ(up.level0(img).channels, 4);
+      const std::vector<Image> chain = mipChain(img, f);
+      ASSERT_EQ(up.below.size(), chain.size());
+      for (size_t l = 0; l <= chain.size(); ++l) {
+        const Image& got = l == 0 ? up.level0(img) : up.below[l - 1];
+        const Image& want = l == 0 ? img : chain[l - 1];
+        ASSERT_EQ(got.width, want.width);
+        ASSERT_EQ(got.height, want.height);
+        const size_t n = size_t(want.width) * size_t(want.height);
+        for (size_t p = 0; p < n; ++p) {
+          for (size_t c = 0; c < 3; ++c)
+            ASSERT_EQ(got.pixels8[p * 4 + c], want.pixels8[p * 3 + c])
+                << "filter " << int(f) << ", level " << l << ", texel " << p << ", channel " << c;
+          ASSERT_EQ(got.pixels8[p * 4 + 3], 255) << "filter " << int(f) << ", level " << l << ", texel " << p;
+        }
+      }
+    }
+  for (int ch : {1, 2, 4}) {
+    Image img;
+    img.width = img.height = 8;
+    img.channels = ch;
+    img.pixels8.assign(size_t(64 * ch), 100);
+    const UploadLevels up = uploadLevels(img, MipFilter::SrgbColor, true);
+    EXPECT_EQ(up.widened.width, 0) << ch;
+    EXPECT_EQ(&up.level0(img), &img);
+    EXPECT_EQ(up.below.size(), mipChain(img, MipFilter::SrgbColor).size());
+  }
+  Image one = rgb(4, 4, std::vector<uint8_t>(48, 9));
+  EXPECT_TRUE(uploadLevels(one, MipFilter::Linear, false).below.empty());
+}
+
 }  // namespace
 }  // namespace gp

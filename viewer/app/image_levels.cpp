@@ -1,6 +1,6 @@
 #include "image_levels.h"
 
-#include "render/camera.h"
+#include "plan/camera.h"
 
 namespace gp {
 

@@ -7,7 +7,7 @@
 
 #include <glm/gtc/quaternion.hpp>
 
-#include "render/camera.h"
+#include "plan/camera.h"
 
 namespace gp {
 

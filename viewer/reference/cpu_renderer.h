@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "plan/camera.h"
 #include "plan/settings.h"
-#include "render/camera.h"
 #include "scene.h"
 
 namespace gp {

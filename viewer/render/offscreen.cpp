@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "gl/gl.h"
 #include "renderer.h"
 #include "srgb.h"
 

@@ -1,13 +1,20 @@
 #include "renderer.h"
 
 #include <algorithm>
+#include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <functional>
+#include <mutex>
+#include <thread>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
 #include "embedded_shaders.h"
+#include "gl/gl.h"
 #include "mipmaps.h"
 #include "plan/environment_prep.h"
 #include "srgb.h"
@@ -46,7 +53,7 @@ glm::mat3 cubeLookupMatrix(const glm::dquat& rotation, double rotate_deg) {
 
 }  // namespace
 
-GLuint linkProgram(const std::string& vertex_src, const std::string& fragment_src, std::string* err) {
+unsigned linkProgram(const std::string& vertex_src, const std::string& fragment_src, std::string* err) {
   const GLuint vs = compile(GL_VERTEX_SHADER, vertex_src, err);
   if (!vs) return 0;
   const GLuint fs = compile(GL_FRAGMENT_SHADER, fragment_src, err);
@@ -167,14 +174,102 @@ unsigned Renderer::textureId(int image) const {
   return it == textures_.end() ? 0u : it->second.id();
 }
 
-GLuint Renderer::textureFor(int image, bool srgb, const Sampler& sampler, bool normal_map) {
-  auto it = textures_.find(image);
-  if (it != textures_.end()) return it->second.id();
-  const Image& img = scene_->images[size_t(image)];
+namespace {
+
+// Runs prepare(k) for k in [0, n) on one thread per core, this one included, and upload(k)
+// on this thread (the GL context's) as each is ready, so that the CPU work of the next
+// overlaps the upload of the last and at most about one per thread waits in memory.
+// `meanwhile` runs here first, while the other threads prepare. prepare must not throw.
+template <class Prepare, class Upload>
+void prepareThenUpload(size_t n, const Prepare& prepare, const Upload& upload, const std::function<void()>& meanwhile) {
+  std::atomic<size_t> next{0};
+  std::mutex mu;
+  std::condition_variable cv;
+  std::vector<size_t> ready;
+  auto take = [&] {
+    const size_t k = next.fetch_add(1);
+    if (k >= n) return false;
+    prepare(k);
+    {
+      std::lock_guard<std::mutex> lock(mu);
+      ready.push_back(k);
+    }
+    cv.notify_one();
+    return true;
+  };
+  std::vector<std::thread> pool;
+  const size_t threads = std::min<size_t>(n, std::max(1u, std::thread::hardware_concurrency()));
+  for (size_t t = 1; t < threads; ++t) {
+    try {
+      pool.emplace_back([&] {
+        while (take()) {
+        }
+      });
+    } catch (const std::system_error&) {
+      break;  // no more threads: the ones there (and this one) prepare the rest
+    }
+  }
+  if (meanwhile) meanwhile();
+  for (size_t done = 0; done < n;) {
+    std::vector<size_t> batch;
+    {
+      std::lock_guard<std::mutex> lock(mu);
+      batch.swap(ready);
+    }
+    if (batch.empty()) {
+      if (!take()) {
+        std::unique_lock<std::mutex> lock(mu);
+        cv.wait(lock, [&] { return !ready.empty(); });
+      }
+      continue;
+    }
+    for (size_t k : batch) upload(k);
+    done += batch.size();
+  }
+  for (std::thread& t : pool) t.join();
+}
+
+}  // namespace
+
+void Renderer::wantTexture(std::vector<TextureJob>* jobs, const TextureRef& ref, bool srgb, bool normal_map) const {
+  if (textures_.count(ref.image)) return;
+  for (const TextureJob& j : *jobs)
+    if (j.image == ref.image) return;  // the first use decides, as the texture is keyed by image
+  TextureJob j;
+  j.image = ref.image;
+  j.srgb = srgb;
+  j.sampler = ref.sampler;
+  j.normal_map = normal_map;
+  jobs->push_back(std::move(j));
+}
+
+// The CPU side of a texture: the levels to upload (loader/mipmaps.h uploadLevels). The
+// levels are made on the CPU: glGenerateMipmap would have llvmpipe compile a blit shader in
+// every process.
+void Renderer::prepareTexture(TextureJob* job) const {
+  const Image& img = scene_->images[size_t(job->image)];
+  const bool mip = job->sampler.min_filter != GL_NEAREST && job->sampler.min_filter != GL_LINEAR;
+  const MipFilter filter = job->srgb ? MipFilter::SrgbColor : job->normal_map ? MipFilter::NormalMap
+                                                                              : MipFilter::Linear;
+  try {
+    job->levels = uploadLevels(img, filter, mip);
+    job->ok = true;
+  } catch (const std::bad_alloc&) {
+    job->ok = false;
+  }
+}
+
+bool Renderer::uploadTexture(TextureJob* job, std::string* err) {
+  if (!job->ok) {
+    *err = "out of memory while making the levels of image " + std::to_string(job->image);
+    return false;
+  }
+  const Image& img = job->levels.level0(scene_->images[size_t(job->image)]);
   gl::Texture tex = gl::makeTexture();
   glBindTexture(GL_TEXTURE_2D, tex.id());
   static const GLenum kFormats[5] = {0, GL_RED, GL_RG, GL_RGB, GL_RGBA};
   const GLenum format = kFormats[img.channels];
+  const bool srgb = job->srgb;
   GLenum internal;
   if (img.isFloat()) internal = img.channels == 4 ? GL_RGBA16F : GL_RGB16F;
   else if (srgb) internal = img.channels == 4 ? GL_SRGB8_ALPHA8 : GL_SRGB8;
@@ -206,24 +301,18 @@ GLuint Renderer::textureFor(int image, bool srgb, const Sampler& sampler, bool n
     const GLint swz[4] = {GL_RED, GL_RED, GL_RED, img.channels == 2 ? GL_GREEN : GL_ONE};
     glTexParameteriv(GL_TEXTURE_2D, GL_TEXTURE_SWIZZLE_RGBA, swz);
   }
-  const bool mip = sampler.min_filter != GL_NEAREST && sampler.min_filter != GL_LINEAR;
-  if (mip) {
-    // The levels are made on the CPU (loader/mipmaps.h): glGenerateMipmap would have
-    // llvmpipe compile a blit shader in every process.
-    const MipFilter filter = srgb ? MipFilter::SrgbColor : normal_map ? MipFilter::NormalMap
-                                                                      : MipFilter::Linear;
-    const std::vector<Image> levels = mipChain(img, filter);
-    for (size_t l = 0; l < levels.size(); ++l) upload(int(l + 1), levels[l]);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, GLint(levels.size()));
-  }
+  const std::vector<Image>& below = job->levels.below;
+  for (size_t l = 0; l < below.size(); ++l) upload(int(l + 1), below[l]);
+  if (!below.empty()) glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, GLint(below.size()));
+  const Sampler& sampler = job->sampler;
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, sampler.min_filter);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, sampler.mag_filter);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, sampler.wrap_s);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, sampler.wrap_t);
-  GLuint id = tex.id();
-  textures_.emplace(image, std::move(tex));
+  textures_.emplace(job->image, std::move(tex));
   ++uploads_.textures;
-  return id;
+  job->levels = UploadLevels();  // the CPU copies are not kept
+  return true;
 }
 
 bool Renderer::uploadEnvironment(const Environment& env, std::string* err) {
@@ -231,22 +320,43 @@ bool Renderer::uploadEnvironment(const Environment& env, std::string* err) {
   glBindTexture(GL_TEXTURE_CUBE_MAP, env_cube_.id());
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   GLint max_level = 0;
-  for (int f = 0; f < 6; ++f) {
-    const Image& face = env.faces[size_t(f)];
-    // Faces go to +X + i in the file's order, top row first, unflipped (conventions.md);
-    // their levels are made on the CPU, each face on its own, in linear light.
-    const std::vector<Image> below = mipChain(face, MipFilter::SrgbColor);
-    for (size_t level = 0; level <= below.size(); ++level) {
-      const Image& img = level == 0 ? face : below[level - 1];
-      if (img.isFloat())
-        glTexImage2D(GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f), GLint(level), GL_RGB16F, img.width, img.height, 0,
-                     GL_RGB, GL_FLOAT, img.pixelsf.data());
-      else
-        glTexImage2D(GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f), GLint(level), GL_SRGB8, img.width, img.height, 0,
-                     GL_RGB, GL_UNSIGNED_BYTE, img.pixels8.data());
+  // Faces go to +X + i in the file's order, top row first, unflipped (conventions.md);
+  // their levels are made on the CPU, each face on its own, in linear light, on one thread
+  // per core.
+  std::array<UploadLevels, 6> faces;
+  std::array<bool, 6> made{};
+  prepareThenUpload(
+      6,
+      [&](size_t f) {
+        try {
+          faces[f] = uploadLevels(env.faces[f], MipFilter::SrgbColor, true);
+          made[f] = true;
+        } catch (const std::bad_alloc&) {
+          made[f] = false;
+        }
+      },
+      [&](size_t f) {
+        if (!made[f]) return;
+        const std::vector<Image>& below = faces[f].below;
+        for (size_t level = 0; level <= below.size(); ++level) {
+          const Image& img = level == 0 ? faces[f].level0(env.faces[f]) : below[level - 1];
+          if (img.isFloat())
+            glTexImage2D(GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f), GLint(level), GL_RGB16F, img.width, img.height, 0,
+                         img.channels == 4 ? GL_RGBA : GL_RGB, GL_FLOAT, img.pixelsf.data());
+          else
+            glTexImage2D(GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f), GLint(level),
+                         img.channels == 4 ? GL_SRGB8_ALPHA8 : GL_SRGB8, img.width, img.height, 0,
+                         img.channels == 4 ? GL_RGBA : GL_RGB, GL_UNSIGNED_BYTE, img.pixels8.data());
+        }
+        max_level = GLint(below.size());
+        faces[f] = UploadLevels();
+      },
+      nullptr);
+  for (bool m : made)
+    if (!m) {
+      *err = "out of memory while making the environment's levels";
+      return false;
     }
-    max_level = GLint(below.size());
-  }
   glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAX_LEVEL, max_level);
   glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
   glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
@@ -419,6 +529,7 @@ bool Renderer::configure(const RenderSettings& settings, std::string* err) {
   // The variants read the prefiltered cube where these settings read it and it is uploaded,
   // as a fresh setScene decides.
   const bool rough_uploaded = needs_.prefiltered && env_rough_;
+  std::vector<TextureJob> jobs;  // textures these settings read that are not uploaded yet
   for (GpuMesh& gm : meshes_)
     for (GpuPrimitive& gp : gm.primitives) {
       const Primitive& prim = *gp.source;
@@ -462,16 +573,25 @@ bool Renderer::configure(const RenderSettings& settings, std::string* err) {
         }
       }
       glBindVertexArray(0);
-      if (gp.key.normal_map) textureFor(mat->normal_texture.image, false, mat->normal_texture.sampler, true);
-      if (gp.key.base_color_map) textureFor(mat->base_color_texture.image, true, mat->base_color_texture.sampler);
-      if (gp.key.metallic_roughness_map)
-        textureFor(mat->metallic_roughness_texture.image, false, mat->metallic_roughness_texture.sampler);
-      if (gp.key.occlusion_map) textureFor(mat->occlusion_texture.image, false, mat->occlusion_texture.sampler);
-      if (gp.key.emissive_map) textureFor(mat->emissive_texture.image, true, mat->emissive_texture.sampler);
-      if (!program(gp.key, err)) return false;
+      if (gp.key.normal_map) wantTexture(&jobs, mat->normal_texture, false, true);
+      if (gp.key.base_color_map) wantTexture(&jobs, mat->base_color_texture, true);
+      if (gp.key.metallic_roughness_map) wantTexture(&jobs, mat->metallic_roughness_texture, false);
+      if (gp.key.occlusion_map) wantTexture(&jobs, mat->occlusion_texture, false);
+      if (gp.key.emissive_map) wantTexture(&jobs, mat->emissive_texture, true);
     }
-  if (backgroundPass(scene.env_kind, settings) && !program(backgroundShaderKey(scene.env_kind, settings), err))
-    return false;
+  // The textures' levels are made on the other cores while this one compiles the variants,
+  // then on all of them; each is uploaded here as it is ready.
+  bool compiled = true, uploaded = true;
+  prepareThenUpload(
+      jobs.size(), [&](size_t k) { prepareTexture(&jobs[k]); },
+      [&](size_t k) { uploaded = uploaded && uploadTexture(&jobs[k], err); },
+      [&] {
+        for (const GpuMesh& gm : meshes_)
+          for (const GpuPrimitive& gp : gm.primitives) compiled = compiled && program(gp.key, err);
+        if (compiled && backgroundPass(scene.env_kind, settings))
+          compiled = program(backgroundShaderKey(scene.env_kind, settings), err);
+      });
+  if (!compiled || !uploaded) return false;
   const GLenum e = glGetError();
   if (e != GL_NO_ERROR) {
     *err = "GL error " + std::to_string(e) + " while uploading the scene";

@@ -8,8 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "camera.h"
 #include "gl/objects.h"
+#include "mipmaps.h"
+#include "plan/camera.h"
 #include "plan/settings.h"
 #include "scene.h"
 
@@ -17,7 +18,7 @@ namespace gp {
 
 // Compiles a vertex and a fragment shader and links them into a program: its id, or 0 and
 // `err` (the stage and the driver's log) when a stage does not compile or the link fails.
-GLuint linkProgram(const std::string& vertex_src, const std::string& fragment_src, std::string* err);
+unsigned linkProgram(const std::string& vertex_src, const std::string& fragment_src, std::string* err);
 
 class Renderer {
  public:
@@ -100,7 +101,7 @@ class Renderer {
     gl::Buffer positions, normals, indices;  // setScene
     gl::Buffer texcoord0, texcoord1, colors;  // configure, when a variant first reads them
     gl::Buffer gltf_tangents, uv_tangents;  // configure: each frame's TANGENT data, once
-    GLsizei index_count = 0;
+    int index_count = 0;
     const Primitive* source = nullptr;  // in scene_
     int material = -1;
     ShaderKey key;
@@ -117,9 +118,19 @@ class Renderer {
   bool uploadRoughEnvironment(const Environment& env, std::string* err);
   bool uploadBrdfTable(std::string* err);
   void drawPbrUniforms(const Program& p, const GpuPrimitive& gp, const Material* mat);
-  // `normal_map`: the levels are renormalised (loader/mipmaps.h); other linear data is
-  // averaged as it is.
-  GLuint textureFor(int image, bool srgb, const Sampler& sampler, bool normal_map = false);
+  // A texture to upload: its image, how its levels are made (`normal_map`: renormalised,
+  // loader/mipmaps.h; other linear data averaged as it is) and, once prepared, the levels.
+  struct TextureJob {
+    int image = -1;
+    bool srgb = false;
+    Sampler sampler;
+    bool normal_map = false;
+    UploadLevels levels;
+    bool ok = false;
+  };
+  void wantTexture(std::vector<TextureJob>* jobs, const TextureRef& ref, bool srgb, bool normal_map = false) const;
+  void prepareTexture(TextureJob* job) const;  // CPU only: any thread
+  bool uploadTexture(TextureJob* job, std::string* err);
   void drawBackground(const CameraMatrices& camera);
   void drawPrimitive(const CameraMatrices& camera, const MeshInstance& inst, const GpuPrimitive& gp);
 

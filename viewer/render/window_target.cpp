@@ -2,6 +2,8 @@
 
 #include <cstring>
 
+#include "gl/gl.h"
+
 namespace gp {
 
 ContextLimits contextLimits() {
