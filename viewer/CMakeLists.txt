@@ -34,7 +34,7 @@ target_include_directories(gp_osmesa PRIVATE ${OSMESA_INCLUDE_DIRS})
 target_compile_options(gp_osmesa PRIVATE ${GP_WARNINGS})
 target_link_libraries(gp_osmesa PUBLIC gp_glad PRIVATE ${CMAKE_DL_LIBS})
 
-add_library(gp_app STATIC app/options.cpp app/supervisor.cpp app/batch.cpp app/shard.cpp app/atomic_write.cpp app/shader_cache.cpp app/image_levels.cpp app/huge_pages.cpp
+add_library(gp_app STATIC app/options.cpp app/supervisor.cpp app/batch.cpp app/shard.cpp app/atomic_write.cpp app/shader_cache.cpp app/image_levels.cpp app/malloc_tunables.cpp
   app/manifest.cpp app/report_merge.cpp)
 target_include_directories(gp_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/app)
 target_compile_options(gp_app PRIVATE ${GP_WARNINGS})

@@ -23,11 +23,11 @@
 #include "atomic_write.h"
 #include "batch.h"
 #include "extension.h"
-#include "huge_pages.h"
 #include "image.h"
 #include "image_levels.h"
 #include "info_command.h"
 #include "loader.h"
+#include "malloc_tunables.h"
 #include "manifest.h"
 #include "metrics.h"
 #include "options.h"
@@ -218,7 +218,8 @@ struct Timings {
     s << ", \"gl_contexts\": " << gl_contexts << ", \"shader_variants\": " << shader_variants
       << ", \"images_decoded\": " << images_decoded << ", \"environment_decodes\": " << environment_decodes
       << ", \"environment_uploads\": " << environment_uploads
-      << ", \"malloc_huge_pages\": " << (mallocOnHugePages() ? "true" : "false") << "}";
+      << ", \"malloc_huge_pages\": " << (mallocOnHugePages() ? "true" : "false")
+      << ", \"malloc_tunables\": " << nlohmann::json(mallocTunablesInUse()).dump() << "}";
     return s.str();
   }
 };
@@ -995,13 +996,13 @@ int main(int argc, char** argv) {
     std::cout << "gltf-preview " << GP_VERSION << "\n";
     return kOk;
   }
-  // The window is another program: it starts with the tunable set instead.
+  // The window is another program: it starts with the malloc tunables set instead.
   if (cmd == "view") {
-    if (const auto tunables = hugePageTunables()) setenv("GLIBC_TUNABLES", tunables->c_str(), 1);
+    if (const auto tunables = mallocTunables()) setenv("GLIBC_TUNABLES", tunables->c_str(), 1);
     return viewCommand(argv[0], argc, argv);
   }
-  // Large allocations on transparent huge pages (huge_pages.h): returns unless it restarts.
-  restartOnHugePages(argv);
+  // glibc's malloc tuned for large blocks (malloc_tunables.h): returns unless it restarts.
+  restartWithMallocTunables(argv);
   std::vector<std::string> args(argv + 2, argv + argc);
   for (const auto& a : args)
     if (a == "-h" || a == "--help") {

@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "huge_pages.h"
 #include "image.h"
+#include "malloc_tunables.h"
 #include "metrics.h"
 #include "options.h"
 #include "platform/glfw_context.h"
@@ -758,9 +758,9 @@ std::string takeViewOptions(std::vector<std::string>* args, ViewScript* script) 
 }  // namespace
 
 int main(int argc, char** argv) {
-  // Large allocations on transparent huge pages (huge_pages.h); `gltf-preview view` set the
-  // tunable already, so this returns at once there.
-  gp::restartOnHugePages(argv);
+  // glibc's malloc tuned for large blocks (malloc_tunables.h); `gltf-preview view` set the
+  // tunables already, so this returns at once there.
+  gp::restartWithMallocTunables(argv);
   std::vector<std::string> args(argv + 1, argv + argc);
   for (const auto& a : args)
     if (a == "-h" || a == "--help") {

@@ -1,0 +1,115 @@
+// The second start with glibc's malloc tuned (viewer/app/malloc_tunables.h,
+// docs/performance.md): the tool runs with glibc.malloc.hugetlb=1 wherever the kernel offers
+// transparent huge pages and nothing else owns malloc, and with the heap's mmap and trim
+// thresholds and one arena; it keeps the user's own GLIBC_TUNABLES (a tunable the user named
+// is not added again) and leaves malloc alone when GP_MALLOC_TUNABLES=0.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+#include "malloc_tunables.h"
+#include "run_cli.h"
+#include "test_files.h"
+
+namespace {
+
+using gp::test::runCli;
+
+bool sanitized() {
+#if defined(__SANITIZE_ADDRESS__)
+  return true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+  return true;
+#endif
+#endif
+  return false;
+}
+
+// What this machine and build allow, found apart from the code under test.
+bool hugePagesExpected() {
+#if defined(__SANITIZE_ADDRESS__)
+  return false;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+  return false;
+#endif
+#endif
+  std::ifstream thp("/sys/kernel/mm/transparent_hugepage/enabled");
+  std::string mode;
+  return std::getline(thp, mode) && mode.find("[never]") == std::string::npos;
+}
+
+std::string timingsOf(const std::string& env) {
+  const auto dir = gp::test::scratchDir("huge-pages", env.empty() ? "plain" : std::to_string(env.size()));
+  const gp::test::CliResult r = runCli("render " + gp::test::sourcePath("samples/worksheet/worksheet.gltf") +
+                                           " --size 24 --ssaa 1 --timings -o " + (dir / "a.png").string(),
+                                       env);
+  EXPECT_EQ(r.code, 0) << r.output;
+  return r.output;
+}
+
+TEST(HugePages, TheToolRunsOnThemWhereTheKernelOffersThem) {
+  const std::string expected = std::string("\"malloc_huge_pages\": ") + (hugePagesExpected() ? "true" : "false");
+  const std::string out = timingsOf("");
+  EXPECT_NE(out.find(expected), std::string::npos) << out;
+}
+
+TEST(HugePages, TheUsersChoiceAndTheSwitchAreKept) {
+  for (const char* env : {"GP_MALLOC_TUNABLES=0", "GLIBC_TUNABLES=glibc.malloc.hugetlb=0"}) {
+    const std::string out = timingsOf(env);
+    EXPECT_NE(out.find("\"malloc_huge_pages\": false"), std::string::npos) << env << ": " << out;
+  }
+}
+
+constexpr const char* kAdded =
+    "glibc.malloc.mmap_threshold=33554432:glibc.malloc.trim_threshold=1073741824:glibc.malloc.arena_max=1";
+
+TEST(HugePages, OtherTunablesStayAndTheTunableIsNotAddedTwice) {
+  setenv("GLIBC_TUNABLES", "glibc.malloc.tcache_count=7", 1);
+  unsetenv("GP_MALLOC_TUNABLES");
+  const auto t = gp::mallocTunables();
+  if (sanitized()) {  // the sanitizer owns malloc: nothing is added
+    EXPECT_FALSE(t.has_value());
+    unsetenv("GLIBC_TUNABLES");
+    return;
+  }
+  ASSERT_TRUE(t.has_value());
+  EXPECT_EQ(*t, std::string("glibc.malloc.tcache_count=7:") + (hugePagesExpected() ? "glibc.malloc.hugetlb=1:" : "") + kAdded);
+  // The second start finds every tunable named: no third.
+  setenv("GLIBC_TUNABLES", t->c_str(), 1);
+  EXPECT_FALSE(gp::mallocTunables().has_value());
+  EXPECT_EQ(gp::mallocOnHugePages(), hugePagesExpected());
+  // A tunable the user set keeps the user's value; the others are added.
+  setenv("GLIBC_TUNABLES", "glibc.malloc.hugetlb=0:glibc.malloc.arena_max=4", 1);
+  const auto u = gp::mallocTunables();
+  ASSERT_TRUE(u.has_value());
+  EXPECT_EQ(*u,
+            "glibc.malloc.hugetlb=0:glibc.malloc.arena_max=4:glibc.malloc.mmap_threshold=33554432:"
+            "glibc.malloc.trim_threshold=1073741824");
+  EXPECT_FALSE(gp::mallocOnHugePages());
+  unsetenv("GLIBC_TUNABLES");
+  setenv("GP_MALLOC_TUNABLES", "0", 1);
+  EXPECT_FALSE(gp::mallocTunables().has_value());
+  EXPECT_FALSE(gp::mallocOnHugePages());
+  unsetenv("GP_MALLOC_TUNABLES");
+}
+
+// What the second start set is what the process runs with (--timings' malloc_tunables): the
+// added tunables, and a tunable the user named with the user's value.
+TEST(HugePages, TheRestartedProcessHasTheTunables) {
+  const std::string out = timingsOf("GLIBC_TUNABLES=glibc.malloc.arena_max=2");
+  if (sanitized()) {
+    EXPECT_NE(out.find("\"malloc_tunables\": \"glibc.malloc.arena_max=2\""), std::string::npos) << out;
+    return;
+  }
+  EXPECT_NE(out.find(std::string("\"malloc_tunables\": \"glibc.malloc.arena_max=2:") +
+                     (hugePagesExpected() ? "glibc.malloc.hugetlb=1:" : "") +
+                     "glibc.malloc.mmap_threshold=33554432:glibc.malloc.trim_threshold=1073741824\""),
+            std::string::npos)
+      << out;
+}
+
+}  // namespace

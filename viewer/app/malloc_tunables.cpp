@@ -1,0 +1,74 @@
+#include "malloc_tunables.h"
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+
+namespace gp {
+namespace {
+
+constexpr const char* kHugeTlb = "glibc.malloc.hugetlb";
+// The tunables added besides hugetlb, with their values (malloc_tunables.h says why).
+constexpr const char* kOthers[][2] = {{"glibc.malloc.mmap_threshold", "33554432"},
+                                      {"glibc.malloc.trim_threshold", "1073741824"},
+                                      {"glibc.malloc.arena_max", "1"}};
+
+bool sanitizedBuild() {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  return true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || __has_feature(memory_sanitizer)
+  return true;
+#else
+  return false;
+#endif
+#else
+  return false;
+#endif
+}
+
+std::string env(const char* name) {
+  const char* v = std::getenv(name);
+  return v ? v : "";
+}
+
+}  // namespace
+
+std::optional<std::string> mallocTunables() {
+  if (env("GP_MALLOC_TUNABLES") == "0" || sanitizedBuild()) return std::nullopt;
+  // Valgrind preloads its malloc; a second start would also leave valgrind behind.
+  if (env("LD_PRELOAD").find("vgpreload") != std::string::npos) return std::nullopt;
+  std::string tunables = env("GLIBC_TUNABLES");
+  bool added = false;
+  auto add = [&](const std::string& name, const std::string& value) {
+    if (tunables.find(name + "=") != std::string::npos) return;
+    tunables += (tunables.empty() ? "" : ":") + name + "=" + value;
+    added = true;
+  };
+  std::ifstream thp("/sys/kernel/mm/transparent_hugepage/enabled");
+  std::string mode;
+  if (std::getline(thp, mode) && mode.find("[never]") == std::string::npos) add(kHugeTlb, "1");
+  for (const auto& t : kOthers) add(t[0], t[1]);
+  if (!added) return std::nullopt;
+  return tunables;
+}
+
+bool mallocOnHugePages() { return env("GLIBC_TUNABLES").find(std::string(kHugeTlb) + "=1") != std::string::npos; }
+
+std::string mallocTunablesInUse() { return env("GLIBC_TUNABLES"); }
+
+void restartWithMallocTunables(char** argv) {
+  const std::optional<std::string> tunables = mallocTunables();
+  if (!tunables) return;
+  const std::string before = env("GLIBC_TUNABLES");
+  const bool had = std::getenv("GLIBC_TUNABLES") != nullptr;
+  if (setenv("GLIBC_TUNABLES", tunables->c_str(), 1) != 0) return;
+  execv("/proc/self/exe", argv);
+  // Not started again: go on as before, with the environment as it was.
+  if (had) setenv("GLIBC_TUNABLES", before.c_str(), 1);
+  else unsetenv("GLIBC_TUNABLES");
+}
+
+}  // namespace gp

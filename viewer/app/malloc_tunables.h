@@ -1,0 +1,38 @@
+// glibc's malloc tuned for a short render that allocates large blocks (docs/performance.md,
+// "Page faults" and "Malloc tunables"): about half of a textured render's time here was the
+// kernel's page faults and the zeroing of fresh memory under llvmpipe's texture storage, the
+// framebuffers and the decoded images. glibc reads GLIBC_TUNABLES only when a process starts,
+// so the tool starts itself once more with these added, each only where GLIBC_TUNABLES does
+// not name it already (the user's choice stands):
+//   glibc.malloc.hugetlb=1            large blocks and the heap on transparent huge pages
+//                                     (only where the kernel offers them);
+//   glibc.malloc.mmap_threshold=32 MiB blocks up to 32 MiB from the heap, not each its own
+//                                     fresh mapping: a freed image's pages serve the next
+//                                     allocation instead of being faulted in and zeroed anew;
+//   glibc.malloc.trim_threshold=1 GiB the heap is not given back to the kernel between them;
+//   glibc.malloc.arena_max=1          the decode threads' blocks in the same heap as the
+//                                     renderer's, so that they are reused across threads.
+#pragma once
+
+#include <optional>
+#include <string>
+
+namespace gp {
+
+// The GLIBC_TUNABLES value to start again with (the current one, if any, with the tunables
+// above that it lacks added), or nothing when a second start would not help or must not
+// happen: GP_MALLOC_TUNABLES=0 is set; GLIBC_TUNABLES names every one of them already (the
+// user's choice, or this process is the second start); a sanitizer or valgrind owns malloc.
+std::optional<std::string> mallocTunables();
+
+// Whether this process runs with glibc.malloc.hugetlb=1, and the GLIBC_TUNABLES it runs with
+// ("" when none), for --timings.
+bool mallocOnHugePages();
+std::string mallocTunablesInUse();
+
+// Starts this program again (/proc/self/exe, the same arguments) with mallocTunables() set,
+// when it gives a value; returns when it does not, or when the start fails (the process then
+// goes on as it is).
+void restartWithMallocTunables(char** argv);
+
+}  // namespace gp
