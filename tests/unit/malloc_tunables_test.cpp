@@ -30,13 +30,7 @@ bool sanitized() {
 
 // What this machine and build allow, found apart from the code under test.
 bool hugePagesExpected() {
-#if defined(__SANITIZE_ADDRESS__)
-  return false;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-  return false;
-#endif
-#endif
+  if (sanitized()) return false;
   std::ifstream thp("/sys/kernel/mm/transparent_hugepage/enabled");
   std::string mode;
   return std::getline(thp, mode) && mode.find("[never]") == std::string::npos;

@@ -11,30 +11,20 @@ void deleteFramebuffer(unsigned id) { glDeleteFramebuffers(1, &id); }
 void deleteRenderbuffer(unsigned id) { glDeleteRenderbuffers(1, &id); }
 void deleteProgram(unsigned id) { glDeleteProgram(id); }
 
-Buffer makeBuffer() {
+namespace {
+// A new name from one of the glGen* functions (each takes a count and an array of names).
+template <class N>
+N made(void (*gen)(GLsizei, GLuint*)) {
   GLuint id = 0;
-  glGenBuffers(1, &id);
-  return Buffer(id);
+  gen(1, &id);
+  return N(id);
 }
-VertexArray makeVertexArray() {
-  GLuint id = 0;
-  glGenVertexArrays(1, &id);
-  return VertexArray(id);
-}
-Texture makeTexture() {
-  GLuint id = 0;
-  glGenTextures(1, &id);
-  return Texture(id);
-}
-Framebuffer makeFramebuffer() {
-  GLuint id = 0;
-  glGenFramebuffers(1, &id);
-  return Framebuffer(id);
-}
-Renderbuffer makeRenderbuffer() {
-  GLuint id = 0;
-  glGenRenderbuffers(1, &id);
-  return Renderbuffer(id);
-}
+}  // namespace
+
+Buffer makeBuffer() { return made<Buffer>(glGenBuffers); }
+VertexArray makeVertexArray() { return made<VertexArray>(glGenVertexArrays); }
+Texture makeTexture() { return made<Texture>(glGenTextures); }
+Framebuffer makeFramebuffer() { return made<Framebuffer>(glGenFramebuffers); }
+Renderbuffer makeRenderbuffer() { return made<Renderbuffer>(glGenRenderbuffers); }
 
 }  // namespace gp::gl
