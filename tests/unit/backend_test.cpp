@@ -40,4 +40,19 @@ TEST(Backend, AutoFallsBackToEglWithoutOsmesa) {
   EXPECT_NE(r.output.find("{\"backend\": \"egl\""), std::string::npos) << r.output;
 }
 
+// The first file loads while the context is made (main.cpp loadWithContext); what is said is
+// still the load's error first, then the context's, as when one came after the other.
+TEST(Backend, TheFilesErrorComesBeforeTheContexts) {
+  const std::string out = (std::filesystem::path(GP_BINARY_DIR) / "backend-order-test.png").string();
+  const std::string bad = std::string(GP_SOURCE_DIR) + "/tests/data/hostile/accessor_count_overflow.gltf";
+  Result r = gp::test::runCli("render " + bad + " -o " + out + " --backend egl", "GP_EGL_LIBRARY=/nonexistent/libEGL.so.1");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_EQ(r.output.find("EGL"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("accessor_count_overflow.gltf"), std::string::npos) << r.output;
+  // A good file with the backend missing: the context's error, exit 3, named by the file.
+  r = run("GP_EGL_LIBRARY=/nonexistent/libEGL.so.1", "--backend egl");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.output.find("worksheet.gltf: EGL: libEGL.so.1 is not installed"), std::string::npos) << r.output;
+}
+
 }  // namespace

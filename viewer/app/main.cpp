@@ -13,6 +13,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <iostream>
 #include <iterator>
 #include <map>
@@ -399,7 +400,8 @@ class Headless {
     return kWrite;
   }
 
-  bool ensureContext(std::string* err) {
+  // `announce`: the -v 2 line naming the context, now (or later, by announceContext).
+  bool ensureContext(std::string* err, bool announce = true) {
     if (context_) return true;
     const auto t = Clock::now();
     context_ = createHeadlessContext(o_.backend, err);
@@ -410,8 +412,40 @@ class Headless {
     timings_.add("gl_context", msSince(t));
     ++timings_.gl_contexts;
     timings_.backend = context_->backend();
-    if (o_.verbosity >= 2) std::cerr << "gltf-preview: " << context_->description() << "\n";
+    if (announce) announceContext();
     return true;
+  }
+  void announceContext() const {
+    if (o_.verbosity >= 2) std::cerr << "gltf-preview: " << context_->description() << "\n";
+  }
+
+  // Loads `input`, and makes the GL context at the same time when this process has none yet
+  // (the first GL file, outside a sandboxed worker, which makes its context before it reads
+  // the file): the load runs on another thread (it is CPU-only, touches no GL and no member
+  // but the --env cache, which nothing else uses meanwhile) while this one makes the context.
+  // Messages and exit codes are those of the load and then the context, as one after the
+  // other. `*context_err` is empty, or why the context could not be made.
+  // `*load_ms`: the load's own time.
+  bool loadWithContext(const std::string& input, const LoadOptions& lo, Scene* scene, LoadError* le,
+                       std::string* context_err, double* load_ms) {
+    auto load = [&] {
+      const auto t = Clock::now();
+      const bool ok = loadScene(input, lo, scene, le);
+      *load_ms = msSince(t);
+      return ok;
+    };
+    if (context_ || o_.renderer == "cpu") return load();
+    std::future<bool> loading;
+    try {
+      loading = std::async(std::launch::async, load);
+    } catch (const std::system_error&) {
+      return load();  // no thread: one after the other
+    }
+    std::string err;
+    const bool made = ensureContext(&err, false);
+    const bool loaded = loading.get();
+    if (!made) *context_err = err.empty() ? "cannot make a GL context" : err;
+    return loaded;
   }
 
   // --timeout, thumbnail and --sandbox on: each input in a fresh worker process, so that a
@@ -558,10 +592,13 @@ class Headless {
     lo.env_cache = &env_cache_;
     Scene scene;
     LoadError le;
-    auto t = Clock::now();
-    const bool loaded = loadScene(input, lo, &scene, &le);
-    // The loader times its image decoding; parse is the rest of the load.
-    timings_.add("parse", msSince(t) - scene.decode_ms);
+    std::string context_err;
+    const bool had_context = context_ != nullptr;
+    double load_ms = 0.0;
+    const bool loaded = loadWithContext(input, lo, &scene, &le, &context_err, &load_ms);
+    // The loader times its image decoding; parse is the rest of the load (a context made
+    // meanwhile is gl_context's).
+    timings_.add("parse", load_ms - scene.decode_ms);
     timings_.add("image_decode", scene.decode_ms);
     timings_.images_decoded += scene.decoded_images;
     if (!loaded) {
@@ -583,11 +620,16 @@ class Headless {
     if (o_.renderer == "cpu") return renderCpu(input, scene);
     prepare(input, &scene, rs);
     std::string err;
+    if (!context_err.empty()) {
+      std::cerr << input << ": " << context_err << "\n";
+      return kGl;
+    }
+    if (!had_context && context_) announceContext();
     if (!ensureContext(&err)) {
       std::cerr << input << ": " << err << "\n";
       return kGl;
     }
-    t = Clock::now();
+    auto t = Clock::now();
     if (!renderer_.setScene(scene, rs, &err)) {
       std::cerr << input << ": " << err << "\n";
       return kGl;
