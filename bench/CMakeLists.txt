@@ -11,6 +11,12 @@ if(GP_BUILD_VIEWER)
     DEPENDS gltf-preview-view viewer_headless_bench
     USES_TERMINAL
     COMMENT "Viewer frame time at 1280x720, window vs headless")
+  # The same window while a drag (xdotool) orbits the camera all along.
+  add_custom_target(viewer_moving_bench
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer_moving_bench.sh $<TARGET_FILE:gltf-preview-view> ${CMAKE_SOURCE_DIR}
+    DEPENDS gltf-preview-view
+    USES_TERMINAL
+    COMMENT "Viewer frame time at 1280x720 while the camera moves")
 endif()
 
 # Error against run time (docs/error-vs-time.md): the GL path swept over tessellation,
