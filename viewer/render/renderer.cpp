@@ -179,20 +179,30 @@ namespace {
 // Runs prepare(k) for k in [0, n) on one thread per core, this one included, and upload(k)
 // on this thread (the GL context's) as each is ready, so that the CPU work of the next
 // overlaps the upload of the last and at most about one per thread waits in memory.
-// `meanwhile` runs here first, while the other threads prepare. prepare must not throw.
+// `meanwhile` runs here first, while the other threads prepare. A k whose prepare runs out
+// of memory (std::bad_alloc) is not uploaded: the smallest such k is returned, n when every
+// one was uploaded.
 template <class Prepare, class Upload>
-void prepareThenUpload(size_t n, const Prepare& prepare, const Upload& upload, const std::function<void()>& meanwhile) {
+size_t prepareThenUpload(size_t n, const Prepare& prepare, const Upload& upload,
+                         const std::function<void()>& meanwhile) {
   std::atomic<size_t> next{0};
   std::mutex mu;
   std::condition_variable cv;
   std::vector<size_t> ready;
+  size_t failed = n;
   auto take = [&] {
     const size_t k = next.fetch_add(1);
     if (k >= n) return false;
-    prepare(k);
+    bool made = true;
+    try {
+      prepare(k);
+    } catch (const std::bad_alloc&) {
+      made = false;
+    }
     {
       std::lock_guard<std::mutex> lock(mu);
-      ready.push_back(k);
+      if (!made) failed = std::min(failed, k);
+      ready.push_back(made ? k : n);  // n: done, nothing to upload
     }
     cv.notify_one();
     return true;
@@ -223,10 +233,12 @@ void prepareThenUpload(size_t n, const Prepare& prepare, const Upload& upload, c
       }
       continue;
     }
-    for (size_t k : batch) upload(k);
+    for (size_t k : batch)
+      if (k < n) upload(k);
     done += batch.size();
   }
   for (std::thread& t : pool) t.join();
+  return failed;
 }
 
 }  // namespace
@@ -251,19 +263,10 @@ void Renderer::prepareTexture(TextureJob* job) const {
   const bool mip = job->sampler.min_filter != GL_NEAREST && job->sampler.min_filter != GL_LINEAR;
   const MipFilter filter = job->srgb ? MipFilter::SrgbColor : job->normal_map ? MipFilter::NormalMap
                                                                               : MipFilter::Linear;
-  try {
-    job->levels = uploadLevels(img, filter, mip);
-    job->ok = true;
-  } catch (const std::bad_alloc&) {
-    job->ok = false;
-  }
+  job->levels = uploadLevels(img, filter, mip);
 }
 
-bool Renderer::uploadTexture(TextureJob* job, std::string* err) {
-  if (!job->ok) {
-    *err = "out of memory while making the levels of image " + std::to_string(job->image);
-    return false;
-  }
+void Renderer::uploadTexture(TextureJob* job) {
   const Image& img = job->levels.level0(scene_->images[size_t(job->image)]);
   gl::Texture tex = gl::makeTexture();
   glBindTexture(GL_TEXTURE_2D, tex.id());
@@ -312,7 +315,6 @@ bool Renderer::uploadTexture(TextureJob* job, std::string* err) {
   textures_.emplace(job->image, std::move(tex));
   ++uploads_.textures;
   job->levels = UploadLevels();  // the CPU copies are not kept
-  return true;
 }
 
 bool Renderer::uploadEnvironment(const Environment& env, std::string* err) {
@@ -324,19 +326,9 @@ bool Renderer::uploadEnvironment(const Environment& env, std::string* err) {
   // their levels are made on the CPU, each face on its own, in linear light, on one thread
   // per core.
   std::array<UploadLevels, 6> faces;
-  std::array<bool, 6> made{};
-  prepareThenUpload(
-      6,
+  const size_t failed = prepareThenUpload(
+      6, [&](size_t f) { faces[f] = uploadLevels(env.faces[f], MipFilter::SrgbColor, true); },
       [&](size_t f) {
-        try {
-          faces[f] = uploadLevels(env.faces[f], MipFilter::SrgbColor, true);
-          made[f] = true;
-        } catch (const std::bad_alloc&) {
-          made[f] = false;
-        }
-      },
-      [&](size_t f) {
-        if (!made[f]) return;
         const std::vector<Image>& below = faces[f].below;
         for (size_t level = 0; level <= below.size(); ++level) {
           const Image& img = level == 0 ? faces[f].level0(env.faces[f]) : below[level - 1];
@@ -352,11 +344,10 @@ bool Renderer::uploadEnvironment(const Environment& env, std::string* err) {
         faces[f] = UploadLevels();
       },
       nullptr);
-  for (bool m : made)
-    if (!m) {
-      *err = "out of memory while making the environment's levels";
-      return false;
-    }
+  if (failed < 6) {
+    *err = "out of memory while making the environment's levels";
+    return false;
+  }
   glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAX_LEVEL, max_level);
   glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
   glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
@@ -581,17 +572,21 @@ bool Renderer::configure(const RenderSettings& settings, std::string* err) {
     }
   // The textures' levels are made on the other cores while this one compiles the variants,
   // then on all of them; each is uploaded here as it is ready.
-  bool compiled = true, uploaded = true;
-  prepareThenUpload(
+  bool compiled = true;
+  const size_t failed = prepareThenUpload(
       jobs.size(), [&](size_t k) { prepareTexture(&jobs[k]); },
-      [&](size_t k) { uploaded = uploaded && uploadTexture(&jobs[k], err); },
+      [&](size_t k) { uploadTexture(&jobs[k]); },
       [&] {
         for (const GpuMesh& gm : meshes_)
           for (const GpuPrimitive& gp : gm.primitives) compiled = compiled && program(gp.key, err);
         if (compiled && backgroundPass(scene.env_kind, settings))
           compiled = program(backgroundShaderKey(scene.env_kind, settings), err);
       });
-  if (!compiled || !uploaded) return false;
+  if (failed < jobs.size()) {
+    *err = "out of memory while making the levels of image " + std::to_string(jobs[failed].image);
+    return false;
+  }
+  if (!compiled) return false;
   const GLenum e = glGetError();
   if (e != GL_NO_ERROR) {
     *err = "GL error " + std::to_string(e) + " while uploading the scene";

@@ -126,11 +126,10 @@ class Renderer {
     Sampler sampler;
     bool normal_map = false;
     UploadLevels levels;
-    bool ok = false;
   };
   void wantTexture(std::vector<TextureJob>* jobs, const TextureRef& ref, bool srgb, bool normal_map = false) const;
-  void prepareTexture(TextureJob* job) const;  // CPU only: any thread
-  bool uploadTexture(TextureJob* job, std::string* err);
+  void prepareTexture(TextureJob* job) const;  // CPU only: any thread; may throw std::bad_alloc
+  void uploadTexture(TextureJob* job);  // GL errors: configure's glGetError
   void drawBackground(const CameraMatrices& camera);
   void drawPrimitive(const CameraMatrices& camera, const MeshInstance& inst, const GpuPrimitive& gp);
 
