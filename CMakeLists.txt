@@ -31,7 +31,7 @@ pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 # The worker's seccomp filter (viewer/app/sandbox.cpp).
 pkg_check_modules(SECCOMP REQUIRED IMPORTED_TARGET libseccomp)
 find_program(GLAD_EXECUTABLE glad REQUIRED)
-# The light image path (loader/image_png.cpp, image_jpeg.cpp): libpng and libjpeg-turbo.
+# The light image path (loader/image/image_png.cpp, image_jpeg.cpp): libpng and libjpeg-turbo.
 find_package(PNG REQUIRED)
 pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
 # The compression extensions (docs/limits.md): meshopt linked (one 108 KB library), Draco and

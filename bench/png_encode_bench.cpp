@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "image.h"
-#include "image_codecs.h"
+#include "image/image.h"
+#include "image/image_codecs.h"
 
 #define STB_IMAGE_WRITE_STATIC
 #define STB_IMAGE_WRITE_IMPLEMENTATION

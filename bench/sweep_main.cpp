@@ -32,9 +32,9 @@
 #include <vector>
 
 #include "gl/gl.h"
-#include "image.h"
+#include "image/image.h"
 #include "loader.h"
-#include "metrics.h"
+#include "image/metrics.h"
 #include "platform/osmesa_context.h"
 #include "reference/cpu_renderer.h"
 #include "render/offscreen.h"

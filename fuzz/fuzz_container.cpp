@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "validate.h"
+#include "gltf/validate.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "env_cache.h"
+#include "environment/env_cache.h"
 #include "exit_codes.h"
-#include "image.h"
+#include "image/image.h"
 #include "scene.h"
 
 namespace gp {

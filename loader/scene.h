@@ -141,7 +141,7 @@ struct Primitive {
   std::vector<glm::vec2> texcoords1;  // TEXCOORD_1; empty when absent
   std::vector<glm::vec4> tangents;  // empty when absent (xyz, w = handedness)
   std::vector<glm::vec4> colors0;  // COLOR_0 as linear RGBA (a VEC3 gets alpha 1); empty when absent
-  // Tangents generated from POSITION, NORMAL and TEXCOORD_0 (loader/tangents.h), the Uv
+  // Tangents generated from POSITION, NORMAL and TEXCOORD_0 (loader/gltf/tangents.h), the Uv
   // frame; filled when the primitive has TEXCOORD_0 and its material a normal map.
   std::vector<glm::vec4> uv_tangents;
   std::vector<uint32_t> indices;  // triangle list
@@ -200,7 +200,7 @@ struct Environment {
   // irradianceCoefficients as written, else projected from the faces when pbr needs them
   // (viewer/plan/environment_prep.h).
   std::optional<std::array<glm::dvec3, 9>> irradiance_sh;
-  // Set for an --env kept by an EnvironmentCache (loader/env_cache.h): the same key is the
+  // Set for an --env kept by an EnvironmentCache (loader/environment/env_cache.h): the same key is the
   // same environment, which the renderer then keeps uploaded.
   std::string key;
 };

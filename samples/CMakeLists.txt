@@ -14,7 +14,7 @@ add_executable(gltf-preview-gen-samples generate_samples.cpp)
 target_compile_features(gltf-preview-gen-samples PRIVATE cxx_std_20)
 # SYSTEM: the stb implementations compiled into generate_samples.cpp are not ours to warn about.
 target_include_directories(gltf-preview-gen-samples SYSTEM PRIVATE "${GLTF_PREVIEW_STB_INCLUDE_DIR}")
-# The SH9 projection and the cube-face directions are the tool's own (loader/sh9.h, panorama.h).
+# The SH9 projection and the cube-face directions are the tool's own (loader/environment/sh9.h, panorama.h).
 target_link_libraries(gltf-preview-gen-samples PRIVATE gp_loader nlohmann_json::nlohmann_json)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(gltf-preview-gen-samples PRIVATE -Wall -Wextra)

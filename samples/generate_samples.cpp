@@ -24,8 +24,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "panorama.h"
-#include "sh9.h"
+#include "environment/panorama.h"
+#include "environment/sh9.h"
 
 #include <algorithm>
 #include <array>
@@ -394,7 +394,7 @@ Image downscaleSrgb(const Image& src, int size) {
 
 // Direction of texel centre (s, t) in [-1, 1] (s right, t down the rows) on GL cube face
 // `face`: the cube-map lookup direction c of conventions.md, c = transpose(R(q)) * (-d.x, d.y,
-// d.z), as the tool defines it (loader/panorama.h).
+// d.z), as the tool defines it (loader/environment/panorama.h).
 Vec3 cubeDirection(int face, double s, double t) {
   const glm::dvec3 c = gp::cubeFaceDirection(face, s, t);
   return {c.x, c.y, c.z};
@@ -412,7 +412,7 @@ Sh9 toRows(const gp::SH9& sh) {
 // Irradiance SH coefficients E_lm = A_l * integral(L(c) Y_lm(c) dw), with the
 // clamped-cosine kernel A = (pi, 2pi/3, pi/4): E(n) = integral of L(w) max(0, n.w) dw in the
 // cube's own frame c, before the light's intensity (conventions.md), as the tool computes it
-// (loader/sh9.h projectIrradianceSH; tests/unit/pbr_samples_test.cpp checks every sample
+// (loader/environment/sh9.h projectIrradianceSH; tests/unit/pbr_samples_test.cpp checks every sample
 // file against it). L is the linear radiance of the sRGB faces; each texel is weighted by
 // its exact solid angle.
 Sh9 irradianceSh(const std::array<Image, 6>& faces) {

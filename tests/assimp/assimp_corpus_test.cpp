@@ -10,7 +10,7 @@
 #include <set>
 #include <vector>
 
-#include "image.h"
+#include "image/image.h"
 #include "run_cli.h"
 
 namespace fs = std::filesystem;

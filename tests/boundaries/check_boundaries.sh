@@ -2,7 +2,10 @@
 # The layering of issue "One plan for what a scene needs": the app files (viewer/app) call no
 # GL function and include no GL header (their GL work is viewer/render's), and only
 # viewer/platform knows GLFW (the window app uses GlfwWindow's listener interface).
-# Usage: check_boundaries.sh SOURCE_DIR RULE, RULE = app-no-gl | glfw-in-platform.
+# tinygltf is loader/gltf's alone: only its files include tiny_gltf.h or its internal headers
+# (validate.h, fs_confine.h, compressed.h), besides the fuzz harnesses that test them.
+# Usage: check_boundaries.sh SOURCE_DIR RULE, RULE = app-no-gl | glfw-in-platform |
+# tinygltf-in-gltf.
 # Prints every offending line (file:line: text) and exits 1 when there is one.
 set -u
 src=$1
@@ -32,6 +35,14 @@ case $rule in
     bad=$(code_lines "${dirs[@]}" | grep -v '^viewer/platform/' |
       grep -E '([^A-Za-z0-9_]glfw[A-Z][A-Za-z0-9_]*)|GLFWwindow|GLFW_[A-Z0-9_]+|#[ \t]*include[ \t]*[<"]GLFW/')
     what="GLFW outside viewer/platform (use GlfwWindow and its WindowListener)"
+    ;;
+  tinygltf-in-gltf)
+    dirs=()
+    for d in viewer loader tests bench samples; do [ -d "$d" ] && dirs+=("$d"); done
+    [ -d loader/gltf ] || { echo "no loader/gltf under $src"; exit 2; }
+    bad=$(code_lines "${dirs[@]}" | grep -v '^loader/gltf/' |
+      grep -E '#[ \t]*include[ \t]*[<"](tiny_gltf\.h|gltf/(validate|fs_confine|compressed)\.h)')
+    what="tinygltf or loader/gltf's internal headers outside loader/gltf (use loader.h and scene.h)"
     ;;
   *)
     echo "unknown rule $rule"

@@ -10,7 +10,7 @@
 #include "gl_support.h"
 #include "plan/environment_prep.h"
 #include "render/offscreen.h"
-#include "tangents.h"
+#include "gltf/tangents.h"
 
 namespace gp {
 namespace {

@@ -8,7 +8,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "gl_support.h"
-#include "image.h"
+#include "image/image.h"
 #include "loader.h"
 
 namespace gp {

@@ -569,7 +569,7 @@ TEST(NumericsTextures, NormalMapIsLinearAndEnvironmentTrilinear) {
   glBindTexture(GL_TEXTURE_2D, r.textureId(image));
   GLint internal = 0;
   glGetTexLevelParameteriv(GL_TEXTURE_2D, 0, GL_TEXTURE_INTERNAL_FORMAT, &internal);
-  // An RGB map is uploaded as four channels (loader/mipmaps.h uploadLevels), linear.
+  // An RGB map is uploaded as four channels (loader/image/mipmaps.h uploadLevels), linear.
   EXPECT_EQ(internal, GL_RGBA8) << "a normal map is linear data, never sRGB-decoded";
   glBindTexture(GL_TEXTURE_2D, 0);
 

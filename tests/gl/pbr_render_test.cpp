@@ -14,7 +14,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "brdf.h"
+#include "environment/brdf.h"
 #include "gl_support.h"
 #include "loader.h"
 #include "plan/environment_prep.h"

@@ -73,7 +73,7 @@ struct Case {
 // levels mean. Each bound is 1.3 x the measured mean + 0.5 levels and 1.25 x the 99th
 // percentile + 3 levels, rounded: headroom for another Mesa's rasterisation, not for another
 // model. Tried once each, a wrong BRDF fails: alpha = roughness instead of roughness^2 in the
-// prefilter (loader/prefilter.cpp) gives copper r0.25 13.5 / 47 and r0.5 7.9 / 25 and the
+// prefilter (loader/environment/prefilter.cpp) gives copper r0.25 13.5 / 47 and r0.5 7.9 / 25 and the
 // dielectric r0.25 a 99th percentile of 14; F0 = 0.04 for the metal (preview.frag) gives
 // 100-120 levels mean on every copper sphere.
 class PbrTruth : public ::testing::TestWithParam<Case> {};

@@ -8,7 +8,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "gl_support.h"
-#include "metrics.h"
+#include "image/metrics.h"
 #include "orientation_cases.h"
 #include "reference/cpu_renderer.h"
 

@@ -8,7 +8,7 @@
 
 #include <glm/glm.hpp>
 
-#include "panorama.h"
+#include "environment/panorama.h"
 #include "scene.h"
 
 namespace gp::test {

@@ -11,7 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "image.h"
+#include "image/image.h"
 #include "run_cli.h"
 #include "test_files.h"
 

@@ -1,11 +1,11 @@
-// A batch's --env cache (loader/env_cache.h) across the files of a batch, as the render front
+// A batch's --env cache (loader/environment/env_cache.h) across the files of a batch, as the render front
 // end uses it: the environment is decoded and prepared (prefiltered levels, irradiance
 // coefficients) for the first file only, and copied into the cache once, not once per file.
 #include <gtest/gtest.h>
 
 #include <string>
 
-#include "env_cache.h"
+#include "environment/env_cache.h"
 #include "loader.h"
 #include "plan/environment_prep.h"
 

@@ -10,7 +10,7 @@
 #include <fstream>
 #include <iterator>
 
-#include "image.h"
+#include "image/image.h"
 #include "run_cli.h"
 #include "test_files.h"
 

@@ -7,7 +7,7 @@
 #include <fstream>
 #include <iterator>
 
-#include "image.h"
+#include "image/image.h"
 #include "loader.h"
 
 namespace gp {

@@ -1,4 +1,4 @@
-// Panorama to cube (loader/panorama.h): panoramas built analytically here, from the documented
+// Panorama to cube (loader/environment/panorama.h): panoramas built analytically here, from the documented
 // orientation (docs/environments.md), and the cube read back through the lookup rule of
 // conventions.md with OpenGL's own face-selection table, written out again in this file.
 #include <gtest/gtest.h>
@@ -8,7 +8,7 @@
 #include <functional>
 #include <random>
 
-#include "panorama.h"
+#include "environment/panorama.h"
 
 namespace gp {
 namespace {

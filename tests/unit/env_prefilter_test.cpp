@@ -1,9 +1,9 @@
-// The GGX prefilter for rough metals (loader/prefilter.h) and its disk cache.
+// The GGX prefilter for rough metals (loader/environment/prefilter.h) and its disk cache.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 
-#include "prefilter.h"
+#include "environment/prefilter.h"
 
 namespace gp {
 namespace {

@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "image.h"
+#include "image/image.h"
 #include "test_files.h"
 
 namespace fs = std::filesystem;

@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "image.h"
+#include "image/image.h"
 #include "run_cli.h"
 
 namespace fs = std::filesystem;

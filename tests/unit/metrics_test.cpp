@@ -1,10 +1,10 @@
-// Error metrics of loader/metrics.h on known cases.
+// Error metrics of loader/image/metrics.h on known cases.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
-#include "metrics.h"
+#include "image/metrics.h"
 
 namespace gp {
 namespace {

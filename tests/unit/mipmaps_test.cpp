@@ -1,11 +1,11 @@
-// CPU mipmaps (loader/mipmaps.h): sRGB colour averaged in linear light, normal maps
+// CPU mipmaps (loader/image/mipmaps.h): sRGB colour averaged in linear light, normal maps
 // renormalised, linear data as it is, odd sides by their exact box, and halving k times
 // giving level k of the chain.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "mipmaps.h"
+#include "image/mipmaps.h"
 
 namespace gp {
 namespace {

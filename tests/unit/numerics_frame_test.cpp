@@ -1,12 +1,12 @@
 // Numerics issue, items 1 and 2 on the CPU: a float32 port of the shader's rotate_to_normal
-// (docs/numerics.md) and the UV tangent generator of loader/tangents.h.
+// (docs/numerics.md) and the UV tangent generator of loader/gltf/tangents.h.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 #include <random>
 
-#include "tangents.h"
+#include "gltf/tangents.h"
 #include "test_scenes.h"
 
 namespace gp {

@@ -1,9 +1,9 @@
-// The glTF metallic-roughness BRDF's pieces and the split-sum table's integral (loader/brdf.h).
+// The glTF metallic-roughness BRDF's pieces and the split-sum table's integral (loader/environment/brdf.h).
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "brdf.h"
+#include "environment/brdf.h"
 
 namespace gp::brdf {
 namespace {

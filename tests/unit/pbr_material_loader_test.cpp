@@ -191,7 +191,7 @@ TEST(PbrMaterialLoader, BadEmissiveValuesAreInputErrors) {
 
 namespace {
 
-// The images decode on several threads (loader/gltf_loader.cpp decodeAll); the failure is
+// The images decode on several threads (loader/gltf/gltf_loader.cpp decodeAll); the failure is
 // still the first image that fails in index order, every time, and the good images are the
 // same as one by one.
 TEST(PbrMaterialLoader, ParallelDecodeReportsTheFirstFailingImageInOrder) {

@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "brdf.h"
+#include "environment/brdf.h"
 #include "reference/cpu_renderer.h"
 
 namespace gp {

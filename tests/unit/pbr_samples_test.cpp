@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "loader.h"
-#include "sh9.h"
+#include "environment/sh9.h"
 
 namespace gp {
 namespace {

@@ -1,4 +1,4 @@
-// The nine irradiance coefficients of a cube map (loader/sh9.h), by the definition of
+// The nine irradiance coefficients of a cube map (loader/environment/sh9.h), by the definition of
 // conventions.md: known answers for a constant sky, the side a single bright face lights, and
 // a brute-force integral of E(n) for a smooth sky.
 #include <gtest/gtest.h>
@@ -6,9 +6,9 @@
 #include <cmath>
 #include <functional>
 
-#include "panorama.h"
-#include "sh9.h"
-#include "srgb.h"
+#include "environment/panorama.h"
+#include "environment/sh9.h"
+#include "image/srgb.h"
 
 namespace gp {
 namespace {

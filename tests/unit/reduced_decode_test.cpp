@@ -1,4 +1,4 @@
-// decodeImageReduced (loader/image.h): a JPEG decoded at 1/2^k by libjpeg-turbo's scaled
+// decodeImageReduced (loader/image/image.h): a JPEG decoded at 1/2^k by libjpeg-turbo's scaled
 // IDCT comes out at the size of mip level k and close to the box-filtered level; a PNG
 // decoded whole and halved is that level exactly.
 #include <gtest/gtest.h>
@@ -8,7 +8,7 @@
 #include <fstream>
 #include <iterator>
 
-#include "image.h"
+#include "image/image.h"
 #include "test_files.h"
 
 namespace gp {

@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <vector>
 
-#include "prefilter.h"
+#include "environment/prefilter.h"
 
 namespace gp {
 namespace fs = std::filesystem;

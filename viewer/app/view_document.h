@@ -9,7 +9,7 @@
 
 #include "loader.h"
 #include "plan/environment_prep.h"
-#include "prefilter.h"
+#include "environment/prefilter.h"
 
 namespace gp {
 

@@ -16,9 +16,9 @@
 #include <string>
 #include <vector>
 
-#include "image.h"
+#include "image/image.h"
 #include "malloc_tunables.h"
-#include "metrics.h"
+#include "image/metrics.h"
 #include "options.h"
 #include "platform/glfw_context.h"
 #include "render/offscreen.h"

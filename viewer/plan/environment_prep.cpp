@@ -6,10 +6,10 @@
 #include <filesystem>
 #include <mutex>
 
-#include "brdf.h"
+#include "environment/brdf.h"
 #include "cache_file.h"
-#include "panorama.h"
-#include "sh9.h"
+#include "environment/panorama.h"
+#include "environment/sh9.h"
 
 namespace gp {
 namespace fs = std::filesystem;

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "loader.h"
-#include "prefilter.h"
+#include "environment/prefilter.h"
 #include "settings.h"
 
 namespace gp {

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <thread>
 
-#include "brdf.h"
+#include "environment/brdf.h"
 
 namespace gp {
 namespace {

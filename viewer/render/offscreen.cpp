@@ -7,7 +7,7 @@
 
 #include "gl/gl.h"
 #include "renderer.h"
-#include "srgb.h"
+#include "image/srgb.h"
 
 namespace gp {
 

@@ -15,10 +15,10 @@
 
 #include "embedded_shaders.h"
 #include "gl/gl.h"
-#include "mipmaps.h"
+#include "image/mipmaps.h"
 #include "plan/environment_prep.h"
-#include "srgb.h"
-#include "tangents.h"
+#include "image/srgb.h"
+#include "gltf/tangents.h"
 
 namespace gp {
 

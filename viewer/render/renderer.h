@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "gl/objects.h"
-#include "mipmaps.h"
+#include "image/mipmaps.h"
 #include "plan/camera.h"
 #include "plan/settings.h"
 #include "scene.h"

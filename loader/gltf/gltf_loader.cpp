@@ -14,15 +14,15 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
-#include "compressed.h"
+#include "gltf/compressed.h"
 #include "extension.h"
-#include "fs_confine.h"
-#include "image.h"
+#include "gltf/fs_confine.h"
+#include "image/image.h"
 #include "loader.h"
-#include "panorama.h"
-#include "prefilter.h"
-#include "tangents.h"
-#include "validate.h"
+#include "environment/panorama.h"
+#include "environment/prefilter.h"
+#include "gltf/tangents.h"
+#include "gltf/validate.h"
 
 namespace gp {
 namespace fs = std::filesystem;
@@ -439,7 +439,7 @@ class SceneBuilder {
       return;
     }
     if (!opt_.env.empty()) {
-      // A batch decodes a shared --env once (loader/env_cache.h).
+      // A batch decodes a shared --env once (loader/environment/env_cache.h).
       const std::string key = opt_.env_cache ? EnvironmentCache::keyOf(opt_.env, opt_.env_size) : "";
       if (const Environment* kept = opt_.env_cache ? opt_.env_cache->find(key) : nullptr) {
         s_->environment = *kept;
@@ -506,7 +506,7 @@ class SceneBuilder {
 
   // The light's own prefiltered mips for --roughness: level i is specularImages[i]. A mip
   // that is unreadable or of the wrong size drops them all with a warning; the tool then
-  // prefilters a chain of its own (loader/prefilter.h).
+  // prefilters a chain of its own (loader/environment/prefilter.h).
   void loadLightMips(const CheckedLight& light, Environment* env) {
     const int size = light.size;
     std::vector<std::array<Image, 6>> levels(1, env->faces);

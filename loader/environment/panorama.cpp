@@ -1,4 +1,4 @@
-#include "panorama.h"
+#include "environment/panorama.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "extension.h"
-#include "image.h"
-#include "srgb.h"
+#include "image/image.h"
+#include "image/srgb.h"
 
 namespace gp {
 namespace {

@@ -1,4 +1,4 @@
-#include "compressed.h"
+#include "gltf/compressed.h"
 
 #include <meshoptimizer.h>
 
@@ -10,7 +10,7 @@
 
 #include "codec_modules.h"
 #include "module_open.h"
-#include "validate.h"
+#include "gltf/validate.h"
 
 namespace gp::detail {
 namespace {

@@ -1,10 +1,10 @@
-#include "mipmaps.h"
+#include "image/mipmaps.h"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 
-#include "srgb.h"
+#include "image/srgb.h"
 
 namespace gp {
 namespace {

@@ -10,7 +10,7 @@
 #include <memory>
 #include <vector>
 
-#include "image_codecs.h"
+#include "image/image_codecs.h"
 
 namespace gp::codec {
 namespace {

@@ -1,10 +1,10 @@
-#include "sh9.h"
+#include "environment/sh9.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "panorama.h"
-#include "srgb.h"
+#include "environment/panorama.h"
+#include "image/srgb.h"
 
 namespace gp {
 namespace {

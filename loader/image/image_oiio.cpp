@@ -1,4 +1,4 @@
-#include "image_oiio.h"
+#include "image/image_oiio.h"
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imagebuf.h>

@@ -1,4 +1,4 @@
-#include "prefilter.h"
+#include "environment/prefilter.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,10 +8,10 @@
 #include <istream>
 #include <ostream>
 
-#include "brdf.h"
+#include "environment/brdf.h"
 #include "cache_file.h"
-#include "panorama.h"
-#include "srgb.h"
+#include "environment/panorama.h"
+#include "image/srgb.h"
 
 namespace gp {
 namespace fs = std::filesystem;

@@ -1,4 +1,4 @@
-#include "validate.h"
+#include "gltf/validate.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,9 +7,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "compressed.h"
-#include "fs_confine.h"
-#include "image.h"
+#include "gltf/compressed.h"
+#include "gltf/fs_confine.h"
+#include "image/image.h"
 
 namespace gp::detail {
 

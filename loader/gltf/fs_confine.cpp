@@ -1,4 +1,4 @@
-#include "fs_confine.h"
+#include "gltf/fs_confine.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>

@@ -1,4 +1,4 @@
-#include "env_cache.h"
+#include "environment/env_cache.h"
 
 #include <sys/stat.h>
 

@@ -11,7 +11,7 @@
 #include <cstring>
 #include <vector>
 
-#include "image_codecs.h"
+#include "image/image_codecs.h"
 
 namespace gp::codec {
 namespace {

@@ -1,7 +1,7 @@
 // The light path of the image module: PNG through libpng and JPEG through libjpeg-turbo
 // (image_codecs.h), both maintained for hostile input; everything else (Radiance HDR, EXR,
 // TIFF, comparison) through the OpenImageIO module, opened on first use (image_oiio.h).
-#include "image.h"
+#include "image/image.h"
 
 #include <cerrno>
 #include <cstdio>
@@ -12,8 +12,8 @@
 
 #include "codec_modules.h"
 #include "extension.h"
-#include "image_codecs.h"
-#include "image_oiio.h"
+#include "image/image_codecs.h"
+#include "image/image_oiio.h"
 #include "module_open.h"
 
 namespace gp {

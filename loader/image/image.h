@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "mipmaps.h"
+#include "image/mipmaps.h"
 #include "scene.h"
 
 namespace gp {
@@ -30,7 +30,7 @@ constexpr uint64_t kDefaultMaxImagePixels = uint64_t(8192) * 8192;
 bool decodeImage(const std::vector<uint8_t>& bytes, const std::string& what, Image* out,
                  std::string* err, uint64_t max_pixels = kDefaultMaxImagePixels);
 
-// decodeImage, then halved `halvings` times (loader/mipmaps.h, by `filter`): a JPEG is
+// decodeImage, then halved `halvings` times (loader/image/mipmaps.h, by `filter`): a JPEG is
 // decoded at 1/2, 1/4 or 1/8 of its size by libjpeg-turbo for up to three of them (its
 // IDCT's own scaling, in the encoded values), then halved for the rest; other formats are
 // decoded whole, then halved. The limits apply to the full size.
