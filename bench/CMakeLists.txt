@@ -27,7 +27,7 @@ target_compile_options(gp_sweep PRIVATE ${GP_WARNINGS})
 target_include_directories(gp_sweep PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(gp_sweep PRIVATE GP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                            GP_CLI="$<TARGET_FILE:gltf-preview>")
-target_link_libraries(gp_sweep PRIVATE gp_reference gp_render gp_osmesa gp_loader)
+target_link_libraries(gp_sweep PRIVATE gp_reference_hooks gp_render_hooks gp_osmesa gp_loader)  # per-vertex normals
 add_dependencies(gp_sweep gltf-preview)
 
 # Thumbnails at scale (docs/thumbnails.md): what leaving out saves, batch throughput, and the

@@ -225,7 +225,7 @@ class Sweep {
     RenderSettings rs;
     rs.part = c->part;
     std::string err;
-    renderer_.setBenchPerVertexNormals(c->per_vertex);
+    rs.bench_per_vertex_normals = c->per_vertex;
     const int w = c->size * c->ssaa;
     OffscreenTarget target;
     if (!renderer_.setScene(s, rs, &err) || !target.create(w, w, c->msaa, &err)) {

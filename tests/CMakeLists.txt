@@ -17,12 +17,20 @@ add_dependencies(gp_unit_tests gltf-preview)
 gtest_discover_tests(gp_unit_tests TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
 
 file(GLOB GP_GL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gl/*.cpp)
+# The numerics audits (docs/numerics.md) need the renderer's test build (gp_render_hooks:
+# viewer/CMakeLists.txt), in a program of their own, which links no shipped build of the plan.
+set(GP_AUDIT_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/gl/numerics_render_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/gl/pbr_render_test.cpp)
+list(REMOVE_ITEM GP_GL_SOURCES ${GP_AUDIT_SOURCES})
 add_executable(gp_gl_tests ${GP_GL_SOURCES} support/gl_support.cpp)
-target_compile_options(gp_gl_tests PRIVATE ${GP_WARNINGS})
-target_compile_definitions(gp_gl_tests PRIVATE ${GP_TEST_DEFS})
-target_include_directories(gp_gl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+add_executable(gp_audit_tests ${GP_AUDIT_SOURCES} support/gl_support.cpp)
 target_link_libraries(gp_gl_tests PRIVATE gp_render gp_osmesa gp_loader GTest::gtest_main)
-gtest_discover_tests(gp_gl_tests TEST_PREFIX "gl." DISCOVERY_TIMEOUT 60)
+target_link_libraries(gp_audit_tests PRIVATE gp_render_hooks gp_osmesa gp_loader GTest::gtest_main)
+foreach(t gp_gl_tests gp_audit_tests)
+  target_compile_options(${t} PRIVATE ${GP_WARNINGS})
+  target_compile_definitions(${t} PRIVATE ${GP_TEST_DEFS})
+  target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  gtest_discover_tests(${t} TEST_PREFIX "gl." DISCOVERY_TIMEOUT 60)
+endforeach()
 
 # Render tests: the CLI renders a sample and compares it with its baseline at the
 # tolerance of conventions.md. Outputs (and, on a mismatch, .actual/.diff images) go to

@@ -9,23 +9,29 @@ add_library(gp_glad STATIC ${GLAD_DIR}/src/gl.c)
 target_include_directories(gp_glad PUBLIC ${GLAD_DIR}/include)
 set_target_properties(gp_glad PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-# The plan: render settings and shader variants from the options and the scene. No GL header:
-# the CPU-only code (options, info, the CPU reference) includes this, not the renderer.
-add_library(gp_plan STATIC plan/settings.cpp plan/environment_prep.cpp plan/levels.cpp plan/camera.cpp)
-target_include_directories(gp_plan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_options(gp_plan PRIVATE ${GP_WARNINGS})
-target_link_libraries(gp_plan PUBLIC gp_loader glm::glm)
+# The plan (render settings and shader variants from the options and the scene; no GL
+# header: the CPU-only code, options, info and the CPU reference, includes this, not the
+# renderer) and the renderer (never GLFW or OSMesa). Each is built twice: as shipped, and with
+# GP_RENDER_HOOKS (gp_plan_hooks, gp_render_hooks) for the tests and benchmarks that need the
+# numerics audit outputs or the benchmark's per-vertex normals (viewer/plan/settings.h). A
+# program links one build or the other, never both (gp_reference likewise).
 # The CPU-only targets are built with GP_NO_GL_HEADERS: viewer/gl/gl.h, the one include of
 # the OpenGL loader, stops their build if one of their files reaches it (and they do not
 # link gp_glad, so glad's own header is not on their path either).
-target_compile_definitions(gp_plan PRIVATE GP_NO_GL_HEADERS)
-
-# The renderer: never includes GLFW or OSMesa.
-add_library(gp_render STATIC
-  render/renderer.cpp render/offscreen.cpp render/window_target.cpp gl/objects.cpp)
-target_include_directories(gp_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_options(gp_render PRIVATE ${GP_WARNINGS})
-target_link_libraries(gp_render PUBLIC gp_plan gp_loader gp_glad gp_shaders glm::glm)
+foreach(suffix "" "_hooks")
+  add_library(gp_plan${suffix} STATIC plan/settings.cpp plan/environment_prep.cpp plan/levels.cpp plan/camera.cpp)
+  target_include_directories(gp_plan${suffix} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(gp_plan${suffix} PRIVATE ${GP_WARNINGS})
+  target_link_libraries(gp_plan${suffix} PUBLIC gp_loader glm::glm)
+  target_compile_definitions(gp_plan${suffix} PRIVATE GP_NO_GL_HEADERS)
+  add_library(gp_render${suffix} STATIC
+    render/renderer.cpp render/offscreen.cpp render/window_target.cpp gl/objects.cpp)
+  target_include_directories(gp_render${suffix} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(gp_render${suffix} PRIVATE ${GP_WARNINGS})
+  target_link_libraries(gp_render${suffix} PUBLIC gp_plan${suffix} gp_loader gp_glad gp_shaders glm::glm)
+endforeach()
+target_compile_definitions(gp_plan_hooks PUBLIC GP_RENDER_HOOKS=1)
+set_target_properties(gp_plan_hooks gp_render_hooks PROPERTIES EXCLUDE_FROM_ALL ON)
 
 # Headless contexts (OSMesa and EGL), both libraries opened at run time: headers only here.
 add_library(gp_osmesa STATIC platform/osmesa_context.cpp platform/egl_context.cpp)

@@ -41,6 +41,7 @@ Pixels render(const Scene& scene, const RenderSettings& settings, const CameraPo
   return px;
 }
 
+#ifdef GP_RENDER_HOOKS
 Audit renderAudit(const Scene& scene, RenderSettings settings, const CameraPose& pose, int w, int h, AuditOutput out,
                   Renderer* keep) {
   Audit a;
@@ -61,6 +62,7 @@ Audit renderAudit(const Scene& scene, RenderSettings settings, const CameraPose&
   glFinish();
   return a;
 }
+#endif
 
 CameraPose orthoFront(double half) {
   CameraPose pose;

@@ -26,6 +26,8 @@ struct Pixels {
 Pixels render(const Scene& scene, const RenderSettings& settings, const CameraPose& pose, int width,
               int height, std::string* err);
 
+#ifdef GP_RENDER_HOOKS
+// The numerics audit (docs/numerics.md): the renderer's test build only (gp_audit_tests).
 // The audit output (RenderSettings::audit) of a render: reflection directions or the linear
 // colour before the clamp and encode.
 struct Audit {
@@ -51,6 +53,7 @@ struct Audit {
 // own. Fails the calling test on an error (then the Audit is empty).
 Audit renderAudit(const Scene& scene, RenderSettings settings, const CameraPose& pose, int w, int h, AuditOutput out,
                   Renderer* keep = nullptr);
+#endif
 
 // An orthographic camera on +Z looking at the origin, half-height and half-width `half`.
 CameraPose orthoFront(double half);

@@ -77,7 +77,6 @@ std::string ShaderKey::defines() const {
   if (texcoord) d += "#define HAS_TEXCOORD\n";
   if (tangent_attribute) d += "#define HAS_TANGENT\n";
   if (base_color_map) d += "#define HAS_BASE_COLOR_MAP\n";
-  if (bench_per_vertex_normals) d += "#define BENCH_PER_VERTEX_NORMALS\n";
   if (texcoord1) d += "#define HAS_TEXCOORD1\n";
   if (base_color_uv1) d += "#define BASE_COLOR_UV1\n";
   if (normal_uv1) d += "#define NORMAL_UV1\n";
@@ -87,9 +86,12 @@ std::string ShaderKey::defines() const {
   if (alpha_mode == AlphaMode::Mask) d += "#define ALPHA_MASK\n";
   if (alpha_mode == AlphaMode::Blend) d += "#define ALPHA_BLEND\n";
   if (unlit) d += "#define UNLIT\n";
+#ifdef GP_RENDER_HOOKS
+  if (bench_per_vertex_normals) d += "#define BENCH_PER_VERTEX_NORMALS\n";
   if (audit == AuditOutput::LinearColor) d += "#define AUDIT_LINEAR\n";
   if (audit == AuditOutput::Reflection) d += "#define AUDIT_REFLECTION\n";
   if (audit_unguarded) d += "#define AUDIT_UNGUARDED\n";
+#endif
   if (env_rough) d += "#define ENV_ROUGH\n";
   if (exposure) d += "#define EXPOSURE\n";
   if (tone_map == ToneMap::Clamp) d += "#define TONEMAP_CLAMP\n";
@@ -112,8 +114,11 @@ std::string ShaderKey::defines() const {
 ShaderKey primitiveShaderKey(const Primitive& prim, const Material* mat, EnvKind env,
                              const RenderSettings& settings, bool rough_environment) {
   ShaderKey k = shaderKeyFor(prim, mat, env, settings.part, settings.tangent_frame, settings.shading);
+#ifdef GP_RENDER_HOOKS
   k.audit = settings.audit;
   k.audit_unguarded = settings.audit_unguarded;
+  k.bench_per_vertex_normals = settings.bench_per_vertex_normals;
+#endif
   k.exposure = settings.exposure != 0.0f;
   k.tone_map = settings.tone_map;
   // Roughness 0 keeps the mirror variant: the worksheet's lookup, unchanged. (pbr reads the
@@ -124,8 +129,10 @@ ShaderKey primitiveShaderKey(const Primitive& prim, const Material* mat, EnvKind
 
 ShaderKey backgroundShaderKey(EnvKind env, const RenderSettings& settings) {
   ShaderKey k = backgroundKey(env);
+#ifdef GP_RENDER_HOOKS
   k.audit = settings.audit;
   k.audit_unguarded = settings.audit_unguarded;
+#endif
   k.exposure = settings.exposure != 0.0f;
   k.tone_map = settings.tone_map;
   return k;

@@ -20,13 +20,17 @@ struct Background {
   glm::vec3 color{0.0f};  // sRGB-encoded, [0, 1] (for Color)
 };
 
-// A numerics audit output (docs/numerics.md), for tests only: never set from the CLI. It
-// needs a float target (OffscreenTarget::createAudit): the values are not sRGB-encoded.
+#ifdef GP_RENDER_HOOKS
+// The test and benchmark build of the plan and the renderer (gp_plan_hooks, gp_render_hooks:
+// viewer/CMakeLists.txt) alone has these switches; the shipped libraries have none.
+// A numerics audit output (docs/numerics.md), for tests only. It needs a float target
+// (OffscreenTarget::createAudit): the values are not sRGB-encoded.
 enum class AuditOutput {
   None,
   LinearColor,  // the linear colour before the clamp and the sRGB encode
   Reflection,  // the world-space environment lookup direction (reflection or background ray)
 };
+#endif
 
 // --tonemap: None is the plain clamp inside the sRGB encode; Clamp states it explicitly
 // (the same pixels); Neutral is the Khronos PBR Neutral curve.
@@ -38,8 +42,11 @@ struct RenderSettings {
   int part = 4;  // worksheet part 1..4
   Background background;
   TangentFrameRequest tangent_frame = TangentFrameRequest::Auto;
+#ifdef GP_RENDER_HOOKS
   AuditOutput audit = AuditOutput::None;
   bool audit_unguarded = false;  // audit only: drop the shader's NaN guards (plants NaN)
+  bool bench_per_vertex_normals = false;  // benchmark only (bench/sweep_*)
+#endif
   // Environments and HDR (docs/environments.md).
   float exposure = 0.0f;  // --exposure EV: the linear colour times 2^EV
   ToneMap tone_map = ToneMap::None;  // --tonemap, just before the one sRGB encode
@@ -61,7 +68,6 @@ struct ShaderKey {
   bool texcoord = false;
   bool tangent_attribute = false;
   bool base_color_map = false;
-  bool bench_per_vertex_normals = false;  // benchmark only (bench/sweep_*), never from the CLI
   // Material variants (issue 9): each adds a define only when a primitive needs it.
   bool texcoord1 = false;  // TEXCOORD_1 is read (a map uses set 1)
   bool base_color_uv1 = false;  // the base colour map reads TEXCOORD_1
@@ -71,8 +77,11 @@ struct ShaderKey {
   bool double_sided = false;  // back faces drawn, the normal turned toward the eye
   AlphaMode alpha_mode = AlphaMode::Opaque;  // Parts 3-4: MASK discards, BLEND outputs alpha
   bool unlit = false;  // Parts 3-4: KHR_materials_unlit, the base colour as is
+#ifdef GP_RENDER_HOOKS
   AuditOutput audit = AuditOutput::None;
   bool audit_unguarded = false;
+  bool bench_per_vertex_normals = false;
+#endif
   bool exposure = false;  // EXPOSURE: --exposure is not 0
   ToneMap tone_map = ToneMap::None;  // TONEMAP_CLAMP / TONEMAP_NEUTRAL
   bool env_rough = false;  // ENV_ROUGH: --roughness and a material roughness > 0

@@ -255,7 +255,7 @@ void Renderer::wantTexture(std::vector<TextureJob>* jobs, const TextureRef& ref,
   jobs->push_back(std::move(j));
 }
 
-// The CPU side of a texture: the levels to upload (loader/mipmaps.h uploadLevels). The
+// The CPU side of a texture: the levels to upload (loader/image/mipmaps.h uploadLevels). The
 // levels are made on the CPU: glGenerateMipmap would have llvmpipe compile a blit shader in
 // every process.
 void Renderer::prepareTexture(TextureJob* job) const {
@@ -427,7 +427,7 @@ bool Renderer::setScene(const Scene& scene, const RenderSettings& settings, std:
   textures_.clear();
   brdf_lut_.reset();
   // An environment with the key of the one uploaded (a batch's shared --env,
-  // loader/env_cache.h) stays uploaded, its prefiltered levels too where they are read.
+  // loader/environment/env_cache.h) stays uploaded, its prefiltered levels too where they are read.
   const Environment* env = scene.env_kind == EnvKind::Cube && scene.environment ? &*scene.environment : nullptr;
   const bool keep_env = env && !env->key.empty() && env->key == env_key_ && env_cube_;
   const bool keep_rough = keep_env && gp::environmentNeeds(scene, settings).prefiltered && env_rough_;
@@ -528,7 +528,6 @@ bool Renderer::configure(const RenderSettings& settings, std::string* err) {
       // The plan's full variant (viewer/plan/settings.h, as `info` prints it), read from the
       // prefiltered cube actually uploaded.
       gp.key = primitiveShaderKey(prim, mat, scene.env_kind, settings, rough_uploaded);
-      gp.key.bench_per_vertex_normals = bench_per_vertex_normals_;
       glBindVertexArray(gp.vao.id());
       auto attribute = [&](gl::Buffer* b, GLuint loc, int comps, const void* data, size_t bytes) {
         if (*b) return;

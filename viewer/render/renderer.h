@@ -69,9 +69,6 @@ class Renderer {
   std::vector<std::string> activeUniforms(const ShaderKey& key) const;
   // Milliseconds the last setScene or configure spent compiling and linking shader variants.
   double shaderCompileMs() const { return shader_compile_ms_; }
-  // Benchmark only (bench/sweep_*): normalise normals per vertex, not per fragment, in the
-  // variants of the next setScene or configure. Never reachable from the command line.
-  void setBenchPerVertexNormals(bool on) { bench_per_vertex_normals_ = on; }
   const RenderSettings& settings() const { return settings_; }
   // GL names of the uploaded 2D texture of scene image `image` (0 when not uploaded) and of
   // the environment cube map (0 when none), for tests that query texture state.
@@ -119,7 +116,7 @@ class Renderer {
   bool uploadBrdfTable(std::string* err);
   void drawPbrUniforms(const Program& p, const GpuPrimitive& gp, const Material* mat);
   // A texture to upload: its image, how its levels are made (`normal_map`: renormalised,
-  // loader/mipmaps.h; other linear data averaged as it is) and, once prepared, the levels.
+  // loader/image/mipmaps.h; other linear data averaged as it is) and, once prepared, the levels.
   struct TextureJob {
     int image = -1;
     bool srgb = false;
@@ -155,7 +152,6 @@ class Renderer {
   std::vector<std::pair<double, std::pair<const MeshInstance*, const GpuPrimitive*>>> blended_;  // draw's BLEND list
   std::string env_key_;  // Environment::key of env_cube_, "" when not shared
   Uploads uploads_;
-  bool bench_per_vertex_normals_ = false;
 };
 
 }  // namespace gp
