@@ -28,7 +28,7 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 # pkg-config, not OpenImageIOConfig.cmake: Debian's config names /usr/include/opencv4,
 # which exists only with libopencv-dev installed.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
-# The worker's seccomp filter (viewer/app/sandbox.cpp).
+# The worker's seccomp filter (viewer/app/cli/sandbox.cpp).
 pkg_check_modules(SECCOMP REQUIRED IMPORTED_TARGET libseccomp)
 find_program(GLAD_EXECUTABLE glad REQUIRED)
 # The light image path (loader/image/image_png.cpp, image_jpeg.cpp): libpng and libjpeg-turbo.

@@ -40,8 +40,12 @@ target_include_directories(gp_osmesa PRIVATE ${OSMESA_INCLUDE_DIRS})
 target_compile_options(gp_osmesa PRIVATE ${GP_WARNINGS})
 target_link_libraries(gp_osmesa PUBLIC gp_glad PRIVATE ${CMAKE_DL_LIBS})
 
-add_library(gp_app STATIC app/options.cpp app/supervisor.cpp app/batch.cpp app/shard.cpp app/atomic_write.cpp app/shader_cache.cpp app/image_levels.cpp app/malloc_tunables.cpp
-  app/manifest.cpp app/report_merge.cpp)
+# viewer/app: what both front ends share (options, the levels a picture reads, malloc's
+# tunables, shards) at its top; cli/ is gltf-preview (render, thumbnail, info, compare, batch,
+# sandbox, supervisor), window/ is gltf-preview-view. Includes name the part: "cli/batch.h".
+add_library(gp_app STATIC app/options.cpp app/shard.cpp app/image_levels.cpp app/malloc_tunables.cpp
+  app/cli/supervisor.cpp app/cli/batch.cpp app/cli/atomic_write.cpp app/cli/shader_cache.cpp app/cli/manifest.cpp
+  app/cli/report_merge.cpp)
 target_include_directories(gp_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/app)
 target_compile_options(gp_app PRIVATE ${GP_WARNINGS})
 find_package(nlohmann_json 3 REQUIRED)
@@ -49,7 +53,7 @@ target_link_libraries(gp_app PUBLIC gp_plan PRIVATE nlohmann_json::nlohmann_json
 target_compile_definitions(gp_app PRIVATE GP_NO_GL_HEADERS)
 
 find_package(nlohmann_json 3 REQUIRED)
-set(GP_CLI_SOURCES app/main.cpp app/info_command.cpp app/sandbox.cpp)
+set(GP_CLI_SOURCES app/cli/main.cpp app/cli/info_command.cpp app/cli/sandbox.cpp)
 add_executable(gltf-preview ${GP_CLI_SOURCES})
 target_compile_options(gltf-preview PRIVATE ${GP_WARNINGS})
 target_compile_definitions(gltf-preview PRIVATE GP_VERSION="${PROJECT_VERSION}")
@@ -57,8 +61,8 @@ target_link_libraries(gltf-preview PRIVATE gp_app gp_render gp_osmesa nlohmann_j
 # The app files call no GL: they reach it through viewer/render, whose headers have no GL.
 set_property(SOURCE ${GP_CLI_SOURCES} APPEND PROPERTY COMPILE_DEFINITIONS GP_NO_GL_HEADERS)
 if(GP_SANITIZE)
-  # LeakSanitizer stops the threads with ptrace at exit (viewer/app/sandbox.cpp).
-  set_property(SOURCE app/sandbox.cpp APPEND PROPERTY COMPILE_DEFINITIONS GP_SANITIZE_BUILD=1)
+  # LeakSanitizer stops the threads with ptrace at exit (viewer/app/cli/sandbox.cpp).
+  set_property(SOURCE app/cli/sandbox.cpp APPEND PROPERTY COMPILE_DEFINITIONS GP_SANITIZE_BUILD=1)
 endif()
 install(TARGETS gltf-preview RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
@@ -78,7 +82,7 @@ endif()
 
 # The window app's CPU-only parts (orbit camera, drop handling, file watching): no GLFW, so
 # the unit tests link them too.
-add_library(gp_view STATIC app/view_orbit.cpp app/view_document.cpp app/view_watch.cpp)
+add_library(gp_view STATIC app/window/view_orbit.cpp app/window/view_document.cpp app/window/view_watch.cpp)
 target_include_directories(gp_view PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/app)
 target_compile_options(gp_view PRIVATE ${GP_WARNINGS})
 target_link_libraries(gp_view PUBLIC gp_plan gp_loader)
@@ -87,8 +91,8 @@ target_compile_definitions(gp_view PRIVATE GP_NO_GL_HEADERS)
 # gltf-preview-view: the GLFW window. The headless gltf-preview never links GLFW.
 if(GP_BUILD_VIEWER)
   find_package(glfw3 3.3 REQUIRED)
-  add_executable(gltf-preview-view app/view_main.cpp platform/glfw_context.cpp)
-  set_property(SOURCE app/view_main.cpp APPEND PROPERTY COMPILE_DEFINITIONS GP_NO_GL_HEADERS)
+  add_executable(gltf-preview-view app/window/view_main.cpp platform/glfw_context.cpp)
+  set_property(SOURCE app/window/view_main.cpp APPEND PROPERTY COMPILE_DEFINITIONS GP_NO_GL_HEADERS)
   target_compile_options(gltf-preview-view PRIVATE ${GP_WARNINGS})
   target_link_libraries(gltf-preview-view PRIVATE gp_view gp_app gp_render glfw)
   if(GP_SANITIZE)

@@ -1,4 +1,4 @@
-// The worker's sandbox (viewer/app/sandbox.cpp, docs/limits.md) through the test build of
+// The worker's sandbox (viewer/app/cli/sandbox.cpp, docs/limits.md) through the test build of
 // the command line, gltf-preview-sandbox-test (GP_CLI), whose worker tries what
 // GP_TEST_SANDBOX_ESCAPE names once its sandbox is in place. gp_without_kernel_feature
 // (GP_WITHOUT) runs it as if the kernel had no Landlock or no seccomp filter.
@@ -9,7 +9,7 @@
 #include <string>
 
 #include "run_cli.h"
-#include "sandbox.h"
+#include "cli/sandbox.h"
 #include "test_files.h"
 
 namespace fs = std::filesystem;
@@ -119,7 +119,7 @@ TEST(Sandbox, PtraceEndsTheWorker) {
   const fs::path d = scratchDir("sandbox", "ptrace");
   const auto r = thumbnail(d / "t.png", "ptrace");
 #ifdef GP_SANITIZE_BUILD
-  // A sanitizer build keeps ptrace for LeakSanitizer (viewer/app/sandbox.cpp).
+  // A sanitizer build keeps ptrace for LeakSanitizer (viewer/app/cli/sandbox.cpp).
   EXPECT_EQ(r.code, 0) << r.output;
 #else
   EXPECT_EQ(r.code, 3) << r.output;

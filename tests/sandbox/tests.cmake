@@ -5,7 +5,7 @@ add_executable(gp_without_kernel_feature ${CMAKE_CURRENT_LIST_DIR}/without_kerne
 target_compile_options(gp_without_kernel_feature PRIVATE ${GP_WARNINGS})
 target_link_libraries(gp_without_kernel_feature PRIVATE PkgConfig::SECCOMP)
 
-add_executable(gp_sandbox_tests ${CMAKE_CURRENT_LIST_DIR}/sandbox_test.cpp ${CMAKE_SOURCE_DIR}/viewer/app/sandbox.cpp)
+add_executable(gp_sandbox_tests ${CMAKE_CURRENT_LIST_DIR}/sandbox_test.cpp ${CMAKE_SOURCE_DIR}/viewer/app/cli/sandbox.cpp)
 target_compile_options(gp_sandbox_tests PRIVATE ${GP_WARNINGS})
 target_compile_definitions(gp_sandbox_tests PRIVATE GP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   GP_BINARY_DIR="${CMAKE_BINARY_DIR}" GP_CLI="$<TARGET_FILE:gltf-preview-sandbox-test>"

@@ -14,8 +14,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "atomic_write.h"
-#include "report_merge.h"
+#include "cli/atomic_write.h"
+#include "cli/report_merge.h"
 #include "run_cli.h"
 #include "shard.h"
 #include "test_files.h"

@@ -7,8 +7,8 @@
 #include <fstream>
 
 #include "test_files.h"
-#include "view_document.h"
-#include "view_watch.h"
+#include "window/view_document.h"
+#include "window/view_watch.h"
 
 namespace fs = std::filesystem;
 

@@ -6,7 +6,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "view_orbit.h"
+#include "window/view_orbit.h"
 
 namespace gp {
 namespace {

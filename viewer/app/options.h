@@ -29,10 +29,10 @@ struct Options {
   double tolerance_percent = 0.1;  // share of pixels allowed over it
   bool timings = false;
   // Safety (docs/limits.md): --limit raises the loader's caps; --timeout bounds each
-  // render, run in a supervised worker process (viewer/app/supervisor.h); 0 = none.
+  // render, run in a supervised worker process (viewer/app/cli/supervisor.h); 0 = none.
   LoadLimits limits;
   double timeout_s = 0.0;
-  // --sandbox auto|on|off: Landlock + seccomp in each worker (viewer/app/sandbox.h); "" = not
+  // --sandbox auto|on|off: Landlock + seccomp in each worker (viewer/app/cli/sandbox.h); "" = not
   // given (auto). `on` also parses every file in a worker when there is no --timeout.
   std::string sandbox;
   std::string backend = "auto";  // headless context: auto, osmesa or egl

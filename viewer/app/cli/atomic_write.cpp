@@ -1,4 +1,4 @@
-#include "atomic_write.h"
+#include "cli/atomic_write.h"
 
 #include <fcntl.h>
 #include <signal.h>

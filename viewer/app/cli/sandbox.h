@@ -2,7 +2,7 @@
 // Landlock (what it may read and write) and a seccomp-bpf denylist (no network socket, no
 // execve, no ptrace, no process_vm_*, no io_uring), applied after the GL context exists and
 // before the glTF file is opened. A denied call ends the worker with exit 3 after it wrote
-// the call's name to the supervisor's report pipe (viewer/app/supervisor.h).
+// the call's name to the supervisor's report pipe (viewer/app/cli/supervisor.h).
 #pragma once
 
 #include <string>

@@ -1,4 +1,4 @@
-#include "view_orbit.h"
+#include "window/view_orbit.h"
 
 #include <algorithm>
 #include <cmath>

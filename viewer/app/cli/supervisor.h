@@ -23,7 +23,7 @@ constexpr int kSupervisorTimeout = exit_code::kTimeout;  // the worker ran past 
 // current or exist in the calling process.
 int runSupervised(const std::function<int()>& work, double timeout_s, std::string* message);
 
-// In a worker of runSupervised: the write end of its report pipe (viewer/app/sandbox.h
+// In a worker of runSupervised: the write end of its report pipe (viewer/app/cli/sandbox.h
 // writes the name of a denied call there); -1 elsewhere.
 int supervisorReportFd();
 

@@ -1,4 +1,4 @@
-#include "sandbox.h"
+#include "cli/sandbox.h"
 
 #include <fcntl.h>
 #include <linux/landlock.h>

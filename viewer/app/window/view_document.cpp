@@ -1,4 +1,4 @@
-#include "view_document.h"
+#include "window/view_document.h"
 
 #include <algorithm>
 #include <cstdint>

@@ -24,9 +24,9 @@
 #include "render/offscreen.h"
 #include "render/renderer.h"
 #include "render/window_target.h"
-#include "view_document.h"
-#include "view_orbit.h"
-#include "view_watch.h"
+#include "window/view_document.h"
+#include "window/view_orbit.h"
+#include "window/view_watch.h"
 
 namespace fs = std::filesystem;
 using namespace gp;

@@ -1,4 +1,4 @@
-#include "report_merge.h"
+#include "cli/report_merge.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -9,7 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "atomic_write.h"
+#include "cli/atomic_write.h"
 #include "exit_codes.h"
 
 namespace gp {

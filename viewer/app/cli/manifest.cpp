@@ -1,4 +1,4 @@
-#include "manifest.h"
+#include "cli/manifest.h"
 
 #include <algorithm>
 #include <cstdio>

@@ -1,4 +1,4 @@
-#include "shader_cache.h"
+#include "cli/shader_cache.h"
 
 #include <sys/stat.h>
 #include <unistd.h>

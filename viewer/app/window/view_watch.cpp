@@ -1,4 +1,4 @@
-#include "view_watch.h"
+#include "window/view_watch.h"
 
 #include <sys/inotify.h>
 #include <unistd.h>

@@ -1,4 +1,4 @@
-#include "info_command.h"
+#include "cli/info_command.h"
 
 #include <algorithm>
 #include <iostream>

@@ -21,15 +21,15 @@
 #include <sstream>
 #include <thread>
 
-#include "atomic_write.h"
-#include "batch.h"
+#include "cli/atomic_write.h"
+#include "cli/batch.h"
 #include "extension.h"
 #include "image/image.h"
 #include "image_levels.h"
-#include "info_command.h"
+#include "cli/info_command.h"
 #include "loader.h"
 #include "malloc_tunables.h"
-#include "manifest.h"
+#include "cli/manifest.h"
 #include "image/metrics.h"
 #include "options.h"
 #include "plan/environment_prep.h"
@@ -39,10 +39,10 @@
 #include "render/offscreen.h"
 #include "render/renderer.h"
 #include "render/window_target.h"
-#include "report_merge.h"
-#include "sandbox.h"
-#include "shader_cache.h"
-#include "supervisor.h"
+#include "cli/report_merge.h"
+#include "cli/sandbox.h"
+#include "cli/shader_cache.h"
+#include "cli/supervisor.h"
 
 #ifndef GP_VERSION
 #define GP_VERSION "0.0.0"
@@ -498,7 +498,7 @@ class Headless {
     return files;
   }
 
-  // In the worker, before the glTF file is opened (viewer/app/sandbox.h): Landlock's start
+  // In the worker, before the glTF file is opened (viewer/app/cli/sandbox.h): Landlock's start
   // stage while the worker has one thread, the GL context (Mesa reads its driver files and
   // starts its threads), then the worker's own Landlock stage and the seccomp filter.
   int enterSandbox(const std::string& input) {

@@ -1,4 +1,4 @@
-#include "supervisor.h"
+#include "cli/supervisor.h"
 
 #include <fcntl.h>
 #include <signal.h>
