@@ -70,14 +70,7 @@ struct Reference {
   std::vector<uint8_t> coverage;
 };
 
-Image toImage(int w, int h, std::vector<uint8_t> rgba) {
-  Image img;
-  img.width = w;
-  img.height = h;
-  img.channels = 4;
-  img.pixels8 = std::move(rgba);
-  return img;
-}
+Image toImage(int w, int h, std::vector<uint8_t> rgba) { return Image::eightBit(w, h, 4, std::move(rgba)); }
 
 class Sweep {
  public:

@@ -29,6 +29,19 @@ struct Image {
   std::vector<uint8_t> pixels8;  // width * height * channels, LDR
   std::vector<float> pixelsf;  // width * height * channels, linear HDR
   bool isFloat() const { return !pixelsf.empty(); }
+  // An 8-bit image of these texels; a float one of `channels` zeros a texel.
+  static Image eightBit(int w, int h, int ch, std::vector<uint8_t> px) {
+    Image img;
+    img.width = w, img.height = h, img.channels = ch;
+    img.pixels8 = std::move(px);
+    return img;
+  }
+  static Image floats(int w, int h, int ch) {
+    Image img;
+    img.width = w, img.height = h, img.channels = ch;
+    img.pixelsf.assign(size_t(w) * size_t(h) * size_t(ch), 0.0f);
+    return img;
+  }
 };
 
 enum class TangentFrameRequest { Auto,
@@ -133,6 +146,13 @@ inline ChannelRun channelsRead(const std::vector<Material>& materials, int image
   return {first, last - first + 1};
 }
 
+// What the loader keeps of an image of `channels` channels that the materials read `run` of:
+// the run of an RGB(A) image, all of a grey one (Image::first_channel, channels).
+inline ChannelRun keptChannels(int channels, const ChannelRun& run) {
+  if (channels < 3 || (run.first == 0 && run.count >= channels)) return {0, channels};
+  return {run.first, run.count < channels - run.first ? run.count : channels - run.first};
+}
+
 // One drawable primitive, already expanded to triangles, attributes as float.
 struct Primitive {
   std::vector<glm::vec3> positions;
@@ -223,6 +243,13 @@ struct Scene {
   std::vector<Image> images;  // decoded only where used; others stay empty
   // Width and height of every image from its header (probed, decoded or not); 0x0 when unreadable.
   std::vector<std::pair<int, int>> image_sizes;
+  // Each image's channels as its header gives them (after a decode's conversions: 1 grey,
+  // 2 grey+alpha, 3 RGB, 4 RGBA) and whether it decodes to float; 0 channels when unreadable.
+  struct ImageHeader {
+    int channels = 0;
+    bool is_float = false;
+  };
+  std::vector<ImageHeader> image_headers;
   std::vector<Material> materials;
   std::vector<Mesh> meshes;
   std::vector<Camera> cameras;

@@ -880,42 +880,50 @@ void writeHdr(const fs::path& dir, const SphereMesh& mesh, const BufferLayout& l
   std::cout << "wrote " << (dir / "hdr.gltf").string() << "\n";
 }
 
+// The light `light_name` of `spec`: six RGBD PNG faces of `size` texels, `super` x `super`
+// samples a texel, of `radiance` by world direction (the lookup rule reads world d at cube
+// coordinate c = (-d.x, d.y, d.z)), written as PREFIX_px.png ... into `dir`, and the SH of
+// the faces as a reader decodes them.
+void writeRgbdLight(const fs::path& dir, const std::string& prefix, const std::string& light_name, int size, int super,
+                    Vec3 (*radiance)(Vec3), SceneSpec* spec) {
+  std::array<std::vector<float>, 6> faces;
+  for (int f = 0; f < 6; ++f) {
+    faces[f].resize(static_cast<size_t>(size) * size * 3);
+    for (int y = 0; y < size; ++y)
+      for (int x = 0; x < size; ++x) {
+        Vec3 sum;
+        for (int sy = 0; sy < super; ++sy)
+          for (int sx = 0; sx < super; ++sx) {
+            const double s = -1.0 + (x + (sx + 0.5) / super) * 2.0 / size;
+            const double t = -1.0 + (y + (sy + 0.5) / super) * 2.0 / size;
+            const Vec3 c = normalize(cubeDirection(f, s, t));
+            const Vec3 r = radiance({-c.x, c.y, c.z});
+            sum = {sum.x + r.x, sum.y + r.y, sum.z + r.z};
+          }
+        float* p = &faces[f][(static_cast<size_t>(y) * size + x) * 3];
+        p[0] = static_cast<float>(sum.x / (super * super));
+        p[1] = static_cast<float>(sum.y / (super * super));
+        p[2] = static_cast<float>(sum.z / (super * super));
+      }
+    const std::string uri = prefix + "_" + kFaceNames[f] + ".png";
+    const std::vector<uint8_t> rgbd = encodeRgbd(faces[f], size);
+    writeBytes(dir / uri, encodeRgbdPng(rgbd, size));
+    faces[f] = decodeRgbd(rgbd);
+    spec->face_uris.push_back(uri);
+  }
+  spec->light_name = light_name;
+  spec->face_mime = "image/png";
+  spec->face_size = size;
+  spec->sh = irradianceShLinear(faces, size);
+}
+
 // samples/rough: three spheres of roughness 0, 0.3 and 0.5 under the sky as an
 // EXT_lights_image_based light with RGBD PNG faces (mip 0 only: the tool prefilters).
 void writeRough(const fs::path& dir, const SphereMesh& mesh, const BufferLayout& layout) {
   fs::create_directories(dir);
   constexpr int kSize = 128, kSuper = 4;
-  std::array<std::vector<float>, 6> faces;
   SceneSpec spec;
-  for (int f = 0; f < 6; ++f) {
-    faces[f].resize(static_cast<size_t>(kSize) * kSize * 3);
-    for (int y = 0; y < kSize; ++y)
-      for (int x = 0; x < kSize; ++x) {
-        Vec3 sum;
-        for (int sy = 0; sy < kSuper; ++sy)
-          for (int sx = 0; sx < kSuper; ++sx) {
-            const double s = -1.0 + (x + (sx + 0.5) / kSuper) * 2.0 / kSize;
-            const double t = -1.0 + (y + (sy + 0.5) / kSuper) * 2.0 / kSize;
-            const Vec3 c = normalize(cubeDirection(f, s, t));
-            // The lookup rule reads world d at c = (-d.x, d.y, d.z).
-            const Vec3 r = skyRadiance({-c.x, c.y, c.z});
-            sum = {sum.x + r.x, sum.y + r.y, sum.z + r.z};
-          }
-        float* p = &faces[f][(static_cast<size_t>(y) * kSize + x) * 3];
-        p[0] = static_cast<float>(sum.x / (kSuper * kSuper));
-        p[1] = static_cast<float>(sum.y / (kSuper * kSuper));
-        p[2] = static_cast<float>(sum.z / (kSuper * kSuper));
-      }
-    const std::string uri = std::string("sky_") + kFaceNames[f] + ".png";
-    const std::vector<uint8_t> rgbd = encodeRgbd(faces[f], kSize);
-    writeBytes(dir / uri, encodeRgbdPng(rgbd, kSize));
-    faces[f] = decodeRgbd(rgbd);  // the SH of what a reader decodes
-    spec.face_uris.push_back(uri);
-  }
-  spec.light_name = "procedural_sky_rgbd";
-  spec.face_mime = "image/png";
-  spec.face_size = kSize;
-  spec.sh = irradianceShLinear(faces, kSize);
+  writeRgbdLight(dir, "sky", "procedural_sky_rgbd", kSize, kSuper, skyRadiance, &spec);
   Json gltf = buildGltf(mesh, layout, spec);
   const Json primitive = gltf["meshes"][0]["primitives"][0];
   const double roughness[3] = {0.0, 0.3, 0.5};
@@ -971,36 +979,8 @@ Vec3 studioRadiance(Vec3 d) {
 void writePbr(const fs::path& dir, const SphereMesh& mesh, const BufferLayout& layout) {
   fs::create_directories(dir);
   constexpr int kSize = 128, kSuper = 4;
-  std::array<std::vector<float>, 6> faces;
   SceneSpec spec;
-  for (int f = 0; f < 6; ++f) {
-    faces[f].resize(static_cast<size_t>(kSize) * kSize * 3);
-    for (int y = 0; y < kSize; ++y)
-      for (int x = 0; x < kSize; ++x) {
-        Vec3 sum;
-        for (int sy = 0; sy < kSuper; ++sy)
-          for (int sx = 0; sx < kSuper; ++sx) {
-            const double s = -1.0 + (x + (sx + 0.5) / kSuper) * 2.0 / kSize;
-            const double t = -1.0 + (y + (sy + 0.5) / kSuper) * 2.0 / kSize;
-            const Vec3 c = normalize(cubeDirection(f, s, t));
-            const Vec3 r = studioRadiance({-c.x, c.y, c.z});  // the lookup rule
-            sum = {sum.x + r.x, sum.y + r.y, sum.z + r.z};
-          }
-        float* p = &faces[f][(static_cast<size_t>(y) * kSize + x) * 3];
-        p[0] = static_cast<float>(sum.x / (kSuper * kSuper));
-        p[1] = static_cast<float>(sum.y / (kSuper * kSuper));
-        p[2] = static_cast<float>(sum.z / (kSuper * kSuper));
-      }
-    const std::string uri = std::string("studio_") + kFaceNames[f] + ".png";
-    const std::vector<uint8_t> rgbd = encodeRgbd(faces[f], kSize);
-    writeBytes(dir / uri, encodeRgbdPng(rgbd, kSize));
-    faces[f] = decodeRgbd(rgbd);
-    spec.face_uris.push_back(uri);
-  }
-  spec.light_name = "procedural_studio_rgbd";
-  spec.face_mime = "image/png";
-  spec.face_size = kSize;
-  spec.sh = irradianceShLinear(faces, kSize);
+  writeRgbdLight(dir, "studio", "procedural_studio_rgbd", kSize, kSuper, studioRadiance, &spec);
   spec.camera = true;
   writeBytes(dir / "sphere.bin", layout.bytes);
   const Json base = buildGltf(mesh, layout, spec);

@@ -19,7 +19,7 @@ set_target_properties(gp_glad PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # the OpenGL loader, stops their build if one of their files reaches it (and they do not
 # link gp_glad, so glad's own header is not on their path either).
 foreach(suffix "" "_hooks")
-  add_library(gp_plan${suffix} STATIC plan/settings.cpp plan/environment_prep.cpp plan/levels.cpp plan/camera.cpp)
+  add_library(gp_plan${suffix} STATIC plan/settings.cpp plan/plan.cpp plan/environment_prep.cpp plan/levels.cpp plan/camera.cpp)
   target_include_directories(gp_plan${suffix} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_options(gp_plan${suffix} PRIVATE ${GP_WARNINGS})
   target_link_libraries(gp_plan${suffix} PUBLIC gp_loader glm::glm)

@@ -161,6 +161,7 @@ class SceneBuilder {
     for (const auto& e : m_.extensionsRequired) s_->extensions_required.push_back(e);
     s_->images.resize(m_.images.size());
     s_->image_sizes = v_.image_sizes;
+    s_->image_headers = v_.image_headers;
     s_->scene_index = v_.scene_index;
     s_->file_nodes = int(m_.nodes.size());
     s_->file_textures = int(m_.textures.size());
@@ -606,10 +607,11 @@ class SceneBuilder {
 
   // The channels of an RGB(A) image that no material reads are dropped (Image::first_channel);
   // the rest stay. Grey images keep theirs.
-  static void keepChannels(Image* img, int first, int count) {
+  static void keepChannels(Image* img, int first_read, int count_read) {
     const int ch = img->channels;
-    if (ch < 3 || (first == 0 && count >= ch)) return;
-    count = std::min(count, ch - first);
+    const ChannelRun kept = keptChannels(ch, {first_read, count_read});
+    if (kept.first == 0 && kept.count == ch) return;
+    const int first = kept.first, count = kept.count;
     const size_t n = size_t(img->width) * size_t(img->height);
     auto pick = [&](auto& px) {
       for (size_t p = 0; p < n; ++p)

@@ -953,10 +953,12 @@ class Validator {
   void checkImages() {
     probes_.assign(m_.images.size(), ImageProbe());
     v_.image_sizes.assign(m_.images.size(), {0, 0});
+    v_.image_headers.assign(m_.images.size(), {});
     for (size_t i = 0; i < m_.images.size(); ++i) {
       std::string field;
       const std::string problem = imageProblem(i, &probes_[i], &field);
       if (problem.empty()) v_.image_sizes[i] = {probes_[i].width, probes_[i].height};
+      if (problem.empty()) v_.image_headers[i] = {probes_[i].channels, probes_[i].is_float};
       if (problem.empty()) {
         if (v_.image_used[i]) addDecoded(imageBytes(probes_[i]), idx("images", i));
         const auto& bytes = m_.images[i].image;

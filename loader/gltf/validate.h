@@ -87,6 +87,7 @@ struct Validation {
   int ibl_light = -1;  // the scene's EXT_lights_image_based light, -1 = none
   CheckedLight light;  // that light's checked values (when ibl_light >= 0)
   std::vector<std::pair<int, int>> image_sizes;  // each image's header size; 0x0 when unreadable
+  std::vector<Scene::ImageHeader> image_headers;  // and its channels (Scene::image_headers)
 };
 
 struct ValidationInput {

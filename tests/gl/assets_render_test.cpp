@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <initializer_list>
 #include <set>
 
 #include "gl/gl.h"
@@ -59,6 +60,15 @@ test::Pixels draw(const Scene& s, const RenderSettings& rs) {
                                        << rgb.y << ", " << rgb.z << (a >= 0 ? ", " + std::to_string(a) : "") << ")";
 }
 
+// Each (x, y) has its colour within one level (near).
+struct At {
+  int x, y;
+  glm::ivec3 rgb;
+};
+void expectColours(const test::Pixels& px, std::initializer_list<At> want, const std::string& what = "") {
+  for (const At& a : want) EXPECT_TRUE(near(px, a.x, a.y, a.rgb)) << what;
+}
+
 int maxDifference(const test::Pixels& a, const test::Pixels& b) {
   int worst = 0;
   for (size_t i = 0; i < a.rgba.size() && i < b.rgba.size(); ++i) worst = std::max(worst, std::abs(a.rgba[i] - b.rgba[i]));
@@ -88,40 +98,28 @@ TEST(AssetsRender, QuantizedQuadScaledByItsNodeMatchesTheFloatQuad) {
 TEST(AssetsRender, TextureTransformRotatesAndOffsets) {
   // uv' = (v, 1 - u): the quadrants turn a quarter (make_assets.py).
   const test::Pixels px = draw(load("texture_transform.gltf", 0), settings(3));
-  EXPECT_TRUE(near(px, 16, 16, {0, 0, 255}));
-  EXPECT_TRUE(near(px, 48, 16, {255, 0, 0}));
-  EXPECT_TRUE(near(px, 16, 48, {255, 255, 255}));
-  EXPECT_TRUE(near(px, 48, 48, {0, 255, 0}));
+  expectColours(px, {{16, 16, {0, 0, 255}}, {48, 16, {255, 0, 0}}, {16, 48, {255, 255, 255}}, {48, 48, {0, 255, 0}}});
 }
 
 TEST(AssetsRender, TextureTransformScales) {
   // Scale 2 with clamping: the whole texture in the top-left quarter, its last texel beyond.
   const test::Pixels px = draw(load("texture_transform.gltf", 1), settings(3));
-  EXPECT_TRUE(near(px, 8, 8, {255, 0, 0}));
-  EXPECT_TRUE(near(px, 24, 8, {0, 255, 0}));
-  EXPECT_TRUE(near(px, 8, 24, {0, 0, 255}));
-  EXPECT_TRUE(near(px, 24, 24, {255, 255, 255}));
-  EXPECT_TRUE(near(px, 48, 48, {255, 255, 255}));
+  expectColours(px, {{8, 8, {255, 0, 0}}, {24, 8, {0, 255, 0}}, {8, 24, {0, 0, 255}}, {24, 24, {255, 255, 255}}, {48, 48, {255, 255, 255}}});
 }
 
 TEST(AssetsRender, SecondTexcoordSet) {
   // TEXCOORD_0 would paint it all red; TEXCOORD_1 shows the quadrants as they are.
   for (int scene : {0, 1}) {
     const test::Pixels px = draw(load("texcoord1.gltf", scene), settings(4));
-    EXPECT_TRUE(near(px, 16, 16, {255, 0, 0})) << "scene " << scene;
-    EXPECT_TRUE(near(px, 48, 16, {0, 255, 0})) << "scene " << scene;
-    EXPECT_TRUE(near(px, 16, 48, {0, 0, 255})) << "scene " << scene;
-    EXPECT_TRUE(near(px, 48, 48, {255, 255, 255})) << "scene " << scene;
+    expectColours(px, {{16, 16, {255, 0, 0}}, {48, 16, {0, 255, 0}}, {16, 48, {0, 0, 255}}, {48, 48, {255, 255, 255}}},
+                  "scene " + std::to_string(scene));
   }
 }
 
 TEST(AssetsRender, MirroredRepeatAndRepeatSamplers) {
   // u runs 0..2 across the quad over a red | green texture; texel centres at x = 8, 24, 40, 56.
   const test::Pixels mirrored = draw(load("samplers.gltf", 0), settings(3));
-  EXPECT_TRUE(near(mirrored, 8, 32, {255, 0, 0}));
-  EXPECT_TRUE(near(mirrored, 24, 32, {0, 255, 0}));
-  EXPECT_TRUE(near(mirrored, 40, 32, {0, 255, 0}));
-  EXPECT_TRUE(near(mirrored, 56, 32, {255, 0, 0}));
+  expectColours(mirrored, {{8, 32, {255, 0, 0}}, {24, 32, {0, 255, 0}}, {40, 32, {0, 255, 0}}, {56, 32, {255, 0, 0}}});
   const test::Pixels repeat = draw(load("samplers.gltf", 1), settings(3));
   // LINEAR magnification and pixel centres 1/32 texel off the texel centres: a few per cent of
   // the neighbour, large once sRGB-encoded; REPEAT still reads red where MIRRORED reads green.

@@ -785,19 +785,8 @@ namespace {
 // that stops loading fails here instead of being skipped.
 TEST(NumericsNanAudit, EveryLoadableTestSceneHasNoNanOrInf) {
   namespace fs = std::filesystem;
-  const std::set<std::string> drawn = {
+  std::set<std::string> drawn = {
       "samples/hdr/hdr.gltf", "samples/nissibeach/nissibeach.gltf", "samples/rough/rough.gltf",
-      "samples/pbr/pbr_dielectric_r000.gltf",
-      "samples/pbr/pbr_dielectric_r025.gltf",
-      "samples/pbr/pbr_dielectric_r050.gltf",
-      "samples/pbr/pbr_dielectric_r075.gltf",
-      "samples/pbr/pbr_dielectric_r100.gltf",
-      "samples/pbr/pbr_metal_r000.gltf",
-      "samples/pbr/pbr_metal_r025.gltf",
-      "samples/pbr/pbr_metal_r050.gltf",
-      "samples/pbr/pbr_metal_r075.gltf",
-      "samples/pbr/pbr_metal_r100.gltf",
-      "samples/pbr/pbr_spheres.gltf",
       "samples/worksheet/worksheet.gltf", "tests/data/assets/alpha.gltf", "tests/data/assets/double_sided.gltf",
       "tests/data/assets/mirrored.gltf", "tests/data/assets/no_scenes.gltf", "tests/data/assets/ortho_camera.gltf",
       "tests/data/assets/points_lines.gltf", "tests/data/assets/quad_modes.gltf",
@@ -805,6 +794,7 @@ TEST(NumericsNanAudit, EveryLoadableTestSceneHasNoNanOrInf) {
       "tests/data/assets/skin_morph.gltf", "tests/data/assets/sparse.gltf", "tests/data/assets/texcoord1.gltf",
       "tests/data/assets/texture_transform.gltf", "tests/data/assets/unlit.gltf", "tests/data/assets/used_unknown.gltf",
       "tests/data/builtin/sphere.gltf", "tests/data/hostile/normal_zero_length.gltf"};
+  for (const std::string& f : test::pbrSampleFiles()) drawn.insert(f);
   // Refused: a required extension the tool does not support (exit 5).
   const std::set<std::string> refused = {"tests/data/assets/required_unknown.gltf"};
   std::vector<std::string> files;

@@ -1,11 +1,14 @@
-// `info` prints the shader variants the renderer compiles: for every sample and test asset
-// and a spread of options, the variants of `gltf-preview info` (each primitive's
-// shader_defines and background_shader_defines) are exactly the keys that Renderer::setScene
-// compiled for the same options (viewer/plan/settings.h computes both).
+// `info` prints the plan the renderer follows: for every sample and test asset and a spread of
+// options, the variants of `gltf-preview info` (each primitive's shader_defines and
+// background_shader_defines) are exactly the keys that Renderer::setScene compiled for the
+// same options, and the textures it lists (images[].texture: which images, in which format)
+// exactly the ones the renderer uploaded, in the GL internal format each got
+// (viewer/plan/plan.h computes both).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <filesystem>
+#include <map>
 #include <set>
 #include <sstream>
 #include <string>
@@ -13,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "gl/gl.h"
 #include "gl_support.h"
 #include "loader.h"
 #include "options.h"
@@ -59,11 +63,36 @@ std::string joined(const ShaderKey& key) {
   return s;
 }
 
-// The variants `info` prints for `scene` with `args`; false when info refused the scene.
-bool infoVariants(const std::string& scene, const std::string& args, std::set<std::string>* out) {
+// What a plan says of a scene: its variants, and the format of each image's texture.
+struct Seen {
+  std::set<std::string> variants;
+  std::map<int, std::string> textures;
+  bool operator==(const Seen&) const = default;
+};
+
+// The GL internal format of a texture by the plan's name for it (plan/plan.h).
+std::string formatName(GLint internal) {
+  switch (internal) {
+    case GL_R8: return "R8";
+    case GL_RG8: return "RG8";
+    case GL_RGB8: return "RGB8";
+    case GL_RGBA8: return "RGBA8";
+    case GL_SRGB8: return "SRGB8";
+    case GL_SRGB8_ALPHA8: return "SRGB8_ALPHA8";
+    case GL_RGB16F: return "RGB16F";
+    case GL_RGBA16F: return "RGBA16F";
+    default: return "GL " + std::to_string(internal);
+  }
+}
+
+// The plan `info` prints for `scene` with `args`; false when info refused the scene.
+bool infoVariants(const std::string& scene, const std::string& args, Seen* seen) {
   const test::CliResult r = test::runCli("info " + scene + " " + args, "", "2>/dev/null");
   if (r.code != 0) return false;
   const auto j = nlohmann::json::parse(r.output);
+  std::set<std::string>* out = &seen->variants;
+  for (const auto& im : j.at("images"))
+    if (!im.at("texture").is_null()) seen->textures[im.at("index").get<int>()] = im.at("texture").at("format").get<std::string>();
   for (const auto& p : j.at("primitives")) out->insert(joined(p.at("shader_defines")));
   if (!j.contains("background_shader_defines")) {
     ADD_FAILURE() << scene << ": info prints no background_shader_defines";
@@ -74,8 +103,9 @@ bool infoVariants(const std::string& scene, const std::string& args, std::set<st
 }
 
 // The variants the renderer compiles for `scene` with `args`, loaded and prefiltered as
-// `render` does; false when the load refused the scene.
-bool compiledVariants(const std::string& scene, const std::string& args, std::set<std::string>* out) {
+// `render` does, and the textures it uploads; false when the load refused the scene.
+bool compiledVariants(const std::string& scene, const std::string& args, Seen* seen) {
+  std::set<std::string>* out = &seen->variants;
   std::vector<std::string> a = words(args);
   a.push_back(scene);
   Options o;
@@ -99,6 +129,15 @@ bool compiledVariants(const std::string& scene, const std::string& args, std::se
   EXPECT_TRUE(renderer.init(&err)) << err;
   EXPECT_TRUE(renderer.setScene(s, rs, &err)) << scene << ": " << err;
   for (const ShaderKey& k : renderer.compiledKeys()) out->insert(joined(k));
+  for (size_t i = 0; i < s.images.size(); ++i) {
+    const unsigned id = renderer.textureId(int(i));
+    if (id == 0) continue;
+    GLint internal = 0;
+    glBindTexture(GL_TEXTURE_2D, id);
+    glGetTexLevelParameteriv(GL_TEXTURE_2D, 0, GL_TEXTURE_INTERNAL_FORMAT, &internal);
+    seen->textures[int(i)] = formatName(internal);
+  }
+  glBindTexture(GL_TEXTURE_2D, 0);
   return true;
 }
 
@@ -108,16 +147,22 @@ TEST_P(PlanVariants, InfoPrintsWhatTheRendererCompiles) {
   ASSERT_TRUE(test::ensureContext());
   const std::string args = GetParam();
   int compared = 0;
+  size_t textures = 0;
   for (const std::string& scene : scenes()) {
-    std::set<std::string> printed, compiled;
+    Seen printed, compiled;
     const bool info_ok = infoVariants(scene, args, &printed);
     const bool render_ok = compiledVariants(scene, args, &compiled);
     EXPECT_EQ(info_ok, render_ok) << scene << " " << args;
     if (!info_ok || !render_ok) continue;
     ++compared;
-    EXPECT_EQ(printed, compiled) << scene << " " << args;
+    EXPECT_EQ(printed.variants, compiled.variants) << scene << " " << args;
+    EXPECT_EQ(printed.textures, compiled.textures) << scene << " " << args;
+    textures += compiled.textures.size();
   }
   EXPECT_GE(compared, 15);
+  if (args.find("--part 1") == std::string::npos && args.find("--part 2") == std::string::npos) {
+    EXPECT_GE(textures, size_t(5)) << "textures compared";
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Options, PlanVariants,

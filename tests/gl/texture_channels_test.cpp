@@ -106,14 +106,21 @@ TEST(TextureChannels, TheLoaderKeepsWhatTheMaterialReads) {
   EXPECT_EQ(s.images[0].first_channel, 0);
 }
 
+// The pictures of `reduced` and of the same scene with every image expanded (expanded()).
+void drawBoth(const Scene& reduced, bool grey_everywhere, uint8_t fill, test::Pixels* a, test::Pixels* b) {
+  Scene full = reduced;
+  for (Image& img : full.images) img = expanded(img, grey_everywhere, fill);
+  *a = draw(reduced);
+  *b = draw(full);
+}
+
 TEST(TextureChannels, KeptChannelsGiveTheFullImagesPicture) {
   ASSERT_TRUE(test::ensureContext());
   const Scene reduced = load(quad(kMrOcclusion, kRgbPng, kRgbPng));
   ASSERT_EQ(reduced.images[0].channels, 2);
-  Scene full = reduced;
   // The dropped channels filled with what the shader must not read.
-  for (Image& img : full.images) img = expanded(img, false, 77);
-  const test::Pixels a = draw(reduced), b = draw(full);
+  test::Pixels a, b;
+  drawBoth(reduced, false, 77, &a, &b);
   ASSERT_EQ(a.rgba.size(), b.rgba.size());
   EXPECT_EQ(a.rgba, b.rgba);
   // And the picture depends on those texels (it is not flat).
@@ -126,9 +133,8 @@ TEST(TextureChannels, GreyMapsReadAsGreyInEveryChannel) {
   ASSERT_TRUE(test::ensureContext());
   const Scene grey = load(quad(kMrOcclusion, kGreyPng, kGreyPng));
   ASSERT_EQ(grey.images[0].channels, 1);
-  Scene rgb = grey;
-  for (Image& img : rgb.images) img = expanded(img, true, 0);
-  const test::Pixels a = draw(grey), b = draw(rgb);
+  test::Pixels a, b;
+  drawBoth(grey, true, 0, &a, &b);
   EXPECT_EQ(a.rgba, b.rgba);
 }
 

@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <cstdint>
+#include <string>
+#include <vector>
 
 #include <glm/glm.hpp>
 
@@ -12,6 +14,18 @@
 #include "scene.h"
 
 namespace gp::test {
+
+// The files of samples/pbr (samples/generate_samples.cpp writePbr), relative to the source
+// tree: one sphere per roughness 0, 0.25, 0.5, 0.75, 1 for a dielectric and a metal, then all
+// ten in one scene.
+inline std::vector<std::string> pbrSampleFiles() {
+  std::vector<std::string> out;
+  for (const char* kind : {"dielectric", "metal"})
+    for (const char* r : {"000", "025", "050", "075", "100"})
+      out.push_back(std::string("samples/pbr/pbr_") + kind + "_r" + r + ".gltf");
+  out.push_back("samples/pbr/pbr_spheres.gltf");
+  return out;
+}
 
 // The UV sphere of samples/README.md (u = 0.5 + atan2(x, z) / 2 pi, v = acos(y) / pi,
 // duplicated seam vertices, one pole vertex per segment) of `radius`, with analytic TANGENT

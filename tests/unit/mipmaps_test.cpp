@@ -10,14 +10,7 @@
 namespace gp {
 namespace {
 
-Image rgb(int w, int h, std::vector<uint8_t> px) {
-  Image img;
-  img.width = w;
-  img.height = h;
-  img.channels = 3;
-  img.pixels8 = std::move(px);
-  return img;
-}
+Image rgb(int w, int h, std::vector<uint8_t> px) { return Image::eightBit(w, h, 3, std::move(px)); }
 
 TEST(Mipmaps, SrgbColourIsAveragedInLinearLight) {
   // Black and white: half the light, sRGB 188 (0.5 linear encodes to 187.5), not 128.

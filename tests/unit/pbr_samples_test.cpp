@@ -8,29 +8,19 @@
 
 #include <nlohmann/json.hpp>
 
-#include "loader.h"
 #include "environment/sh9.h"
+#include "loader.h"
+#include "test_scenes.h"
 
 namespace gp {
 namespace {
 
-const char* const kLitSamples[] = {
-    "samples/worksheet/worksheet.gltf",
-    "samples/nissibeach/nissibeach.gltf",
-    "samples/rough/rough.gltf",
-    "tests/data/orientation/orientation.gltf",
-    "samples/pbr/pbr_dielectric_r000.gltf",
-    "samples/pbr/pbr_dielectric_r025.gltf",
-    "samples/pbr/pbr_dielectric_r050.gltf",
-    "samples/pbr/pbr_dielectric_r075.gltf",
-    "samples/pbr/pbr_dielectric_r100.gltf",
-    "samples/pbr/pbr_metal_r000.gltf",
-    "samples/pbr/pbr_metal_r025.gltf",
-    "samples/pbr/pbr_metal_r050.gltf",
-    "samples/pbr/pbr_metal_r075.gltf",
-    "samples/pbr/pbr_metal_r100.gltf",
-    "samples/pbr/pbr_spheres.gltf",
-};
+std::vector<std::string> litSamples() {
+  std::vector<std::string> out = {"samples/worksheet/worksheet.gltf", "samples/nissibeach/nissibeach.gltf",
+                                  "samples/rough/rough.gltf", "tests/data/orientation/orientation.gltf"};
+  for (const std::string& f : test::pbrSampleFiles()) out.push_back(f);
+  return out;
+}
 
 // Tolerance, relative to |E_00|: the file rounds to 1e-6 (measured: at most 9e-8), so 1e-5;
 // JPEG faces (nissibeach) are decoded by stb_image in the generator and by libjpeg-turbo
@@ -38,7 +28,7 @@ const char* const kLitSamples[] = {
 // A sign flip of any row (the Condon-Shortley phase, an x negation) or a missing band factor
 // is off by far more.
 TEST(PbrSamples, IrradianceCoefficientsAreTheProjectionOfTheFaces) {
-  for (const char* rel : kLitSamples) {
+  for (const std::string& rel : litSamples()) {
     const std::string path = std::string(GP_SOURCE_DIR) + "/" + rel;
     Scene scene;
     LoadError e;
@@ -58,7 +48,7 @@ TEST(PbrSamples, IrradianceCoefficientsAreTheProjectionOfTheFaces) {
         EXPECT_NEAR(file, sh[k][c], tol * scale) << rel << " row " << k << " channel " << c;
         worst = std::max(worst, std::abs(file - sh[k][c]) / scale);
       }
-    std::printf("%s: largest difference %.2g of |E_00|\n", rel, worst);
+    std::printf("%s: largest difference %.2g of |E_00|\n", rel.c_str(), worst);
   }
 }
 

@@ -20,10 +20,7 @@ constexpr double kPi = 3.14159265358979323846;
 std::array<Image, 6> cubeOf(int size, const std::function<glm::dvec3(const glm::dvec3&)>& radiance) {
   std::array<Image, 6> faces;
   for (int f = 0; f < 6; ++f) {
-    Image& img = faces[size_t(f)];
-    img.width = img.height = size;
-    img.channels = 3;
-    img.pixelsf.resize(size_t(size) * size_t(size) * 3);
+    Image& img = faces[size_t(f)] = Image::floats(size, size, 3);
     for (int y = 0; y < size; ++y)
       for (int x = 0; x < size; ++x) {
         const glm::dvec3 d = glm::normalize(

@@ -84,31 +84,13 @@ const BrdfTable& brdfTable(const std::string& cache_dir, bool* from_cache) {
   return table;
 }
 
-glm::vec3 builtinSky(glm::vec3 d) {
-  // preview.frag builtinEnvironment, line for line.
-  const float kPi = 3.14159265358979f;
-  const glm::vec3 zenith(0.10f, 0.25f, 0.65f), horizon(0.80f, 0.82f, 0.85f), ground(0.22f, 0.16f, 0.10f);
-  const float y = std::clamp(d.y, -1.0f, 1.0f);
-  glm::vec3 c;
-  if (y >= 0.0f) {
-    c = glm::mix(horizon, zenith, std::pow(y, 0.5f));
-  } else {
-    const float cells = std::floor(std::atan2(d.z, d.x) * 8.0f / kPi) + std::floor(std::asin(y) * 8.0f / kPi);
-    const float m = cells - 2.0f * std::floor(cells / 2.0f);
-    c = glm::mix(horizon * 0.5f, ground, std::pow(-y, 0.35f)) * (m < 0.5f ? 1.0f : 0.6f);
-  }
-  const float sun = glm::dot(d, glm::normalize(glm::vec3(0.5f, 0.6f, 0.62f)));
-  return sun > 0.9990f ? glm::vec3(4.0f) : c;
-}
+glm::vec3 builtinSky(glm::vec3 d) { return builtinSkyOf(d); }
 
 std::array<Image, 6> bakeBuiltinEnvironment(int size) {
   std::array<Image, 6> faces;
   constexpr int k = 2;  // samples per texel and axis
   forEachFace([&](int f) {
-    Image& img = faces[size_t(f)];
-    img.width = img.height = size;
-    img.channels = 3;
-    img.pixelsf.resize(size_t(size) * size_t(size) * 3);
+    Image& img = faces[size_t(f)] = Image::floats(size, size, 3);
     for (int y = 0; y < size; ++y)
       for (int x = 0; x < size; ++x) {
         glm::vec3 sum(0.0f);

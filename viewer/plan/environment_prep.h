@@ -5,11 +5,15 @@
 // and cached on disk as the prefilter is. No GL.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
-#include "loader.h"
+#include <glm/glm.hpp>
+
 #include "environment/prefilter.h"
+#include "loader.h"
 #include "settings.h"
 
 namespace gp {
@@ -66,5 +70,25 @@ void prepareEnvironment(Scene* scene, const RenderSettings& settings, const Prep
 // rule of conventions.md with an unrotated light returns the sky's world direction.
 std::array<Image, 6> bakeBuiltinEnvironment(int size);
 glm::vec3 builtinSky(glm::vec3 d);  // the shader's function, in float
+
+// preview.frag's builtinEnvironment line for line, in float (builtinSky, the shader's
+// precision) or double (the CPU reference's builtinEnvironmentReference).
+template <class T>
+glm::vec<3, T> builtinSkyOf(const glm::vec<3, T>& d) {
+  using V = glm::vec<3, T>;
+  const T pi = T(3.14159265358979323846);
+  const V zenith(T(0.10), T(0.25), T(0.65)), horizon(T(0.80), T(0.82), T(0.85)), ground(T(0.22), T(0.16), T(0.10));
+  const T y = std::clamp(d.y, T(-1), T(1));
+  V c;
+  if (y >= T(0)) {
+    c = glm::mix(horizon, zenith, std::pow(y, T(0.5)));
+  } else {
+    const T cells = std::floor(std::atan2(d.z, d.x) * T(8) / pi) + std::floor(std::asin(y) * T(8) / pi);
+    const T m = cells - T(2) * std::floor(cells / T(2));  // GLSL mod(cells, 2.0)
+    c = glm::mix(horizon * T(0.5), ground, std::pow(-y, T(0.35))) * (m < T(0.5) ? T(1) : T(0.6));
+  }
+  const T sun = glm::dot(d, glm::normalize(V(T(0.5), T(0.6), T(0.62))));
+  return sun > T(0.9990) ? V(T(4)) : c;
+}
 
 }  // namespace gp

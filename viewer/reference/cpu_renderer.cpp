@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "environment/brdf.h"
+#include "plan/environment_prep.h"
 
 namespace gp {
 namespace {
@@ -365,20 +366,7 @@ glm::dvec3 integratePbr(const std::function<glm::dvec3(const glm::dvec3&)>& radi
   return integratePbrT(radiance, n, v, m, spp, seed);
 }
 
-glm::dvec3 builtinEnvironmentReference(const glm::dvec3& d) {
-  const glm::dvec3 zenith(0.10, 0.25, 0.65), horizon(0.80, 0.82, 0.85), ground(0.22, 0.16, 0.10);
-  const double y = std::clamp(d.y, -1.0, 1.0);
-  glm::dvec3 c;
-  if (y >= 0.0) {
-    c = glm::mix(horizon, zenith, std::pow(y, 0.5));
-  } else {
-    const double cells = std::floor(std::atan2(d.z, d.x) * 8.0 / kPi) + std::floor(std::asin(y) * 8.0 / kPi);
-    const double m = cells - 2.0 * std::floor(cells / 2.0);  // GLSL mod(cells, 2.0)
-    c = glm::mix(horizon * 0.5, ground, std::pow(-y, 0.35)) * (m < 0.5 ? 1.0 : 0.6);
-  }
-  const double sun = glm::dot(d, glm::normalize(glm::dvec3(0.5, 0.6, 0.62)));
-  return sun > 0.9990 ? glm::dvec3(4.0) : c;
-}
+glm::dvec3 builtinEnvironmentReference(const glm::dvec3& d) { return builtinSkyOf(d); }
 
 glm::dvec3 sampleCubeReference(const Environment& env, const glm::dvec3& c) {
   int f = 0;

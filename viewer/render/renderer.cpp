@@ -15,30 +15,37 @@
 
 #include "embedded_shaders.h"
 #include "gl/gl.h"
-#include "image/mipmaps.h"
-#include "plan/environment_prep.h"
-#include "image/srgb.h"
 #include "gltf/tangents.h"
+#include "image/mipmaps.h"
+#include "image/srgb.h"
+#include "plan/environment_prep.h"
 
 namespace gp {
 
 namespace {
+
+// Whether a shader's compile or a program's link (`status`) failed: then `err` is `what` and
+// the info log, and the object is deleted.
+template <class GetIv, class GetLog, class Delete>
+bool failed(GLuint object, GLenum status, GetIv get_iv, GetLog get_log, Delete del, const std::string& what,
+            std::string* err) {
+  GLint ok = 0;
+  get_iv(object, status, &ok);
+  if (ok) return false;
+  char log[4096] = {};
+  get_log(object, sizeof log, nullptr, log);
+  *err = what + log;
+  del(object);
+  return true;
+}
 
 GLuint compile(GLenum type, const std::string& src, std::string* err) {
   GLuint s = glCreateShader(type);
   const char* p = src.c_str();
   glShaderSource(s, 1, &p, nullptr);
   glCompileShader(s);
-  GLint ok = 0;
-  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    char log[4096] = {};
-    glGetShaderInfoLog(s, sizeof log, nullptr, log);
-    *err = std::string(type == GL_VERTEX_SHADER ? "vertex" : "fragment") + " shader: " + log;
-    glDeleteShader(s);
-    return 0;
-  }
-  return s;
+  const std::string what = std::string(type == GL_VERTEX_SHADER ? "vertex" : "fragment") + " shader: ";
+  return failed(s, GL_COMPILE_STATUS, glGetShaderiv, glGetShaderInfoLog, glDeleteShader, what, err) ? 0 : s;
 }
 
 glm::mat4 toFloat(const glm::dmat4& m) { return glm::mat4(m); }
@@ -67,16 +74,7 @@ unsigned linkProgram(const std::string& vertex_src, const std::string& fragment_
   glLinkProgram(p);
   glDeleteShader(vs);
   glDeleteShader(fs);
-  GLint ok = 0;
-  glGetProgramiv(p, GL_LINK_STATUS, &ok);
-  if (!ok) {
-    char log[4096] = {};
-    glGetProgramInfoLog(p, sizeof log, nullptr, log);
-    *err = std::string("shader link: ") + log;
-    glDeleteProgram(p);
-    return 0;
-  }
-  return p;
+  return failed(p, GL_LINK_STATUS, glGetProgramiv, glGetProgramInfoLog, glDeleteProgram, "shader link: ", err) ? 0 : p;
 }
 
 Renderer::Renderer() = default;
@@ -176,6 +174,22 @@ unsigned Renderer::textureId(int image) const {
 
 namespace {
 
+// The GL internal format of the plan's TextureFormat.
+GLenum glInternalFormat(TextureFormat f) {
+  switch (f) {
+    case TextureFormat::R8: return GL_R8;
+    case TextureFormat::RG8: return GL_RG8;
+    case TextureFormat::RGB8: return GL_RGB8;
+    case TextureFormat::RGBA8: return GL_RGBA8;
+    case TextureFormat::SRGB8: return GL_SRGB8;
+    case TextureFormat::SRGB8_ALPHA8: return GL_SRGB8_ALPHA8;
+    case TextureFormat::RGB16F: return GL_RGB16F;
+    case TextureFormat::RGBA16F: return GL_RGBA16F;
+    case TextureFormat::Unknown: break;
+  }
+  return GL_RGBA8;
+}
+
 // Runs prepare(k) for k in [0, n) on one thread per core, this one included, and upload(k)
 // on this thread (the GL context's) as each is ready, so that the CPU work of the next
 // overlaps the upload of the last and at most about one per thread waits in memory.
@@ -243,43 +257,24 @@ size_t prepareThenUpload(size_t n, const Prepare& prepare, const Upload& upload,
 
 }  // namespace
 
-void Renderer::wantTexture(std::vector<TextureJob>* jobs, const TextureRef& ref, bool srgb, bool normal_map) const {
-  if (textures_.count(ref.image)) return;
-  for (const TextureJob& j : *jobs)
-    if (j.image == ref.image) return;  // the first use decides, as the texture is keyed by image
-  TextureJob j;
-  j.image = ref.image;
-  j.srgb = srgb;
-  j.sampler = ref.sampler;
-  j.normal_map = normal_map;
-  jobs->push_back(std::move(j));
-}
-
 // The CPU side of a texture: the levels to upload (loader/image/mipmaps.h uploadLevels). The
 // levels are made on the CPU: glGenerateMipmap would have llvmpipe compile a blit shader in
 // every process.
 void Renderer::prepareTexture(TextureJob* job) const {
-  const Image& img = scene_->images[size_t(job->image)];
-  const bool mip = job->sampler.min_filter != GL_NEAREST && job->sampler.min_filter != GL_LINEAR;
-  const MipFilter filter = job->srgb ? MipFilter::SrgbColor : job->normal_map ? MipFilter::NormalMap
-                                                                              : MipFilter::Linear;
-  job->levels = uploadLevels(img, filter, mip);
+  const Image& img = scene_->images[size_t(job->plan.image)];
+  const MipFilter filter = job->plan.srgb ? MipFilter::SrgbColor : job->plan.normal_map ? MipFilter::NormalMap
+                                                                                        : MipFilter::Linear;
+  job->levels = uploadLevels(img, filter, job->plan.mipmaps);
 }
 
 void Renderer::uploadTexture(TextureJob* job) {
-  const Image& img = job->levels.level0(scene_->images[size_t(job->image)]);
+  const Image& img = job->levels.level0(scene_->images[size_t(job->plan.image)]);
   gl::Texture tex = gl::makeTexture();
   glBindTexture(GL_TEXTURE_2D, tex.id());
   static const GLenum kFormats[5] = {0, GL_RED, GL_RG, GL_RGB, GL_RGBA};
   const GLenum format = kFormats[img.channels];
-  const bool srgb = job->srgb;
-  GLenum internal;
-  if (img.isFloat()) internal = img.channels == 4 ? GL_RGBA16F : GL_RGB16F;
-  else if (srgb) internal = img.channels == 4 ? GL_SRGB8_ALPHA8 : GL_SRGB8;
-  else internal = img.channels == 4 ? GL_RGBA8 : img.channels == 3 ? GL_RGB8
-                                             : img.channels == 2   ? GL_RG8
-                                                                   : GL_R8;
-  if (srgb && img.channels < 3 && !img.isFloat()) internal = GL_SRGB8;  // grey sRGB
+  // The plan's format rule (plan/plan.h), on the level as uploaded.
+  const GLenum internal = glInternalFormat(textureFormatFor(img.channels, img.isFloat(), job->plan.srgb));
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   // Uploaded unflipped: texture coordinate (0, 0) is the image's first row.
   auto upload = [&](int level, const Image& l) {
@@ -307,12 +302,12 @@ void Renderer::uploadTexture(TextureJob* job) {
   const std::vector<Image>& below = job->levels.below;
   for (size_t l = 0; l < below.size(); ++l) upload(int(l + 1), below[l]);
   if (!below.empty()) glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, GLint(below.size()));
-  const Sampler& sampler = job->sampler;
+  const Sampler& sampler = job->plan.sampler;
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, sampler.min_filter);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, sampler.mag_filter);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, sampler.wrap_s);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, sampler.wrap_t);
-  textures_.emplace(job->image, std::move(tex));
+  textures_.emplace(job->plan.image, std::move(tex));
   ++uploads_.textures;
   job->levels = UploadLevels();  // the CPU copies are not kept
 }
@@ -520,14 +515,15 @@ bool Renderer::configure(const RenderSettings& settings, std::string* err) {
   // The variants read the prefiltered cube where these settings read it and it is uploaded,
   // as a fresh setScene decides.
   const bool rough_uploaded = needs_.prefiltered && env_rough_;
-  std::vector<TextureJob> jobs;  // textures these settings read that are not uploaded yet
+  // The plan (viewer/plan/plan.h, as `info` prints it), read from the prefiltered cube
+  // actually uploaded: each primitive's variant and tangents, the textures, the background.
+  plan_ = planFor(scene, settings, rough_uploaded);
+  size_t next_plan = 0;
   for (GpuMesh& gm : meshes_)
     for (GpuPrimitive& gp : gm.primitives) {
       const Primitive& prim = *gp.source;
-      const Material* mat = prim.material >= 0 ? &scene.materials[size_t(prim.material)] : nullptr;
-      // The plan's full variant (viewer/plan/settings.h, as `info` prints it), read from the
-      // prefiltered cube actually uploaded.
-      gp.key = primitiveShaderKey(prim, mat, scene.env_kind, settings, rough_uploaded);
+      const PrimitivePlan& pp = plan_.primitives.at(next_plan++);
+      gp.key = pp.key;
       glBindVertexArray(gp.vao.id());
       auto attribute = [&](gl::Buffer* b, GLuint loc, int comps, const void* data, size_t bytes) {
         if (*b) return;
@@ -542,11 +538,11 @@ bool Renderer::configure(const RenderSettings& settings, std::string* err) {
         attribute(&gp.colors, 5, 4, prim.colors0.data(), prim.colors0.size() * sizeof(glm::vec4));
       if (gp.key.tangent_attribute) {
         // The frame's TANGENT data: each uploaded once, the one these settings read attached.
-        const bool uv_frame = tangentFrameFor(prim, mat, settings.tangent_frame) == TangentFrame::Uv;
+        const bool uv_frame = pp.tangent_frame == TangentFrame::Uv;
         gl::Buffer* b = uv_frame ? &gp.uv_tangents : &gp.gltf_tangents;
         if (!*b) {
           std::vector<glm::vec4> generated;
-          if (uv_frame && prim.uv_tangents.empty()) {
+          if (pp.generate_tangents) {
             // From the set the normal map reads.
             Primitive from = prim;
             if (gp.key.normal_uv1) from.texcoords0 = prim.texcoords1;
@@ -563,12 +559,10 @@ bool Renderer::configure(const RenderSettings& settings, std::string* err) {
         }
       }
       glBindVertexArray(0);
-      if (gp.key.normal_map) wantTexture(&jobs, mat->normal_texture, false, true);
-      if (gp.key.base_color_map) wantTexture(&jobs, mat->base_color_texture, true);
-      if (gp.key.metallic_roughness_map) wantTexture(&jobs, mat->metallic_roughness_texture, false);
-      if (gp.key.occlusion_map) wantTexture(&jobs, mat->occlusion_texture, false);
-      if (gp.key.emissive_map) wantTexture(&jobs, mat->emissive_texture, true);
     }
+  std::vector<TextureJob> jobs;  // the plan's textures not uploaded yet
+  for (const TexturePlan& t : plan_.textures)
+    if (!textures_.count(t.image)) jobs.push_back({t, {}});
   // The textures' levels are made on the other cores while this one compiles the variants,
   // then on all of them; each is uploaded here as it is ready.
   bool compiled = true;
@@ -578,11 +572,10 @@ bool Renderer::configure(const RenderSettings& settings, std::string* err) {
       [&] {
         for (const GpuMesh& gm : meshes_)
           for (const GpuPrimitive& gp : gm.primitives) compiled = compiled && program(gp.key, err);
-        if (compiled && backgroundPass(scene.env_kind, settings))
-          compiled = program(backgroundShaderKey(scene.env_kind, settings), err);
+        if (compiled && plan_.background_pass) compiled = program(plan_.background_key, err);
       });
   if (failed < jobs.size()) {
-    *err = "out of memory while making the levels of image " + std::to_string(jobs[failed].image);
+    *err = "out of memory while making the levels of image " + std::to_string(jobs[failed].plan.image);
     return false;
   }
   if (!compiled) return false;
@@ -595,7 +588,7 @@ bool Renderer::configure(const RenderSettings& settings, std::string* err) {
 }
 
 void Renderer::drawBackground(const CameraMatrices& camera) {
-  Program* p = program(backgroundShaderKey(scene_->env_kind, settings_), nullptr);
+  Program* p = program(plan_.background_key, nullptr);
   glUseProgram(p->program.id());
   const glm::mat4 identity(1.0f);
   glUniformMatrix4fv(p->u_model, 1, GL_FALSE, glm::value_ptr(identity));
@@ -740,7 +733,7 @@ void Renderer::draw(const CameraMatrices& camera, unsigned fbo, int width, int h
   glCullFace(GL_BACK);
   glFrontFace(GL_CCW);
 
-  const bool background_pass = backgroundPass(scene_->env_kind, settings_);
+  const bool background_pass = plan_.background_pass;
   if (env_cube_) {
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_CUBE_MAP, env_cube_.id());

@@ -11,6 +11,7 @@
 #include "gl/objects.h"
 #include "image/mipmaps.h"
 #include "plan/camera.h"
+#include "plan/plan.h"
 #include "plan/settings.h"
 #include "scene.h"
 
@@ -118,13 +119,9 @@ class Renderer {
   // A texture to upload: its image, how its levels are made (`normal_map`: renormalised,
   // loader/image/mipmaps.h; other linear data averaged as it is) and, once prepared, the levels.
   struct TextureJob {
-    int image = -1;
-    bool srgb = false;
-    Sampler sampler;
-    bool normal_map = false;
+    TexturePlan plan;
     UploadLevels levels;
   };
-  void wantTexture(std::vector<TextureJob>* jobs, const TextureRef& ref, bool srgb, bool normal_map = false) const;
   void prepareTexture(TextureJob* job) const;  // CPU only: any thread; may throw std::bad_alloc
   void uploadTexture(TextureJob* job);  // GL errors: configure's glGetError
   void drawBackground(const CameraMatrices& camera);
@@ -141,6 +138,7 @@ class Renderer {
   float env_rough_max_lod_ = 0.0f;
   gl::Texture brdf_lut_;  // the split-sum table (pbr), unit 7
   EnvironmentNeeds needs_;
+  ScenePlan plan_;  // of the last configure: what is compiled, uploaded and drawn
   std::array<glm::vec3, 9> sh_{};  // irradiance coefficients (pbr), before intensity
   glm::mat3 ibl_rotation_t_{1.0f};  // the lookup matrix of the prefiltered cube
   float ibl_intensity_ = 1.0f;

@@ -8,6 +8,7 @@
 
 #include "image_levels.h"
 #include "loader.h"
+#include "plan/plan.h"
 #include "plan/settings.h"
 
 namespace gp {
@@ -73,6 +74,9 @@ std::string sceneInfoJson(const Scene& scene, const Options& options) {
   counts["images"] = scene.image_sizes.size();
   counts["cameras"] = scene.cameras.size();
   j["counts"] = counts;
+  // The plan of these options (viewer/plan/plan.h): what the renderer compiles and uploads.
+  const RenderSettings settings = renderSettings(options);
+  const ScenePlan plan = planFor(scene, settings, roughEnvironment(scene, settings));
   Json images = Json::array();
   // The level render and thumbnail decode and upload for these options (--size, --ssaa,
   // --camera): plan/levels.h.
@@ -80,7 +84,12 @@ std::string sceneInfoJson(const Scene& scene, const Options& options) {
   for (size_t i = 0; i < scene.image_sizes.size(); ++i) {
     // The channels the materials read (kept of an RGB(A) image at decode): "RGBA", "GB", "R".
     const ChannelRun run = channelsRead(scene.materials, int(i));
-    images.push_back({{"index", i}, {"width", scene.image_sizes[i].first}, {"height", scene.image_sizes[i].second}, {"level", i < levels.size() ? levels[i] : 0}, {"channels_read", std::string("RGBA").substr(size_t(run.first), size_t(run.count))}});
+    // The texture the plan uploads of it: its format and whether it has mipmaps; null when
+    // no variant of these options samples it.
+    const TexturePlan* t = plan.texture(int(i));
+    Json texture = t ? Json({{"format", textureFormatName(t->format)}, {"srgb", t->srgb}, {"mipmaps", t->mipmaps}})
+                     : Json(nullptr);
+    images.push_back({{"index", i}, {"width", scene.image_sizes[i].first}, {"height", scene.image_sizes[i].second}, {"level", i < levels.size() ? levels[i] : 0}, {"channels_read", std::string("RGBA").substr(size_t(run.first), size_t(run.count))}, {"texture", texture}});
   }
   j["images"] = images;
   j["extensions_used"] = scene.extensions_used;
@@ -98,29 +107,26 @@ std::string sceneInfoJson(const Scene& scene, const Options& options) {
     j["bounds"] = {{"min", vec3Json(sphere.min)}, {"max", vec3Json(sphere.max)}, {"center", vec3Json(sphere.center)}, {"radius", sphere.radius}};
   }
 
-  // The variants the renderer compiles for these options (viewer/plan/settings.h).
-  const RenderSettings settings = renderSettings(options);
-  const bool rough = roughEnvironment(scene, settings);
+  // The variants the renderer compiles for these options (the plan's).
   Json prims = Json::array();
-  for (size_t mi = 0; mi < scene.meshes.size(); ++mi)
-    for (const auto& p : scene.meshes[mi].primitives) {
-      const Material* mat = p.material >= 0 ? &scene.materials[size_t(p.material)] : nullptr;
-      const TangentFrame frame =
-          options.part >= 4 ? tangentFrameFor(p, mat, options.tangent_frame) : TangentFrame::None;
-      const ShaderKey key = primitiveShaderKey(p, mat, scene.env_kind, settings, rough);
-      Json e;
-      e["path"] = p.path;
-      e["material"] = p.material >= 0 ? Json(p.material) : Json(nullptr);
-      e["vertices"] = p.positions.size();
-      e["triangles"] = p.indices.size() / 3;
-      e["texcoord_sets"] = int(p.hasTexcoordSet(0)) + int(p.hasTexcoordSet(1));
-      e["alpha_mode"] = alphaName(mat ? mat->alpha_mode : AlphaMode::Opaque);
-      e["double_sided"] = mat && mat->double_sided;
-      e["tangent_frame"] = frameName(frame);
-      e["shading"] = key.pbr ? "pbr" : "worksheet";
-      e["shader_defines"] = defineList(key.defines());
-      prims.push_back(e);
-    }
+  for (const PrimitivePlan& pp : plan.primitives) {
+    const Primitive& p = scene.meshes[size_t(pp.mesh)].primitives[size_t(pp.primitive)];
+    const Material* mat = p.material >= 0 ? &scene.materials[size_t(p.material)] : nullptr;
+    const ShaderKey& key = pp.key;
+    Json e;
+    e["path"] = p.path;
+    e["material"] = p.material >= 0 ? Json(p.material) : Json(nullptr);
+    e["vertices"] = p.positions.size();
+    e["triangles"] = p.indices.size() / 3;
+    e["texcoord_sets"] = int(p.hasTexcoordSet(0)) + int(p.hasTexcoordSet(1));
+    e["alpha_mode"] = alphaName(mat ? mat->alpha_mode : AlphaMode::Opaque);
+    e["double_sided"] = mat && mat->double_sided;
+    e["tangent_frame"] = frameName(pp.tangent_frame);
+    e["generated_tangents"] = pp.generate_tangents;
+    e["shading"] = key.pbr ? "pbr" : "worksheet";
+    e["shader_defines"] = defineList(key.defines());
+    prims.push_back(e);
+  }
   j["part"] = options.part;
   j["shading"] = settings.shading == Shading::Pbr ? "pbr" : settings.shading == Shading::Worksheet ? "worksheet"
                                                                                                    : "auto";
@@ -138,14 +144,12 @@ std::string sceneInfoJson(const Scene& scene, const Options& options) {
   j["environment"] = env;
   // What the variants read of the environment (environmentNeeds): uploaded or computed only
   // where true.
-  const EnvironmentNeeds needs = environmentNeeds(scene, settings);
+  const EnvironmentNeeds& needs = plan.environment;
   j["environment_data"] = {{"irradiance_sh", needs.irradiance_sh},
                            {"brdf_table", needs.brdf_table},
                            {"prefiltered_cube", needs.prefiltered},
                            {"builtin_sky_baked", needs.builtin_cube}};
-  j["background_shader_defines"] = backgroundPass(scene.env_kind, settings)
-                                       ? defineList(backgroundShaderKey(scene.env_kind, settings).defines())
-                                       : Json(nullptr);
+  j["background_shader_defines"] = plan.background_pass ? defineList(plan.background_key.defines()) : Json(nullptr);
   j["warnings"] = scene.warnings;
   return j.dump(2);
 }
