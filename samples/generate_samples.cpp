@@ -691,6 +691,15 @@ void writeScene(const fs::path& dir, const std::string& gltf_name, const SphereM
   std::cout << "wrote " << (dir / gltf_name).string() << "\n";
 }
 
+// The light of `spec`: its name, the faces' MIME type and size, and the SH of `faces` (as a
+// reader decodes them).
+void setLight(SceneSpec* spec, const char* name, const char* mime, int size, const std::array<Image, 6>& faces) {
+  spec->light_name = name;
+  spec->face_mime = mime;
+  spec->face_size = size;
+  spec->sh = irradianceSh(faces);
+}
+
 void writeWorksheet(const fs::path& dir, const SphereMesh& mesh, const BufferLayout& layout,
                     const std::vector<uint8_t>& normal_png) {
   fs::create_directories(dir);
@@ -704,10 +713,7 @@ void writeWorksheet(const fs::path& dir, const SphereMesh& mesh, const BufferLay
     writeBytes(dir / uri, encodePng(faces[f]));
     spec.face_uris.push_back(uri);
   }
-  spec.light_name = "worksheet_grid";
-  spec.face_mime = "image/png";
-  spec.face_size = kSize;
-  spec.sh = irradianceSh(faces);
+  setLight(&spec, "worksheet_grid", "image/png", kSize, faces);
   spec.scales = true;
   spec.camera = true;
   writeScene(dir, "worksheet.gltf", mesh, layout, spec);
@@ -735,10 +741,7 @@ void writeNissiBeach(const fs::path& dir, const fs::path& assets, const SphereMe
     faces[f] = decodeImage(jpeg, uri);
     spec.face_uris.push_back(uri);
   }
-  spec.light_name = "nissibeach2";
-  spec.face_mime = "image/jpeg";
-  spec.face_size = kSize;
-  spec.sh = irradianceSh(faces);
+  setLight(&spec, "nissibeach2", "image/jpeg", kSize, faces);
   spec.scales = true;
   spec.camera = true;
   writeScene(dir, "nissibeach.gltf", mesh, layout, spec);
@@ -754,10 +757,7 @@ void writeOrientation(const fs::path& dir, const SphereMesh& mesh, const BufferL
     writeBytes(dir / uri, encodePng(faces[f]));
     spec.face_uris.push_back(uri);
   }
-  spec.light_name = "orientation";
-  spec.face_mime = "image/png";
-  spec.face_size = 64;
-  spec.sh = irradianceSh(faces);
+  setLight(&spec, "orientation", "image/png", 64, faces);
   spec.scales = false;
   spec.camera = false;
   writeScene(dir, "orientation.gltf", mesh, layout, spec);

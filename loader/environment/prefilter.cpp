@@ -157,11 +157,34 @@ std::array<Image, 6> toFaces(Cube&& cube) {
   return faces;
 }
 
+// The cache files' 64-bit key: each add() mixes its bytes into `h` as four lanes of 64-bit
+// words, each word taken in by acc = rotl(acc + w * P2, 31) * P1 (xxHash64's round), the tail
+// bytes one by one, then the lanes folded and the result avalanched. FNV-1a byte by byte,
+// before, was one multiply chain a byte: about 8 ms for a 512-pixel cube's faces, twice for
+// pbr (the prefiltered levels and the irradiance are keyed apart).
 struct Hasher {
-  uint64_t h = 1469598103934665603ull;  // FNV-1a
+  static constexpr uint64_t P1 = 0x9E3779B185EBCA87ull, P2 = 0xC2B2AE3D27D4EB4Full, P3 = 0x165667B19E3779F9ull;
+  uint64_t h = 0x27D4EB2F165667C5ull;
+  static uint64_t rotl(uint64_t x, int r) { return (x << r) | (x >> (64 - r)); }
+  static uint64_t round(uint64_t acc, uint64_t w) { return rotl(acc + w * P2, 31) * P1; }
   void add(const void* data, size_t n) {
     const auto* p = static_cast<const uint8_t*>(data);
-    for (size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ull;
+    uint64_t lane[4] = {h + P1 + P2, h + P2, h, h - P1};
+    size_t i = 0;
+    for (; i + 32 <= n; i += 32)
+      for (size_t k = 0; k < 4; ++k) {
+        uint64_t w;
+        std::memcpy(&w, p + i + 8 * k, 8);
+        lane[k] = round(lane[k], w);
+      }
+    uint64_t acc = rotl(lane[0], 1) + rotl(lane[1], 7) + rotl(lane[2], 12) + rotl(lane[3], 18) + uint64_t(n);
+    for (; i < n; ++i) acc = rotl(acc ^ (uint64_t(p[i]) * P3), 11) * P1;
+    acc ^= acc >> 33;
+    acc *= P2;
+    acc ^= acc >> 29;
+    acc *= P3;
+    acc ^= acc >> 32;
+    h = acc;
   }
   void add(int v) { add(&v, sizeof v); }
 };

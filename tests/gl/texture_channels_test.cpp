@@ -106,23 +106,25 @@ TEST(TextureChannels, TheLoaderKeepsWhatTheMaterialReads) {
   EXPECT_EQ(s.images[0].first_channel, 0);
 }
 
-// The pictures of `reduced` and of the same scene with every image expanded (expanded()).
-void drawBoth(const Scene& reduced, bool grey_everywhere, uint8_t fill, test::Pixels* a, test::Pixels* b) {
+// The picture of the quad whose metallicRoughness and occlusion maps are `maps` (loaded with
+// `channels` channels kept) equals that of the same scene with every image expanded
+// (expanded()); returns it.
+test::Pixels expectTheExpandedPicture(const char* maps, int channels, bool grey_everywhere,
+                                      uint8_t fill) {
+  const Scene reduced = load(quad(kMrOcclusion, maps, maps));
+  EXPECT_EQ(reduced.images[0].channels, channels);
   Scene full = reduced;
   for (Image& img : full.images) img = expanded(img, grey_everywhere, fill);
-  *a = draw(reduced);
-  *b = draw(full);
+  const test::Pixels a = draw(reduced), b = draw(full);
+  EXPECT_EQ(a.rgba.size(), b.rgba.size());
+  EXPECT_EQ(a.rgba, b.rgba);
+  return a;
 }
 
 TEST(TextureChannels, KeptChannelsGiveTheFullImagesPicture) {
   ASSERT_TRUE(test::ensureContext());
-  const Scene reduced = load(quad(kMrOcclusion, kRgbPng, kRgbPng));
-  ASSERT_EQ(reduced.images[0].channels, 2);
   // The dropped channels filled with what the shader must not read.
-  test::Pixels a, b;
-  drawBoth(reduced, false, 77, &a, &b);
-  ASSERT_EQ(a.rgba.size(), b.rgba.size());
-  EXPECT_EQ(a.rgba, b.rgba);
+  const test::Pixels a = expectTheExpandedPicture(kRgbPng, 2, false, 77);
   // And the picture depends on those texels (it is not flat).
   bool varies = false;
   for (size_t i = 4; i < a.rgba.size() && !varies; i += 4) varies = a.rgba[i] != a.rgba[0];
@@ -131,11 +133,7 @@ TEST(TextureChannels, KeptChannelsGiveTheFullImagesPicture) {
 
 TEST(TextureChannels, GreyMapsReadAsGreyInEveryChannel) {
   ASSERT_TRUE(test::ensureContext());
-  const Scene grey = load(quad(kMrOcclusion, kGreyPng, kGreyPng));
-  ASSERT_EQ(grey.images[0].channels, 1);
-  test::Pixels a, b;
-  drawBoth(grey, true, 0, &a, &b);
-  EXPECT_EQ(a.rgba, b.rgba);
+  expectTheExpandedPicture(kGreyPng, 1, true, 0);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <set>
 
 #include "environment/prefilter.h"
 
@@ -107,6 +108,20 @@ TEST(EnvPrefilter, CacheRoundTripAndHash) {
   EXPECT_NE(prefilterHash(c, o), h);
   o.samples = 16;
   EXPECT_NE(prefilterHash(uniformEnvironment(16, {0.1f, 0.2f, 0.3f, 0.4f, 0.5f, 0.6f}), o), h);
+}
+
+TEST(EnvPrefilter, EveryByteOfTheFacesChangesTheHash) {
+  // 5 x 5 RGB 8-bit faces: 75 bytes, two 32-byte blocks of the four lanes and an 11-byte tail.
+  Environment e;
+  for (Image& f : e.faces) f = Image::eightBit(5, 5, 3, std::vector<uint8_t>(75, 100));
+  const PrefilterOptions o = smallOptions();
+  std::set<uint64_t> seen = {prefilterHash(e, o)};
+  for (size_t face : {size_t(0), size_t(5)})
+    for (size_t i = 0; i < 75; ++i) {
+      Environment c = e;
+      c.faces[face].pixels8[i] ^= 0x80;
+      EXPECT_TRUE(seen.insert(prefilterHash(c, o)).second) << "face " << face << " byte " << i;
+    }
 }
 
 TEST(EnvPrefilter, UnwritableCacheFallsBackSilently) {
