@@ -5,7 +5,7 @@
 # loader.h and scene.h and what all three share (exit codes, extensions, cache files,
 # modules). Includes name the part: "image/image.h".
 add_library(gp_loader STATIC gltf/gltf_loader.cpp gltf/validate.cpp gltf/fs_confine.cpp gltf/compressed.cpp
-  gltf/tangents.cpp image/image.cpp image/image_png.cpp image/image_jpeg.cpp image/metrics.cpp image/mipmaps.cpp
+  gltf/tangents.cpp image/image.cpp image/image_png.cpp image/image_jpeg.cpp image/metrics.cpp image/mipmaps.cpp image/srgb.cpp
   environment/panorama.cpp environment/prefilter.cpp environment/sh9.cpp environment/env_cache.cpp cache_file.cpp
   module_open.cpp)
 target_include_directories(gp_loader PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -33,27 +33,13 @@ std::vector<Taps> tapsFor(int n) {
   return taps;
 }
 
-// 8-bit sRGB to linear, and the encode back by thresholds: value k for linear l when
-// threshold[k - 1] <= l < threshold[k], threshold[k] = linear((k + 0.5) / 255), which rounds
-// the encoded value to nearest. `start` narrows the search to a bucket of l.
+// 8-bit sRGB to linear, and the encode back by thresholds (srgbRoundedEncoder, image/srgb.h):
+// value k for linear l when threshold[k - 1] <= l < threshold[k], threshold[k] = linear((k +
+// 0.5) / 255), which rounds the encoded value to nearest.
 struct SrgbTables {
   std::array<float, 256> to_linear{};
-  std::array<float, 255> threshold{};
-  std::array<uint8_t, 4097> start{};
   SrgbTables() {
     for (int k = 0; k < 256; ++k) to_linear[size_t(k)] = float(srgbToLinear(double(k) / 255.0));
-    for (int k = 0; k < 255; ++k) threshold[size_t(k)] = float(srgbToLinear((double(k) + 0.5) / 255.0));
-    for (int b = 0; b <= 4096; ++b) {
-      const float l = float(b) / 4096.0f;
-      start[size_t(b)] = uint8_t(std::upper_bound(threshold.begin(), threshold.end(), l) - threshold.begin());
-    }
-  }
-  uint8_t encode(float l) const {
-    if (!(l > 0.0f)) return 0;
-    if (l >= 1.0f) return 255;
-    int k = start[size_t(l * 4096.0f)];
-    while (k < 255 && l >= threshold[size_t(k)]) ++k;
-    return uint8_t(k);
   }
 };
 
@@ -72,7 +58,7 @@ using Decode = std::array<std::array<float, 256>, 4>;
 using Roles = std::array<Role, 4>;
 
 // One averaged texel back to 8 bits by its channels' roles (a normal renormalised first).
-inline void encodeTexel(float* v, int ch, const Roles& role, uint8_t* o) {
+inline void encodeTexel(float* v, int ch, const Roles& role, const ThresholdEncoder& srgb, uint8_t* o) {
   if (role[0] == Role::NormalXyz) {
     const float len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
     if (len > 1e-6f) {
@@ -83,7 +69,7 @@ inline void encodeTexel(float* v, int ch, const Roles& role, uint8_t* o) {
   }
   for (int c = 0; c < ch; ++c) {
     switch (role[size_t(c)]) {
-      case Role::Srgb: o[c] = srgbTables().encode(v[c]); break;
+      case Role::Srgb: o[c] = srgb(v[c]); break;
       case Role::NormalXyz: o[c] = encodeUnit(v[c] * 0.5f + 0.5f); break;
       case Role::Plain: o[c] = encodeUnit(v[c]); break;
     }
@@ -98,6 +84,7 @@ inline void encodeTexel(float* v, int ch, const Roles& role, uint8_t* o) {
 template <int CH>
 void halveEven(const Image& src, const Decode& decode, const Roles& role, Image* dst) {
   const size_t row_in = size_t(src.width) * CH, row_out = size_t(dst->width) * CH;
+  const ThresholdEncoder& srgb = srgbRoundedEncoder();
   for (int j = 0; j < dst->height; ++j) {
     const uint8_t* p0 = src.pixels8.data() + size_t(2 * j) * row_in;
     const uint8_t* p1 = p0 + row_in;
@@ -113,7 +100,7 @@ void halveEven(const Image& src, const Decode& decode, const Roles& role, Image*
         acc += 0.25f * d[p1[k + CH + size_t(c)]];
         v[c] = acc;
       }
-      encodeTexel(v, CH, role, o + size_t(i) * CH);
+      encodeTexel(v, CH, role, srgb, o + size_t(i) * CH);
     }
   }
 }
@@ -185,7 +172,8 @@ Image detail::halveImage(const Image& src, MipFilter filter, bool even_fast_path
       continue;
     }
     uint8_t* o = dst.pixels8.data() + size_t(j) * row_out;
-    for (int i = 0; i < dst.width; ++i) encodeTexel(acc.data() + size_t(i) * size_t(ch), ch, role, o + size_t(i) * size_t(ch));
+    for (int i = 0; i < dst.width; ++i)
+      encodeTexel(acc.data() + size_t(i) * size_t(ch), ch, role, srgbRoundedEncoder(), o + size_t(i) * size_t(ch));
   }
   return dst;
 }

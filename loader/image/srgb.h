@@ -2,7 +2,10 @@
 // renderer (viewer/reference) keeps its own copy on purpose: it checks this code.
 #pragma once
 
+#include <array>
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
 
 namespace gp {
 
@@ -15,5 +18,43 @@ template <typename T>
 T linearToSrgb(T l) {
   return l <= T(0.0031308) ? l * T(12.92) : T(1.055) * std::pow(l, T(1) / T(2.4)) - T(0.055);
 }
+
+// An 8-bit encode of linear l by thresholds: k for threshold[k - 1] <= l < threshold[k] (0 for
+// l <= 0 and NaN, 255 for l >= 1), from a bucket of l (4096 over [0, 1]) and then at most two
+// branch-free comparisons (the constructor checks that no bucket holds more thresholds; else a
+// loop). The loop it replaces mispredicted about one comparison in five.
+class ThresholdEncoder {
+ public:
+  explicit ThresholdEncoder(const std::array<float, 255>& thresholds);
+  uint8_t operator()(float l) const {
+    if (!(l > 0.0f)) return 0;
+    if (l >= 1.0f) return 255;
+    int k = start_[size_t(l * float(kBuckets))];
+    if (!two_steps_) return slow(l, k);
+    k += l >= threshold_[size_t(k)] ? 1 : 0;
+    k += l >= threshold_[size_t(k)] ? 1 : 0;
+    return uint8_t(k);
+  }
+
+ private:
+  static constexpr int kBuckets = 4096;
+  uint8_t slow(float l, int k) const;
+  std::array<float, 256> threshold_{};
+  std::array<uint8_t, kBuckets + 1> start_{};
+  bool two_steps_ = true;
+};
+
+// Rounded to nearest in exact arithmetic: threshold[k] = linear((k + 0.5) / 255) (the CPU mip
+// levels, loader/image/mipmaps.h).
+const ThresholdEncoder& srgbRoundedEncoder();
+
+// lround(linearToSrgb(l) * 255) in float, clamped to [0, 1] (the supersampled resolve): the
+// thresholds found once by a binary search over the floats with that expression itself, so
+// that the byte is the same for every float as long as the expression does not decrease as l
+// grows (tests/unit/srgb_encode_test.cpp checks every float near each threshold, where its
+// rounding could make it do so, and a stride of all others).
+const ThresholdEncoder& srgbResolveEncoder();
+inline uint8_t encodeSrgb8(float l) { return srgbResolveEncoder()(l); }
+uint8_t encodeSrgb8ByPow(float l);  // the expression itself, clamped as encodeSrgb8 (for the test)
 
 }  // namespace gp

@@ -145,7 +145,7 @@ std::vector<uint8_t> downsampleRgba(const std::vector<uint8_t>& px, int width, i
       uint8_t* o = &out[(size_t(y) * size_t(w) + size_t(x)) * 4];
       for (int c = 0; c < 3; ++c) {
         const float l = sum[3] > 0.0f ? std::clamp(sum[c] / sum[3], 0.0f, 1.0f) : 0.0f;
-        o[c] = uint8_t(std::lround(linearToSrgb(l) * 255.0f));
+        o[c] = encodeSrgb8(l);  // lround(linearToSrgb(l) * 255), by table
       }
       o[3] = uint8_t(std::lround(std::clamp(sum[3] * inv, 0.0f, 1.0f) * 255.0f));
     }

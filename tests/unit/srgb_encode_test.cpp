@@ -1,0 +1,55 @@
+// encodeSrgb8 (loader/image/srgb.h), the supersampled resolve's sRGB encode by table, gives
+// the byte of lround(linearToSrgb(l) * 255) in float for every float l checked: all those
+// within 65 536 ulps of each of the 255 points where the byte changes (the exact sRGB
+// transition, in double; the float expression changes within a few ulps of it, and only there
+// could its rounding make it go down as l grows), a stride of every 61st float over [0, 1],
+// and the edges (0, 1, below 0, above 1, NaN, infinities, denormals).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+
+#include "image/srgb.h"
+
+namespace gp {
+namespace {
+
+float floatOfBits(uint32_t b) {
+  float f;
+  std::memcpy(&f, &b, sizeof f);
+  return f;
+}
+uint32_t bitsOfFloat(float f) {
+  uint32_t b;
+  std::memcpy(&b, &f, sizeof b);
+  return b;
+}
+
+TEST(SrgbEncode, TheTableGivesThePowExpressionsByte) {
+  long checked = 0, wrong = 0;
+  auto check = [&](float l) {
+    ++checked;
+    if (encodeSrgb8(l) != encodeSrgb8ByPow(l) && ++wrong <= 5)
+      ADD_FAILURE() << "l = " << l << ": table " << int(encodeSrgb8(l)) << ", powf " << int(encodeSrgb8ByPow(l));
+  };
+  const uint32_t one = bitsOfFloat(1.0f);
+  for (int k = 0; k < 255; ++k) {
+    const uint32_t at = bitsOfFloat(float(srgbToLinear((k + 0.5) / 255.0)));
+    for (uint32_t b = at > 65536 ? at - 65536 : 0; b <= at + 65536 && b <= one; ++b) check(floatOfBits(b));
+  }
+  for (uint32_t b = 0; b <= one; b += 61) check(floatOfBits(b));
+  for (float l : {0.0f, -0.0f, 1.0f, -1.0f, 2.0f, 1e-45f, 1e-38f, std::numeric_limits<float>::infinity(),
+                  -std::numeric_limits<float>::infinity()})
+    check(l);
+  EXPECT_EQ(encodeSrgb8(std::numeric_limits<float>::quiet_NaN()), 0);
+  EXPECT_EQ(wrong, 0) << "of " << checked;
+  EXPECT_GT(checked, 40000000);
+  // The byte goes through every value.
+  EXPECT_EQ(encodeSrgb8(0.5f), encodeSrgb8ByPow(0.5f));
+  EXPECT_EQ(encodeSrgb8(0.5f), 188);
+}
+
+}  // namespace
+}  // namespace gp
