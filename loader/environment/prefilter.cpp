@@ -160,8 +160,8 @@ std::array<Image, 6> toFaces(Cube&& cube) {
 // The cache files' 64-bit key: each add() mixes its bytes into `h` as four lanes of 64-bit
 // words, each word taken in by acc = rotl(acc + w * P2, 31) * P1 (xxHash64's round), the tail
 // bytes one by one, then the lanes folded and the result avalanched. FNV-1a byte by byte,
-// before, was one multiply chain a byte: about 8 ms for a 512-pixel cube's faces, twice for
-// pbr (the prefiltered levels and the irradiance are keyed apart).
+// before, was one multiply chain a byte: about 2 ms for the nissibeach faces, twice for pbr
+// (the prefiltered levels and the irradiance are keyed apart; docs/performance.md).
 struct Hasher {
   static constexpr uint64_t P1 = 0x9E3779B185EBCA87ull, P2 = 0xC2B2AE3D27D4EB4Full, P3 = 0x165667B19E3779F9ull;
   uint64_t h = 0x27D4EB2F165667C5ull;
