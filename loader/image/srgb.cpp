@@ -1,6 +1,7 @@
 #include "image/srgb.h"
 
 #include <algorithm>
+#include <bit>
 #include <cstring>
 
 namespace gp {
@@ -9,30 +10,19 @@ namespace {
 // The expression the resolve's table stands for.
 uint8_t encodeByPow(float l) { return uint8_t(std::lround(linearToSrgb(l) * 255.0f)); }
 
-float floatOfBits(uint32_t b) {
-  float f;
-  std::memcpy(&f, &b, sizeof f);
-  return f;
-}
-uint32_t bitsOfFloat(float f) {
-  uint32_t b;
-  std::memcpy(&b, &f, sizeof b);
-  return b;
-}
-
 // threshold[k]: the smallest float l with encodeByPow(l) > k. Positive floats are ordered as
 // their bit patterns: a binary search over [0, 1]'s.
 std::array<float, 255> powThresholds() {
   std::array<float, 255> t{};
-  const uint32_t one = bitsOfFloat(1.0f);
+  const uint32_t one = std::bit_cast<uint32_t>(1.0f);
   for (int k = 0; k < 255; ++k) {
     uint32_t lo = 0, hi = one;  // encodeByPow(1) = 255 > k
     while (lo < hi) {
       const uint32_t mid = lo + (hi - lo) / 2;
-      if (encodeByPow(floatOfBits(mid)) > k) hi = mid;
+      if (encodeByPow(std::bit_cast<float>(mid)) > k) hi = mid;
       else lo = mid + 1;
     }
-    t[size_t(k)] = floatOfBits(lo);
+    t[size_t(k)] = std::bit_cast<float>(lo);
   }
   return t;
 }

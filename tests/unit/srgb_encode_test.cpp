@@ -6,6 +6,7 @@
 // and the edges (0, 1, below 0, above 1, NaN, infinities, denormals).
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -16,17 +17,6 @@
 namespace gp {
 namespace {
 
-float floatOfBits(uint32_t b) {
-  float f;
-  std::memcpy(&f, &b, sizeof f);
-  return f;
-}
-uint32_t bitsOfFloat(float f) {
-  uint32_t b;
-  std::memcpy(&b, &f, sizeof b);
-  return b;
-}
-
 TEST(SrgbEncode, TheTableGivesThePowExpressionsByte) {
   long checked = 0, wrong = 0;
   auto check = [&](float l) {
@@ -34,12 +24,12 @@ TEST(SrgbEncode, TheTableGivesThePowExpressionsByte) {
     if (encodeSrgb8(l) != encodeSrgb8ByPow(l) && ++wrong <= 5)
       ADD_FAILURE() << "l = " << l << ": table " << int(encodeSrgb8(l)) << ", powf " << int(encodeSrgb8ByPow(l));
   };
-  const uint32_t one = bitsOfFloat(1.0f);
+  const uint32_t one = std::bit_cast<uint32_t>(1.0f);
   for (int k = 0; k < 255; ++k) {
-    const uint32_t at = bitsOfFloat(float(srgbToLinear((k + 0.5) / 255.0)));
-    for (uint32_t b = at > 65536 ? at - 65536 : 0; b <= at + 65536 && b <= one; ++b) check(floatOfBits(b));
+    const uint32_t at = std::bit_cast<uint32_t>(float(srgbToLinear((k + 0.5) / 255.0)));
+    for (uint32_t b = at > 65536 ? at - 65536 : 0; b <= at + 65536 && b <= one; ++b) check(std::bit_cast<float>(b));
   }
-  for (uint32_t b = 0; b <= one; b += 61) check(floatOfBits(b));
+  for (uint32_t b = 0; b <= one; b += 61) check(std::bit_cast<float>(b));
   for (float l : {0.0f, -0.0f, 1.0f, -1.0f, 2.0f, 1e-45f, 1e-38f, std::numeric_limits<float>::infinity(),
                   -std::numeric_limits<float>::infinity()})
     check(l);

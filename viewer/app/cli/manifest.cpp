@@ -7,7 +7,7 @@
 #include <fstream>
 #include <iterator>
 
-#include "uri.h"
+#include "scene_files.h"
 
 namespace gp {
 namespace fs = std::filesystem;
@@ -27,18 +27,6 @@ bool readAll(const std::string& path, std::string* out) {
   if (!f) return false;
   out->assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
   return !f.bad();
-}
-
-// The JSON of a .gltf, or the JSON chunk of a .glb; discarded when neither.
-nlohmann::json sceneJson(const std::string& bytes) {
-  if (bytes.size() >= 20 && bytes.compare(0, 4, "glTF") == 0) {
-    uint32_t len = 0, type = 0;
-    std::memcpy(&len, bytes.data() + 12, 4);
-    std::memcpy(&type, bytes.data() + 16, 4);
-    if (type != 0x4E4F534Au || len > bytes.size() - 20) return nlohmann::json(nlohmann::json::value_t::discarded);
-    return nlohmann::json::parse(bytes.begin() + 20, bytes.begin() + 20 + len, nullptr, false);
-  }
-  return nlohmann::json::parse(bytes, nullptr, false);
 }
 
 }  // namespace
@@ -83,22 +71,7 @@ nlohmann::json inputFiles(const std::string& input, const std::string& env) {
   // another folder, or named by another path, has the same entries.
   files[fs::path(input).filename().string()] = hex(stableHash(bytes));
   const fs::path base = fs::path(input).parent_path();
-  const nlohmann::json doc = sceneJson(bytes);
-  if (doc.is_object()) {
-    for (const char* kind : {"buffers", "images"}) {
-      auto it = doc.find(kind);
-      if (it == doc.end() || !it->is_array()) continue;
-      for (const auto& item : *it) {
-        if (!item.is_object()) continue;
-        auto u = item.find("uri");
-        if (u == item.end() || !u->is_string()) continue;
-        const std::string uri = u->get<std::string>();
-        if (uri.rfind("data:", 0) == 0) continue;
-        const std::string rel = fs::path(percentDecode(uri)).lexically_normal().generic_string();
-        if (!files.contains("uri:" + rel)) files["uri:" + rel] = fileHash((base / rel).string());
-      }
-    }
-  }
+  for (const std::string& rel : namedFiles(sceneJsonOf(bytes))) files["uri:" + rel] = fileHash((base / rel).string());
   if (!env.empty() && env != "none") {
     std::error_code ec;
     if (fs::is_directory(env, ec)) {

@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "extension.h"
-#include "uri.h"
+#include "scene_files.h"
 
 namespace fs = std::filesystem;
 
@@ -20,21 +20,6 @@ namespace {
 bool isSceneFile(const fs::path& p) {
   const std::string ext = lowerExtension(p);
   return ext == ".gltf" || ext == ".glb";
-}
-
-// The JSON text of a .gltf, or the JSON chunk of a .glb; "" when unreadable.
-std::string sceneJson(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return "";
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (bytes.size() >= 20 && bytes.compare(0, 4, "glTF") == 0) {
-    uint32_t length = 0, type = 0;
-    std::memcpy(&length, bytes.data() + 12, 4);
-    std::memcpy(&type, bytes.data() + 16, 4);
-    if (type != 0x4E4F534Au || length > bytes.size() - 20) return "";
-    return bytes.substr(20, length);
-  }
-  return bytes;
 }
 
 }  // namespace
@@ -67,21 +52,13 @@ DropAction classifyDrop(const std::vector<std::string>& paths) {
 
 std::vector<std::string> sceneDependencies(const std::string& path) {
   std::vector<std::string> out{path};
-  const nlohmann::json doc = nlohmann::json::parse(sceneJson(path), nullptr, false);
-  if (doc.is_discarded() || !doc.is_object()) return out;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return out;
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const fs::path dir = fs::path(path).parent_path();
-  for (const char* kind : {"buffers", "images"}) {
-    auto it = doc.find(kind);
-    if (it == doc.end() || !it->is_array()) continue;
-    for (const auto& item : *it) {
-      if (!item.is_object()) continue;
-      auto uri = item.find("uri");
-      if (uri == item.end() || !uri->is_string()) continue;
-      const std::string u = uri->get<std::string>();
-      if (u.rfind("data:", 0) == 0) continue;
-      const std::string file = (dir / percentDecode(u)).lexically_normal().string();
-      if (std::find(out.begin(), out.end(), file) == out.end()) out.push_back(file);
-    }
+  for (const std::string& rel : namedFiles(sceneJsonOf(bytes))) {
+    const std::string file = (dir / rel).lexically_normal().string();
+    if (std::find(out.begin(), out.end(), file) == out.end()) out.push_back(file);
   }
   return out;
 }
