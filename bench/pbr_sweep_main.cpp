@@ -20,17 +20,17 @@
 #include <string>
 #include <vector>
 
-#include "image/image.h"
-#include "loader.h"
-#include "image/metrics.h"
 #include "environment/panorama.h"
+#include "environment/prefilter.h"
+#include "environment/sh9.h"
+#include "image/image.h"
+#include "image/metrics.h"
+#include "loader.h"
 #include "plan/environment_prep.h"
 #include "platform/headless_context.h"
-#include "environment/prefilter.h"
 #include "reference/cpu_renderer.h"
 #include "render/offscreen.h"
 #include "render/renderer.h"
-#include "environment/sh9.h"
 
 namespace fs = std::filesystem;
 using namespace gp;

@@ -33,8 +33,8 @@
 
 #include "gl/gl.h"
 #include "image/image.h"
-#include "loader.h"
 #include "image/metrics.h"
+#include "loader.h"
 #include "platform/osmesa_context.h"
 #include "reference/cpu_renderer.h"
 #include "render/offscreen.h"

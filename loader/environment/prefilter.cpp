@@ -8,8 +8,8 @@
 #include <istream>
 #include <ostream>
 
-#include "environment/brdf.h"
 #include "cache_file.h"
+#include "environment/brdf.h"
 #include "environment/panorama.h"
 #include "image/srgb.h"
 

@@ -9,8 +9,8 @@
 #include <nlohmann/json.hpp>
 
 #include "codec_modules.h"
-#include "module_open.h"
 #include "gltf/validate.h"
+#include "module_open.h"
 
 namespace gp::detail {
 namespace {

@@ -14,15 +14,15 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
-#include "gltf/compressed.h"
-#include "extension.h"
-#include "gltf/fs_confine.h"
-#include "image/image.h"
-#include "loader.h"
 #include "environment/panorama.h"
 #include "environment/prefilter.h"
+#include "extension.h"
+#include "gltf/compressed.h"
+#include "gltf/fs_confine.h"
 #include "gltf/tangents.h"
 #include "gltf/validate.h"
+#include "image/image.h"
+#include "loader.h"
 
 namespace gp {
 namespace fs = std::filesystem;

@@ -8,9 +8,9 @@
 
 #include "gl/gl.h"
 #include "gl_support.h"
+#include "gltf/tangents.h"
 #include "plan/environment_prep.h"
 #include "render/offscreen.h"
-#include "gltf/tangents.h"
 
 namespace gp {
 namespace {

@@ -8,8 +8,8 @@
 #include <fstream>
 #include <string>
 
-#include "run_cli.h"
 #include "cli/sandbox.h"
+#include "run_cli.h"
 #include "test_files.h"
 
 namespace fs = std::filesystem;

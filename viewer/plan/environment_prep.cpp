@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <mutex>
 
-#include "environment/brdf.h"
 #include "cache_file.h"
+#include "environment/brdf.h"
 #include "environment/panorama.h"
 #include "environment/sh9.h"
 

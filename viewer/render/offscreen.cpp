@@ -6,8 +6,8 @@
 #include <cstring>
 
 #include "gl/gl.h"
-#include "renderer.h"
 #include "image/srgb.h"
+#include "renderer.h"
 
 namespace gp {
 

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "environment/prefilter.h"
 #include "loader.h"
 #include "plan/environment_prep.h"
-#include "environment/prefilter.h"
 
 namespace gp {
 

@@ -17,8 +17,8 @@
 #include <vector>
 
 #include "image/image.h"
-#include "malloc_tunables.h"
 #include "image/metrics.h"
+#include "malloc_tunables.h"
 #include "options.h"
 #include "platform/glfw_context.h"
 #include "render/offscreen.h"
