@@ -133,17 +133,6 @@ bool isRigid(const glm::dmat4& m) {
   return true;
 }
 
-// The Uv frame's tangents from the texture coordinate set the normal map reads.
-std::vector<glm::vec4> uvTangentsFor(const Primitive& prim, int texcoord) {
-  if (texcoord == 0) return generateUvTangents(prim);  // empty without TEXCOORD_0
-  Primitive from_set1;
-  from_set1.positions = prim.positions;
-  from_set1.normals = prim.normals;
-  from_set1.texcoords0 = prim.texcoords1;
-  from_set1.indices = prim.indices;
-  return generateUvTangents(from_set1);
-}
-
 }  // namespace
 
 class SceneBuilder {
@@ -392,7 +381,7 @@ class SceneBuilder {
     prim->material = gp.material;
     if (prim->normals.empty()) flatNormals(prim);
     if (gp.material >= 0 && s_->materials[size_t(gp.material)].normal_texture.present())
-      prim->uv_tangents = uvTangentsFor(*prim, s_->materials[size_t(gp.material)].normal_texture.texcoord);
+      prim->uv_tangents = generateUvTangents(*prim, s_->materials[size_t(gp.material)].normal_texture.texcoord);
     return true;
   }
 

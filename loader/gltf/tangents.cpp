@@ -86,4 +86,14 @@ std::vector<glm::vec4> generateUvTangents(const Primitive& prim) {
   return out;
 }
 
+std::vector<glm::vec4> generateUvTangents(const Primitive& prim, int texcoord) {
+  if (texcoord == 0) return generateUvTangents(prim);  // empty without TEXCOORD_0
+  Primitive from_set1;
+  from_set1.positions = prim.positions;
+  from_set1.normals = prim.normals;
+  from_set1.texcoords0 = prim.texcoords1;
+  from_set1.indices = prim.indices;
+  return generateUvTangents(from_set1);
+}
+
 }  // namespace gp

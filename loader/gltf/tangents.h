@@ -15,4 +15,8 @@ namespace gp {
 // Not MikkTSpace (Debian packages none): vertices are not split, see docs/numerics.md.
 std::vector<glm::vec4> generateUvTangents(const Primitive& prim);
 
+// The same from texture coordinate set `texcoord` (0: TEXCOORD_0, 1: TEXCOORD_1), the set a
+// normal map reads: the loader's uv_tangents, and the renderer's for a scene without them.
+std::vector<glm::vec4> generateUvTangents(const Primitive& prim, int texcoord);
+
 }  // namespace gp

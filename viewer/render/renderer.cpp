@@ -541,13 +541,9 @@ bool Renderer::configure(const RenderSettings& settings, std::string* err) {
         const bool uv_frame = pp.tangent_frame == TangentFrame::Uv;
         gl::Buffer* b = uv_frame ? &gp.uv_tangents : &gp.gltf_tangents;
         if (!*b) {
-          std::vector<glm::vec4> generated;
-          if (pp.generate_tangents) {
-            // From the set the normal map reads.
-            Primitive from = prim;
-            if (gp.key.normal_uv1) from.texcoords0 = prim.texcoords1;
-            generated = generateUvTangents(from);
-          }
+          // From the set the normal map reads.
+          const std::vector<glm::vec4> generated =
+              pp.generate_tangents ? generateUvTangents(prim, gp.key.normal_uv1 ? 1 : 0) : std::vector<glm::vec4>();
           const std::vector<glm::vec4>& t =
               !uv_frame ? prim.tangents : prim.uv_tangents.empty() ? generated
                                                                    : prim.uv_tangents;
