@@ -486,7 +486,7 @@ bool Renderer::configure(const RenderSettings& settings, std::string* err) {
   shader_compile_ms_ = 0.0;
   // What the variants read, decided by the plan (settings.h) for the renderer, the front
   // ends' prepareEnvironment and `info` alike.
-  needs_ = gp::environmentNeeds(scene, settings);
+  const EnvironmentNeeds needs = gp::environmentNeeds(scene, settings);
   const Environment* env = scene.env_kind == EnvKind::Cube && scene.environment ? &*scene.environment : nullptr;
   // The built-in sky reads world directions unflipped: --env-rotate alone, as transpose(Ry).
   env_rotation_t_ = glm::transpose(cubeLookupMatrix(glm::dquat(1.0, 0.0, 0.0, 0.0), settings.env_rotate_deg));
@@ -501,20 +501,20 @@ bool Renderer::configure(const RenderSettings& settings, std::string* err) {
   }
   // The prefiltered cube, once uploaded, stays for the scene (settings that do not read it
   // leave it alone); the front end prepares its levels before the settings that need them.
-  if (needs_.prefiltered && !env_rough_ && scene.environment && !scene.environment->rough_levels.empty() &&
+  if (needs.prefiltered && !env_rough_ && scene.environment && !scene.environment->rough_levels.empty() &&
       !uploadRoughEnvironment(*scene.environment, err))
     return false;
-  const bool pbr_ibl = needs_.irradiance_sh;
+  const bool pbr_ibl = needs.irradiance_sh;
   if (pbr_ibl && (!scene.environment || scene.environment->rough_levels.empty() || !scene.environment->irradiance_sh)) {
     *err = "the pbr shading's environment was not prepared (prepareEnvironment: prefiltered levels and irradiance)";
     return false;
   }
   if (pbr_ibl)
     for (size_t i = 0; i < 9; ++i) sh_[i] = glm::vec3((*scene.environment->irradiance_sh)[i]);
-  if (needs_.brdf_table && !brdf_lut_ && !uploadBrdfTable(err)) return false;
+  if (needs.brdf_table && !brdf_lut_ && !uploadBrdfTable(err)) return false;
   // The variants read the prefiltered cube where these settings read it and it is uploaded,
   // as a fresh setScene decides.
-  const bool rough_uploaded = needs_.prefiltered && env_rough_;
+  const bool rough_uploaded = needs.prefiltered && env_rough_;
   // The plan (viewer/plan/plan.h, as `info` prints it), read from the prefiltered cube
   // actually uploaded: each primitive's variant and tangents, the textures, the background.
   plan_ = planFor(scene, settings, rough_uploaded);

@@ -78,7 +78,7 @@ class Renderer {
   unsigned roughEnvironmentTexture() const { return env_rough_.id(); }
   unsigned brdfTableTexture() const { return brdf_lut_.id(); }
   // What environmentNeeds decided for the current scene (what setScene uploaded).
-  const EnvironmentNeeds& environmentNeeds() const { return needs_; }
+  const EnvironmentNeeds& environmentNeeds() const { return plan_.environment; }
 
  private:
   struct Program {
@@ -137,7 +137,6 @@ class Renderer {
   gl::Texture env_rough_;  // the prefiltered levels (--roughness, pbr), unit 3
   float env_rough_max_lod_ = 0.0f;
   gl::Texture brdf_lut_;  // the split-sum table (pbr), unit 7
-  EnvironmentNeeds needs_;
   ScenePlan plan_;  // of the last configure: what is compiled, uploaded and drawn
   std::array<glm::vec3, 9> sh_{};  // irradiance coefficients (pbr), before intensity
   glm::mat3 ibl_rotation_t_{1.0f};  // the lookup matrix of the prefiltered cube
