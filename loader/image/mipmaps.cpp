@@ -190,7 +190,7 @@ std::vector<Image> mipChain(const Image& level0, MipFilter filter) {
 
 UploadLevels uploadLevels(const Image& level0, MipFilter filter, bool chain) {
   UploadLevels out;
-  if (!level0.isFloat() && level0.channels == 3) {
+  if (uploadChannels(level0.channels, level0.isFloat()) != level0.channels) {
     Image& w = out.widened;
     w.width = level0.width;
     w.height = level0.height;

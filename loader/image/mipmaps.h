@@ -44,6 +44,8 @@ std::vector<Image> mipChain(const Image& level0, MipFilter filter);
 // 5x the time of a four-channel copy, docs/performance.md) and the texture reads the same
 // colours and alpha 1 either way. The chain is made from the widened level, which gives the
 // same colours as mipChain of the source (alpha, averaged as it is, stays 255).
+// The channels uploadLevels gives an image of `channels` channels: 4 for 8-bit RGB, else its own.
+inline int uploadChannels(int channels, bool is_float) { return !is_float && channels == 3 ? 4 : channels; }
 struct UploadLevels {
   Image widened;  // level 0 when it differs from the source's (else empty)
   std::vector<Image> below;  // levels 1 .. (empty without a chain)

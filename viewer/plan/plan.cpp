@@ -1,5 +1,7 @@
 #include "plan/plan.h"
 
+#include "image/mipmaps.h"
+
 namespace gp {
 
 const char* textureFormatName(TextureFormat f) {
@@ -28,8 +30,7 @@ TextureFormat textureFormatFor(int channels, bool is_float, bool srgb) {
 }
 
 int uploadedChannels(int channels, bool is_float, const ChannelRun& run) {
-  const int kept = keptChannels(channels, run).count;
-  return !is_float && kept == 3 ? 4 : kept;
+  return uploadChannels(keptChannels(channels, run).count, is_float);
 }
 
 const TexturePlan* ScenePlan::texture(int image) const {

@@ -29,8 +29,8 @@ const char* textureFormatName(TextureFormat f);
 TextureFormat textureFormatFor(int channels, bool is_float, bool srgb);
 
 // The channels uploaded of an image whose header gives `channels`: the run the materials read
-// of an RGB(A) image (channelsRead: the loader keeps just those), and an 8-bit RGB level widened
-// to RGBA (loader/image/mipmaps.h uploadLevels).
+// of an RGB(A) image (channelsRead, keptChannels: the loader keeps just those), then
+// loader/image/mipmaps.h's uploadChannels (an 8-bit RGB level widened to RGBA).
 int uploadedChannels(int channels, bool is_float, const ChannelRun& run);
 
 struct PrimitivePlan {
