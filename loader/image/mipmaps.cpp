@@ -33,9 +33,8 @@ std::vector<Taps> tapsFor(int n) {
   return taps;
 }
 
-// 8-bit sRGB to linear, and the encode back by thresholds (srgbRoundedEncoder, image/srgb.h):
-// value k for linear l when threshold[k - 1] <= l < threshold[k], threshold[k] = linear((k +
-// 0.5) / 255), which rounds the encoded value to nearest.
+// 8-bit sRGB to linear. The encode back is srgbRoundedEncoder (image/srgb.h): rounded to
+// nearest by thresholds.
 struct SrgbTables {
   std::array<float, 256> to_linear{};
   SrgbTables() {
@@ -144,6 +143,7 @@ Image detail::halveImage(const Image& src, MipFilter filter, bool even_fast_path
     }
   }
   std::vector<float> line(row_in), acc(row_out);
+  const ThresholdEncoder& srgb = srgbRoundedEncoder();
   for (int j = 0; j < dst.height; ++j) {
     std::fill(acc.begin(), acc.end(), 0.0f);
     const Taps& vy = ty[size_t(j)];
@@ -173,7 +173,7 @@ Image detail::halveImage(const Image& src, MipFilter filter, bool even_fast_path
     }
     uint8_t* o = dst.pixels8.data() + size_t(j) * row_out;
     for (int i = 0; i < dst.width; ++i)
-      encodeTexel(acc.data() + size_t(i) * size_t(ch), ch, role, srgbRoundedEncoder(), o + size_t(i) * size_t(ch));
+      encodeTexel(acc.data() + size_t(i) * size_t(ch), ch, role, srgb, o + size_t(i) * size_t(ch));
   }
   return dst;
 }
