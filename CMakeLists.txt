@@ -34,6 +34,7 @@ find_program(GLAD_EXECUTABLE glad REQUIRED)
 # The light image path (loader/image/image_png.cpp, image_jpeg.cpp): libpng and libjpeg-turbo.
 find_package(PNG REQUIRED)
 pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
+pkg_check_modules(DEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 # The compression extensions (docs/limits.md): meshopt linked (one 108 KB library), Draco and
 # WebP only in their modules, opened for files that use them.
 find_package(meshoptimizer REQUIRED)

@@ -12,7 +12,7 @@ jobs="${GP_JOBS:-$(nproc)}"
 
 packages=(build-essential cmake pkg-config libtinygltf-dev libopenimageio-dev libglm-dev
           libosmesa6-dev libglfw3-dev libstb-dev nlohmann-json3-dev python3-glad libgtest-dev
-          libpng-dev libturbojpeg0-dev libseccomp-dev libmeshoptimizer-dev libdraco-dev libwebp-dev)
+          libpng-dev libdeflate-dev libturbojpeg0-dev libseccomp-dev libmeshoptimizer-dev libdraco-dev libwebp-dev)
 if [[ "$mode" == test ]]; then
   # The window tests (Xvfb, and xdotool for real input events), the glTF validator (node), the
   # assimp corpus, the sanitizer build (clang, its runtimes, and llvm-14 for llvm-symbolizer)

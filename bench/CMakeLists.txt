@@ -41,7 +41,7 @@ target_link_libraries(equirect_export PRIVATE gp_loader)
 add_executable(png_encode_bench png_encode_bench.cpp)
 target_compile_options(png_encode_bench PRIVATE ${GP_WARNINGS})
 target_include_directories(png_encode_bench SYSTEM PRIVATE /usr/include/stb)
-target_link_libraries(png_encode_bench PRIVATE gp_loader)
+target_link_libraries(png_encode_bench PRIVATE gp_loader PNG::PNG)
 
 # The ground truth of --shading pbr (docs/error-vs-time.md): the GL pbr path against the CPU
 # reference's integral on samples/pbr, and the prefilter's knobs against that error.

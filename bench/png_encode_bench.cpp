@@ -1,9 +1,14 @@
-// PNG encoding: size against time for zlib levels 1..9 (libpng, one Paeth filter for every
-// row, as the product writes) and for stb_image_write (the encoder before libpng), on
-// the same pixels, alternating, medians with min and max. The pixels are a render's, read
-// from a PNG given on the command line (e.g. ./setup.sh render's out/worksheet.png).
+// PNG encoding: size against time for libdeflate levels 1..12 (the product's pngEncode: one
+// Paeth filter for every row, the rows compressed in one call), for libpng's own zlib
+// stream at levels 1..9 with the same filter (the product's encoder before libdeflate) and
+// for stb_image_write (the one before libpng), on the same pixels, alternating, medians
+// with min and max. The pixels are a render's, read from a PNG given on the command line
+// (e.g. ./setup.sh render's out/worksheet.png).
 //   png_encode_bench IMAGE.png [RUNS]
+#include <png.h>
+
 #include <algorithm>
+#include <csetjmp>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -34,6 +39,30 @@ void appendBytes(void* ctx, void* data, int size) {
   out->insert(out->end(), static_cast<unsigned char*>(data), static_cast<unsigned char*>(data) + size);
 }
 
+// libpng writing the rows itself through zlib at `level`, Paeth for every row.
+bool zlibPng(std::FILE* f, const gp::Image& img, int level) {
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  if (!info) return false;
+  static const int kTypes[] = {PNG_COLOR_TYPE_GRAY, PNG_COLOR_TYPE_GRAY_ALPHA, PNG_COLOR_TYPE_RGB,
+                               PNG_COLOR_TYPE_RGB_ALPHA};
+  const bool ok = [&] {
+    if (setjmp(png_jmpbuf(png))) return false;
+    png_init_io(png, f);
+    png_set_IHDR(png, info, png_uint_32(img.width), png_uint_32(img.height), 8, kTypes[img.channels - 1],
+                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_set_compression_level(png, level);
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_PAETH);
+    png_write_info(png, info);
+    const size_t row = size_t(img.width) * size_t(img.channels);
+    for (int y = 0; y < img.height; ++y) png_write_row(png, img.pixels8.data() + size_t(y) * row);
+    png_write_end(png, nullptr);
+    return true;
+  }();
+  png_destroy_write_struct(&png, &info);
+  return ok;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -49,16 +78,24 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::vector<Series> series;
-  for (int level = 1; level <= 9; ++level) series.push_back({"libpng level " + std::to_string(level), {}, 0});
+  constexpr int kDeflateLevels = 12, kZlibLevels = 9;
+  for (int level = 1; level <= kDeflateLevels; ++level)
+    series.push_back({"libdeflate level " + std::to_string(level) + (level == 1 ? " (shipped)" : ""), {}, 0});
+  for (int level = 1; level <= kZlibLevels; ++level)
+    series.push_back({"libpng + zlib level " + std::to_string(level) + (level == 3 ? " (before)" : ""), {}, 0});
   series.push_back({"stb_image_write (level 8, best of 5 filters per row)", {}, 0});
   for (int r = 0; r < runs; ++r)
     for (size_t s = 0; s < series.size(); ++s) {
       const auto t0 = std::chrono::steady_clock::now();
       size_t bytes = 0;
-      if (s < 9) {
+      const int level = int(s < kDeflateLevels ? s + 1 : s - kDeflateLevels + 1);
+      if (s < kDeflateLevels + kZlibLevels) {
         std::FILE* f = std::tmpfile();
         std::string reason;
-        if (!gp::codec::pngEncode(f, img.width, img.height, img.channels, img.pixels8.data(), int(s) + 1, &reason)) {
+        const bool ok = s < kDeflateLevels
+                            ? gp::codec::pngEncode(f, img.width, img.height, img.channels, img.pixels8.data(), level, &reason)
+                            : zlibPng(f, img, level);
+        if (!ok) {
           std::fprintf(stderr, "encode failed: %s\n", reason.c_str());
           return 1;
         }

@@ -9,10 +9,13 @@ add_library(gp_loader STATIC gltf/gltf_loader.cpp gltf/validate.cpp gltf/fs_conf
   environment/panorama.cpp environment/prefilter.cpp environment/sh9.cpp environment/env_cache.cpp cache_file.cpp
   module_open.cpp)
 target_include_directories(gp_loader PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# The Paeth filter of written PNGs runs twice as fast vectorised (docs/performance.md).
+set_source_files_properties(image/image_png.cpp PROPERTIES COMPILE_OPTIONS -ftree-vectorize)
 target_compile_options(gp_loader PRIVATE ${GP_WARNINGS})
 target_compile_definitions(gp_loader PRIVATE GP_NO_GL_HEADERS)  # viewer/gl/gl.h
-# PNG and JPEG: libpng and libjpeg-turbo, security-maintained and fuzzed upstream.
-target_link_libraries(gp_loader PUBLIC glm::glm PRIVATE TinyGLTF::TinyGLTF PNG::PNG PkgConfig::TURBOJPEG
+# PNG and JPEG: libpng and libjpeg-turbo, security-maintained and fuzzed upstream; libdeflate
+# compresses the PNGs written.
+target_link_libraries(gp_loader PUBLIC glm::glm PRIVATE TinyGLTF::TinyGLTF PNG::PNG PkgConfig::TURBOJPEG PkgConfig::DEFLATE
                       meshoptimizer::meshoptimizer ${CMAKE_DL_LIBS})
 
 # OpenImageIO lives in a module opened on first use (image_oiio.h): a PNG/JPEG render

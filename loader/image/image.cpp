@@ -48,8 +48,8 @@ bool readWholeFile(const std::string& path, std::vector<uint8_t>* out, std::stri
   return true;
 }
 
-// zlib's level for PNG output: size against time in docs/performance.md.
-constexpr int kPngLevel = 3;
+// libdeflate's level for PNG output: size against time in docs/performance.md.
+constexpr int kPngLevel = 1;
 
 bool light(const char* ext) { return std::strcmp(ext, "png") == 0 || std::strcmp(ext, "jpg") == 0; }
 bool webp(const char* ext) { return std::strcmp(ext, "webp") == 0; }

@@ -20,7 +20,8 @@ struct Header {
 
 bool pngHeader(const uint8_t* data, size_t size, Header* out, std::string* reason);
 bool pngDecode(const uint8_t* data, size_t size, uint64_t max_pixels, Image* out, std::string* reason);
-// `level` is zlib's 0..9; writes to an open file, which the caller closes.
+// Every row Paeth-filtered, compressed by libdeflate at `level` (0..12); writes to an open
+// file, which the caller closes.
 bool pngEncode(std::FILE* file, int width, int height, int channels, const uint8_t* pixels, int level,
                std::string* reason);
 

@@ -1,7 +1,9 @@
-// PNG through libpng. libpng reports errors by longjmp: each setjmp below lives in a
+// PNG through libpng; the rows of a written PNG are compressed by libdeflate (one call over
+// the whole image, faster than zlib and smaller at its level 1: docs/performance.md). libpng reports errors by longjmp: each setjmp below lives in a
 // function whose own locals are trivial, and every object that owns memory (the libpng
 // structs, the pixel and row buffers) lives in the caller, so a longjmp leaks nothing
 // and the caller clears a half-filled image.
+#include <libdeflate.h>
 #include <png.h>
 
 #include <algorithm>
@@ -9,6 +11,8 @@
 #include <csetjmp>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
+#include <new>
 #include <vector>
 
 #include "image/image_codecs.h"
@@ -174,21 +178,48 @@ void onWriteError(png_structp png, png_const_charp msg) {
   png_longjmp(png, 1);
 }
 
+// The Paeth predictor of the PNG specification (9.4), with its distances written without p.
+inline uint8_t paeth(int a, int b, int c) {
+  const int pa = std::abs(b - c), pb = std::abs(a - c), pc = std::abs(a + b - 2 * c);
+  return uint8_t(pa <= pb && pa <= pc ? a : pb <= pc ? b : c);
+}
+
+// Every row Paeth-filtered (filter byte 4 first): what libpng's png_write_row made with
+// PNG_FILTER_PAETH, into one buffer for the one-shot compressor.
+std::vector<uint8_t> paethRows(int width, int height, int channels, const uint8_t* pixels) {
+  const size_t row = size_t(width) * size_t(channels), bpp = size_t(channels);
+  std::vector<uint8_t> out((row + 1) * size_t(height));
+  for (size_t y = 0; y < size_t(height); ++y) {
+    uint8_t* o = out.data() + y * (row + 1);
+    const uint8_t* cur = pixels + y * row;
+    *o++ = 4;
+    if (y == 0) {  // no row above: Paeth predicts the left neighbour
+      for (size_t i = 0; i < bpp; ++i) o[i] = cur[i];
+      for (size_t i = bpp; i < row; ++i) o[i] = uint8_t(cur[i] - cur[i - bpp]);
+      continue;
+    }
+    const uint8_t* up = cur - row;
+    for (size_t i = 0; i < bpp; ++i) o[i] = uint8_t(cur[i] - up[i]);
+    for (size_t i = bpp; i < row; ++i) o[i] = uint8_t(cur[i] - paeth(cur[i - bpp], up[i], up[i - bpp]));
+  }
+  return out;
+}
+
+// The header through libpng (signature, IHDR), the compressed rows as IDAT chunks of at
+// most 1 MiB, then IEND.
 bool runWrite(png_structp png, png_infop info, WriteJob* job, int width, int height, int channels,
-              const uint8_t* pixels, int level) {
+              const uint8_t* zdata, size_t zsize) {
   if (setjmp(png_jmpbuf(png))) return false;
   static const int kTypes[] = {PNG_COLOR_TYPE_GRAY, PNG_COLOR_TYPE_GRAY_ALPHA, PNG_COLOR_TYPE_RGB,
                                PNG_COLOR_TYPE_RGB_ALPHA};
   png_set_write_fn(png, job, onWrite, onFlush);
   png_set_IHDR(png, info, png_uint_32(width), png_uint_32(height), 8, kTypes[channels - 1],
                PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-  png_set_compression_level(png, level);
-  // One filter for every row: Paeth predicts smooth renders best (docs/performance.md).
-  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_PAETH);
   png_write_info(png, info);
-  const size_t row = size_t(width) * size_t(channels);
-  for (int y = 0; y < height; ++y) png_write_row(png, pixels + size_t(y) * row);
-  png_write_end(png, nullptr);
+  constexpr size_t kIdat = size_t(1) << 20;
+  static const png_byte kIdatName[] = "IDAT", kIendName[] = "IEND";
+  for (size_t at = 0; at < zsize; at += kIdat) png_write_chunk(png, kIdatName, zdata + at, std::min(kIdat, zsize - at));
+  png_write_chunk(png, kIendName, nullptr, 0);
   return true;
 }
 
@@ -226,6 +257,26 @@ bool pngEncode(std::FILE* file, int width, int height, int channels, const uint8
     *reason = "nothing to write";
     return false;
   }
+  std::vector<uint8_t> filtered, z;
+  try {
+    filtered = paethRows(width, height, channels, pixels);
+    const std::unique_ptr<libdeflate_compressor, void (*)(libdeflate_compressor*)> c(
+        libdeflate_alloc_compressor(level), libdeflate_free_compressor);
+    if (!c) {
+      *reason = "libdeflate could not start";
+      return false;
+    }
+    z.resize(libdeflate_zlib_compress_bound(c.get(), filtered.size()));
+    z.resize(libdeflate_zlib_compress(c.get(), filtered.data(), filtered.size(), z.data(), z.size()));
+  } catch (const std::bad_alloc&) {
+    *reason = "out of memory";
+    return false;
+  }
+  if (z.empty()) {  // the bound is never too small: a failure here is libdeflate's own
+    *reason = "libdeflate could not compress the rows";
+    return false;
+  }
+  filtered = {};
   WriteJob job;
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &job, onWriteError, onWarning);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
@@ -235,7 +286,7 @@ bool pngEncode(std::FILE* file, int width, int height, int channels, const uint8
     return false;
   }
   job.file = file;
-  const bool ok = runWrite(png, info, &job, width, height, channels, pixels, level);
+  const bool ok = runWrite(png, info, &job, width, height, channels, z.data(), z.size());
   png_destroy_write_struct(&png, &info);
   if (!ok) *reason = job.message;
   return ok;

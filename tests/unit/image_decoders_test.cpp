@@ -2,12 +2,14 @@
 // is one message naming the image and the library's reason, leaves the output untouched
 // (the sanitizer run proves the longjmp paths leak nothing), and the pixels limit holds
 // before any buffer is allocated. The fuzz seeds (fuzz/seeds/image/) decode as
-// OpenImageIO decodes them; the writer writes exactly the path it is given.
+// OpenImageIO decodes them; the writer writes exactly the path it is given, and valid PNGs.
 #include <gtest/gtest.h>
+#include <zlib.h>
 
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <tuple>
 
 #include "image/image.h"
 #include "test_files.h"
@@ -261,6 +263,67 @@ TEST(ImageDecoders, WritesExactlyThePathGivenAndReportsAFullDisk) {
   EXPECT_NE(err.find("/dev/full: cannot write the image (No space left on device)"), std::string::npos) << err;
   EXPECT_FALSE(writeImage((dir / "no-such-folder" / "a.png").string(), 2, 2, 3, px, &err));
   EXPECT_NE(err.find("No such file or directory"), std::string::npos) << err;
+}
+
+uint32_t be32(const uint8_t* p) { return uint32_t(p[0]) << 24 | uint32_t(p[1]) << 16 | uint32_t(p[2]) << 8 | p[3]; }
+
+// The writer's own path (Paeth rows, libdeflate, IDAT chunks written through libpng): every
+// channel count and an odd size come back through libpng as written; the file is a PNG whose
+// chunks each carry a right CRC, IDAT chunks of at most 1 MiB, and rows that all say Paeth.
+TEST(ImageDecoders, WrittenPngsAreValidAndComeBackAsWritten) {
+  const fs::path dir = test::scratchDir("image-decoders", "png-write");
+  uint32_t seed = 12345;
+  for (int channels = 1; channels <= 4; ++channels)
+    for (const auto& [w, h, noise] : {std::tuple{1, 1, false}, std::tuple{7, 5, true}, std::tuple{613, 457, false},
+                                      std::tuple{1100, 1000, true}}) {
+      if (noise && w > 1000 && channels != 4) continue;  // one large incompressible image is enough
+      std::vector<uint8_t> px(size_t(w) * size_t(h) * size_t(channels));
+      for (size_t i = 0; i < px.size(); ++i) {
+        seed = seed * 1664525u + 1013904223u;
+        const size_t x = i / size_t(channels) % size_t(w), y = i / size_t(channels) / size_t(w);
+        px[i] = noise ? uint8_t(seed >> 24) : uint8_t(x * 3 + y * 5 + i % size_t(channels) * 40);
+      }
+      const std::string what = std::to_string(w) + "x" + std::to_string(h) + "x" + std::to_string(channels);
+      const fs::path path = dir / (what + ".png");
+      std::string err;
+      ASSERT_TRUE(writeImage(path.string(), w, h, channels, px.data(), &err)) << err;
+      Image back;
+      ASSERT_TRUE(readImageFile(path.string(), &back, &err)) << what << ": " << err;
+      EXPECT_EQ(back.width, w);
+      EXPECT_EQ(back.height, h);
+      EXPECT_EQ(back.channels, channels);
+      EXPECT_TRUE(back.pixels8 == px) << what;
+      const std::vector<uint8_t> file = bytesOf(path);
+      static const uint8_t kSignature[8] = {137, 80, 78, 71, 13, 10, 26, 10};
+      ASSERT_GE(file.size(), 8u);
+      ASSERT_EQ(std::memcmp(file.data(), kSignature, 8), 0) << what;
+      std::vector<std::string> names;
+      std::vector<uint8_t> zdata;
+      for (size_t at = 8; at + 12 <= file.size();) {
+        const uint32_t n = be32(&file[at]);
+        ASSERT_LE(at + 12 + n, file.size()) << what;
+        const std::string name(reinterpret_cast<const char*>(&file[at + 4]), 4);
+        names.push_back(name);
+        EXPECT_EQ(be32(&file[at + 8 + n]), uint32_t(crc32(0, &file[at + 4], uInt(n + 4)))) << what << " " << name;
+        if (name == "IDAT") {
+          EXPECT_LE(n, 1u << 20) << what;
+          zdata.insert(zdata.end(), &file[at + 8], &file[at + 8 + n]);
+        }
+        at += 12 + n;
+      }
+      ASSERT_GE(names.size(), 3u) << what;
+      EXPECT_EQ(names.front(), "IHDR") << what;
+      EXPECT_EQ(names.back(), "IEND") << what;
+      if (w == 1100) {
+        EXPECT_GT(names.size(), 4u) << what << ": the image takes more than one IDAT chunk";
+      }
+      const size_t row = size_t(w) * size_t(channels);
+      std::vector<uint8_t> raw((row + 1) * size_t(h));
+      uLongf raw_size = uLongf(raw.size());
+      ASSERT_EQ(uncompress(raw.data(), &raw_size, zdata.data(), uLong(zdata.size())), Z_OK) << what;
+      ASSERT_EQ(raw_size, raw.size()) << what;
+      for (int y = 0; y < h; ++y) ASSERT_EQ(raw[size_t(y) * (row + 1)], 4) << what << ": row " << y << " is not Paeth";
+    }
 }
 
 }  // namespace
