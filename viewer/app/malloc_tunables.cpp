@@ -15,6 +15,13 @@ constexpr const char* kOthers[][2] = {{"glibc.malloc.mmap_threshold", "33554432"
                                       {"glibc.malloc.trim_threshold", "1073741824"},
                                       {"glibc.malloc.arena_max", "1"}};
 
+std::string env(const char* name) {
+  const char* v = std::getenv(name);
+  return v ? v : "";
+}
+
+}  // namespace
+
 bool sanitizedBuild() {
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
   return true;
@@ -28,13 +35,6 @@ bool sanitizedBuild() {
   return false;
 #endif
 }
-
-std::string env(const char* name) {
-  const char* v = std::getenv(name);
-  return v ? v : "";
-}
-
-}  // namespace
 
 std::optional<std::string> mallocTunables() {
   if (env("GP_MALLOC_TUNABLES") == "0" || sanitizedBuild()) return std::nullopt;

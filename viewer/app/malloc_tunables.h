@@ -30,6 +30,10 @@ std::optional<std::string> mallocTunables();
 bool mallocOnHugePages();
 std::string mallocTunablesInUse();
 
+// Whether a sanitizer owns malloc and the process's end (an ASan/TSan/MSan build): no second
+// start then, and the process ends through exit() so that LeakSanitizer runs.
+bool sanitizedBuild();
+
 // Starts this program again (/proc/self/exe, the same arguments) with mallocTunables() set,
 // when it gives a value; returns when it does not, or when the start fails (the process then
 // goes on as it is).

@@ -1111,5 +1111,17 @@ int main(int argc, char** argv) {
   }
   // Mesa's shader cache in a folder it can write, and the sandbox lets it (shader_cache.h).
   if (o.renderer != "cpu") prepareShaderCache();
-  return Headless(o).run();
+  Headless headless(o);
+  const int code = headless.run();
+  // Every output is written and renamed, and the report and --timings are out: the process
+  // ends here, without tearing down the GL context, llvmpipe's threads and LLVM's static
+  // objects, which the kernel frees anyway (about 6 ms of a 0.18 s render:
+  // docs/performance.md). A sanitized build ends through exit(), for LeakSanitizer.
+  if (!sanitizedBuild()) {
+    std::cout.flush();
+    std::cerr.flush();
+    std::fflush(nullptr);
+    std::_Exit(code);
+  }
+  return code;
 }
