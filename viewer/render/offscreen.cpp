@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <thread>
 
 #include "gl/gl.h"
 #include "image/srgb.h"
@@ -85,13 +86,17 @@ std::vector<float> OffscreenTarget::readRgbaFloat() {
   return readTopRowFirst<float>(fbo_.id(), width_, height_, GL_FLOAT);
 }
 
-std::vector<uint8_t> OffscreenTarget::readRgba() {
+std::vector<uint8_t> OffscreenTarget::readRgbaBottomUp() {
   if (samples_ > 1) {
     glBindFramebuffer(GL_READ_FRAMEBUFFER, ms_fbo_.id());
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo_.id());
     glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   }
-  std::vector<uint8_t> out = readTopRowFirst<uint8_t>(fbo_.id(), width_, height_, GL_UNSIGNED_BYTE);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_.id());
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);  // RGBA rows are whole multiples of 4 bytes
+  std::vector<uint8_t> out(size_t(width_) * size_t(height_) * 4);
+  glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, out.data());
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
   // Over the transparent clear (0, 0, 0, 0) the framebuffer holds colour times alpha (BLEND
   // surfaces, multisample resolve); images are straight alpha. Alpha 0 and 255 are unchanged.
   for (size_t i = 0; i < out.size(); i += 4) {
@@ -100,6 +105,19 @@ std::vector<uint8_t> OffscreenTarget::readRgba() {
     for (size_t c = 0; c < 3; ++c) out[i + c] = uint8_t(std::min(255u, (out[i + c] * 255u + a / 2) / a));
   }
   return out;
+}
+
+std::vector<uint8_t> OffscreenTarget::readRgba() {
+  std::vector<uint8_t> px = readRgbaBottomUp();
+  // Top row first, swapped in place.
+  const size_t row = size_t(width_) * 4;
+  std::vector<uint8_t> tmp(row);
+  for (size_t y = 0, z = size_t(height_) - 1; y < z; ++y, --z) {
+    std::memcpy(tmp.data(), px.data() + y * row, row);
+    std::memcpy(px.data() + y * row, px.data() + z * row, row);
+    std::memcpy(px.data() + z * row, tmp.data(), row);
+  }
+  return px;
 }
 
 bool SupersampledTarget::create(int width, int height, int ssaa, int msaa, std::string* err) {
@@ -118,11 +136,19 @@ void SupersampledTarget::draw(Renderer& renderer, const CameraPose& pose) {
 }
 
 std::vector<uint8_t> SupersampledTarget::read() {
-  return downsampleRgba(target_.readRgba(), target_.width(), target_.height(), ssaa_);
+  if (ssaa_ <= 1) return target_.readRgba();
+  return downsampleRgba(target_.readRgbaBottomUp(), target_.width(), target_.height(), ssaa_, RowOrder::BottomUp);
 }
 
-std::vector<uint8_t> downsampleRgba(const std::vector<uint8_t>& px, int width, int height, int f) {
-  if (f <= 1) return px;
+std::vector<uint8_t> downsampleRgba(const std::vector<uint8_t>& px, int width, int height, int f, RowOrder order) {
+  if (f <= 1 && order == RowOrder::TopFirst) return px;
+  if (f <= 1) {  // the rows turned over, nothing averaged
+    std::vector<uint8_t> out(px.size());
+    const size_t row = size_t(width) * 4;
+    for (int y = 0; y < height; ++y)
+      std::memcpy(out.data() + size_t(y) * row, px.data() + size_t(height - 1 - y) * row, row);
+    return out;
+  }
   static const std::array<float, 256> lut = [] {
     std::array<float, 256> t{};
     for (int i = 0; i < 256; ++i) t[size_t(i)] = srgbToLinear(float(i) / 255.0f);
@@ -131,24 +157,41 @@ std::vector<uint8_t> downsampleRgba(const std::vector<uint8_t>& px, int width, i
   const int w = width / f, h = height / f;
   std::vector<uint8_t> out(size_t(w) * size_t(h) * 4);
   const float inv = 1.0f / float(f * f);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      float sum[4] = {0, 0, 0, 0};
-      for (int sy = 0; sy < f; ++sy)
-        for (int sx = 0; sx < f; ++sx) {
-          const uint8_t* p = &px[(size_t(y * f + sy) * size_t(width) + size_t(x * f + sx)) * 4];
-          // Straight alpha: average colour weighted by alpha, so transparent pixels add none.
-          const float a = float(p[3]) / 255.0f;
-          for (int c = 0; c < 3; ++c) sum[c] += lut[p[c]] * a;
-          sum[3] += a;
+  // Output rows [y0, y1), top row first; source row r of a bottom-up buffer is height-1-r.
+  auto rows = [&](int y0, int y1) {
+    for (int y = y0; y < y1; ++y)
+      for (int x = 0; x < w; ++x) {
+        float sum[4] = {0, 0, 0, 0};
+        for (int sy = 0; sy < f; ++sy) {
+          const int r = y * f + sy;
+          const size_t src_row = size_t(order == RowOrder::BottomUp ? height - 1 - r : r);
+          for (int sx = 0; sx < f; ++sx) {
+            const uint8_t* p = &px[(src_row * size_t(width) + size_t(x * f + sx)) * 4];
+            // Straight alpha: average colour weighted by alpha, so transparent pixels add none.
+            const float a = float(p[3]) / 255.0f;
+            for (int c = 0; c < 3; ++c) sum[c] += lut[p[c]] * a;
+            sum[3] += a;
+          }
         }
-      uint8_t* o = &out[(size_t(y) * size_t(w) + size_t(x)) * 4];
-      for (int c = 0; c < 3; ++c) {
-        const float l = sum[3] > 0.0f ? std::clamp(sum[c] / sum[3], 0.0f, 1.0f) : 0.0f;
-        o[c] = encodeSrgb8(l);  // lround(linearToSrgb(l) * 255), by table
+        uint8_t* o = &out[(size_t(y) * size_t(w) + size_t(x)) * 4];
+        for (int c = 0; c < 3; ++c) {
+          const float l = sum[3] > 0.0f ? std::clamp(sum[c] / sum[3], 0.0f, 1.0f) : 0.0f;
+          o[c] = encodeSrgb8(l);  // lround(linearToSrgb(l) * 255), by table
+        }
+        o[3] = uint8_t(std::lround(std::clamp(sum[3] * inv, 0.0f, 1.0f) * 255.0f));
       }
-      o[3] = uint8_t(std::lround(std::clamp(sum[3] * inv, 0.0f, 1.0f) * 255.0f));
-    }
+  };
+  // Halves of the picture on two threads where it is worth a thread (a 512 x 512 picture at
+  // --ssaa 2: 7 -> 4 ms here); each output pixel is computed as on one.
+  const bool split = size_t(w) * size_t(h) * size_t(f) * size_t(f) >= (size_t(1) << 18) &&
+                     std::thread::hardware_concurrency() > 1 && h > 1;
+  if (!split) {
+    rows(0, h);
+    return out;
+  }
+  std::thread other(rows, h / 2, h);
+  rows(0, h / 2);
+  other.join();
   return out;
 }
 

@@ -18,8 +18,10 @@ class OffscreenTarget {
   // Needs a current context. samples <= 1: no multisampling. False + `err` on failure.
   bool create(int width, int height, int samples, std::string* err);
   unsigned drawFramebuffer() const { return samples_ > 1 ? ms_fbo_.id() : fbo_.id(); }
-  // Resolves (when multisampled) and reads RGBA8 pixels, top row first.
+  // Resolves (when multisampled) and reads straight-alpha RGBA8 pixels, top row first.
   std::vector<uint8_t> readRgba();
+  // The same pixels as OpenGL reads them, bottom row first (no copy to turn them over).
+  std::vector<uint8_t> readRgbaBottomUp();
   // The numerics audit target (docs/numerics.md): RGBA32F colour, 32F depth, one sample.
   // Needs a current context. False + `err` on failure.
   bool createAudit(int width, int height, std::string* err);
@@ -59,7 +61,10 @@ class SupersampledTarget {
 }  // namespace gp
 
 namespace gp {
-// Averages factor x factor blocks of sRGB-encoded RGBA8 pixels in linear light.
+enum class RowOrder { TopFirst,
+                      BottomUp };
+// Averages factor x factor blocks of sRGB-encoded RGBA8 pixels in linear light; the result
+// is top row first, `order` says how the rows of `pixels` lie.
 std::vector<uint8_t> downsampleRgba(const std::vector<uint8_t>& pixels, int width, int height,
-                                    int factor);
+                                    int factor, RowOrder order = RowOrder::TopFirst);
 }  // namespace gp
