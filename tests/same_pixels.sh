@@ -3,8 +3,9 @@
 # inputs included: their messages and exit codes must not move either) with two gltf-preview
 # binaries, before and after (and three models of the assimp-testmodels package: a binary
 # glTF, a textured box and a scene with several meshes), in every worksheet part (the default and --part 1..4) and under
-# a few option sets, and requires the same exit code, the same stderr and byte-identical
-# output files. Each option set is one batch per binary (one context, -q). Not a ctest test
+# a few option sets, and requires the same exit code, the same stderr and output files that
+# are byte-identical or, where the encoder changed, identical pixel for pixel (AFTER's
+# `compare --tolerance 0,0`; such files are counted). Each option set is one batch per binary (one context, -q). Not a ctest test
 # (it needs a second binary); run by hand:
 #   tests/same_pixels.sh BEFORE/gltf-preview AFTER/gltf-preview [OUT_DIR] [--size N]
 # Exit 0 when everything matches, 1 with the differing cases listed otherwise.
@@ -57,14 +58,19 @@ for i in "${!optsets[@]}"; do
   cmp -s "$out/before/set$i.rc" "$out/after/set$i.rc" ||
     why="exit $(cat "$out/before/set$i.rc") -> $(cat "$out/after/set$i.rc");"
   cmp -s "$out/before/set$i.err" "$out/after/set$i.err" || why="$why stderr differs;"
-  d=$(diff -rq "$out/before/set$i" "$out/after/set$i")
+  d=$(diff -rq "$out/before/set$i" "$out/after/set$i" | grep -v '^Files .* differ$')
   [ -n "$d" ] && why="$why $d"
+  recoded=0
+  while read -r a b; do
+    if "$after" compare "$a" "$b" --tolerance 0,0 > /dev/null 2>&1; then recoded=$((recoded + 1))
+    else why="$why $b: pixels differ;"; fi
+  done < <(diff -rq "$out/before/set$i" "$out/after/set$i" | sed -n 's/^Files \(.*\) and \(.*\) differ$/\1 \2/p')
   n=$(ls "$out/after/set$i" | wc -l)
   if [ -n "$why" ]; then
     echo "DIFFERS: '$opts': $why"
     failed=$((failed + 1))
   else
-    echo "same: '$opts': ${#list[@]} scenes, $n images, exit $(cat "$out/after/set$i.rc")"
+    echo "same: '$opts': ${#list[@]} scenes, $n images ($recoded with other bytes, the same pixels), exit $(cat "$out/after/set$i.rc")"
   fi
 done
 echo "same_pixels: ${#optsets[@]} option sets, $failed differ (outputs in $out)"
