@@ -10,8 +10,7 @@
 
 namespace gp::detail {
 
-void* openModuleEntry(const char* file, const char* env_var, const char* symbol, bool (*accept)(void* entry),
-                      std::string* failure) {
+std::vector<std::string> moduleCandidates(const char* file, const char* env_var) {
   namespace fs = std::filesystem;
   std::vector<std::string> candidates;
   if (const char* env = std::getenv(env_var)) candidates.push_back(env);
@@ -25,6 +24,12 @@ void* openModuleEntry(const char* file, const char* env_var, const char* symbol,
 #ifdef GP_MODULE_BUILD_DIR
   candidates.push_back(std::string(GP_MODULE_BUILD_DIR) + "/" + file);
 #endif
+  return candidates;
+}
+
+void* openModuleEntry(const char* file, const char* env_var, const char* symbol, bool (*accept)(void* entry),
+                      std::string* failure) {
+  const std::vector<std::string> candidates = moduleCandidates(file, env_var);
   failure->clear();
   for (const auto& c : candidates) {
     void* handle = dlopen(c.c_str(), RTLD_NOW | RTLD_LOCAL);

@@ -5,13 +5,18 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace gp::detail {
 
-// dlopen()s `file` from, in order: the environment variable `env_var` (a full path), the
-// executable's folder, ../lib/gltf-preview/ from it, and the build tree's viewer folder.
-// Returns the entry `symbol` (a function taking nothing) of the first candidate whose entry
-// `accept` takes, or nullptr with `failure` set (the last candidate's reason).
+// Where a module `file` is looked for, in order: the environment variable `env_var` (a full
+// path), the executable's folder, ../lib/gltf-preview/ from it, and the build tree's viewer
+// folder.
+std::vector<std::string> moduleCandidates(const char* file, const char* env_var);
+
+// dlopen()s `file` from moduleCandidates() in turn. Returns the entry `symbol` (a function
+// taking nothing) of the first candidate whose entry `accept` takes, or nullptr with
+// `failure` set (the last candidate's reason).
 void* openModuleEntry(const char* file, const char* env_var, const char* symbol, bool (*accept)(void* entry),
                       std::string* failure);
 

@@ -66,6 +66,20 @@ if(GP_SANITIZE)
 endif()
 install(TARGETS gltf-preview RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
+# The prefault module (app/prefault/prefault_audit.c): the rtld-audit library that the tool's
+# second start names in LD_AUDIT (app/malloc_tunables.h); C and libc only, looked up where the
+# decoder modules are.
+add_library(gltf-preview-prefault MODULE app/prefault/prefault_audit.c)
+set_target_properties(gltf-preview-prefault PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/viewer
+                      C_VISIBILITY_PRESET hidden)
+target_compile_options(gltf-preview-prefault PRIVATE -Wall -Wextra)
+if(GP_SANITIZE)  # it runs inside the dynamic loader, before any sanitizer runtime
+  target_compile_options(gltf-preview-prefault PRIVATE -fno-sanitize=all)
+  target_link_options(gltf-preview-prefault PRIVATE -fno-sanitize=all)
+endif()
+add_dependencies(gltf-preview gltf-preview-prefault)
+install(TARGETS gltf-preview-prefault LIBRARY DESTINATION lib/gltf-preview)
+
 # The CPU reference renderer, linked into gltf-preview for --renderer cpu.
 add_subdirectory(reference)
 

@@ -6,6 +6,8 @@
 #include <cstring>
 #include <fstream>
 
+#include "module_open.h"
+
 namespace gp {
 namespace {
 
@@ -36,10 +38,23 @@ bool sanitizedBuild() {
 #endif
 }
 
+// Valgrind preloads its malloc; a second start would also leave valgrind behind.
+bool underValgrind() { return env("LD_PRELOAD").find("vgpreload") != std::string::npos; }
+
+constexpr const char* kPrefaultModule = "gltf-preview-prefault.so";
+
+std::optional<std::string> prefaultAudit() {
+  if (env("GP_PREFAULT") == "0" || std::getenv("LD_AUDIT") || sanitizedBuild() || underValgrind())
+    return std::nullopt;
+  for (const std::string& c : detail::moduleCandidates(kPrefaultModule, "GP_PREFAULT_MODULE"))
+    if (access(c.c_str(), R_OK) == 0) return c;
+  return std::nullopt;
+}
+
+bool prefaultInUse() { return env("LD_AUDIT").find(kPrefaultModule) != std::string::npos; }
+
 std::optional<std::string> mallocTunables() {
-  if (env("GP_MALLOC_TUNABLES") == "0" || sanitizedBuild()) return std::nullopt;
-  // Valgrind preloads its malloc; a second start would also leave valgrind behind.
-  if (env("LD_PRELOAD").find("vgpreload") != std::string::npos) return std::nullopt;
+  if (env("GP_MALLOC_TUNABLES") == "0" || sanitizedBuild() || underValgrind()) return std::nullopt;
   std::string tunables = env("GLIBC_TUNABLES");
   bool added = false;
   auto add = [&](const std::string& name, const std::string& value) {
@@ -62,13 +77,16 @@ std::string mallocTunablesInUse() { return env("GLIBC_TUNABLES"); }
 void restartWithMallocTunables(char** argv) {
   const std::optional<std::string> tunables = mallocTunables();
   if (!tunables) return;
+  const std::optional<std::string> audit = prefaultAudit();
   const std::string before = env("GLIBC_TUNABLES");
   const bool had = std::getenv("GLIBC_TUNABLES") != nullptr;
   if (setenv("GLIBC_TUNABLES", tunables->c_str(), 1) != 0) return;
+  if (audit) setenv("LD_AUDIT", audit->c_str(), 1);
   execv("/proc/self/exe", argv);
   // Not started again: go on as before, with the environment as it was.
   if (had) setenv("GLIBC_TUNABLES", before.c_str(), 1);
   else unsetenv("GLIBC_TUNABLES");
+  if (audit) unsetenv("LD_AUDIT");
 }
 
 }  // namespace gp

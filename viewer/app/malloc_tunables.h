@@ -12,6 +12,8 @@
 //   glibc.malloc.trim_threshold=1 GiB the heap is not given back to the kernel between them;
 //   glibc.malloc.arena_max=1          the decode threads' blocks in the same heap as the
 //                                     renderer's, so that they are reused across threads.
+// The same start also names the prefault module in LD_AUDIT (prefaultAudit() below), which
+// has the dynamic loader's relocation of libLLVM and libgallium fault their pages in at once.
 #pragma once
 
 #include <optional>
@@ -25,6 +27,14 @@ namespace gp {
 // user's choice, or this process is the second start); a sanitizer or valgrind owns malloc.
 std::optional<std::string> mallocTunables();
 
+// The LD_AUDIT value to start again with: the path of gltf-preview-prefault.so
+// (viewer/app/prefault/prefault_audit.c; GP_PREFAULT_MODULE names another), or nothing when
+// GP_PREFAULT=0 is set, LD_AUDIT is set already (the user's choice), a sanitizer or valgrind
+// runs, or the module is not found.
+std::optional<std::string> prefaultAudit();
+// Whether this process runs with the prefault module in LD_AUDIT, for --timings.
+bool prefaultInUse();
+
 // Whether this process runs with glibc.malloc.hugetlb=1, and the GLIBC_TUNABLES it runs with
 // ("" when none), for --timings.
 bool mallocOnHugePages();
@@ -35,8 +45,8 @@ std::string mallocTunablesInUse();
 bool sanitizedBuild();
 
 // Starts this program again (/proc/self/exe, the same arguments) with mallocTunables() set,
-// when it gives a value; returns when it does not, or when the start fails (the process then
-// goes on as it is).
+// and LD_AUDIT set to prefaultAudit() when it gives one, when mallocTunables() gives a value;
+// returns when it does not, or when the start fails (the process then goes on as it is).
 void restartWithMallocTunables(char** argv);
 
 }  // namespace gp

@@ -220,7 +220,8 @@ struct Timings {
       << ", \"images_decoded\": " << images_decoded << ", \"environment_decodes\": " << environment_decodes
       << ", \"environment_uploads\": " << environment_uploads
       << ", \"malloc_huge_pages\": " << (mallocOnHugePages() ? "true" : "false")
-      << ", \"malloc_tunables\": " << nlohmann::json(mallocTunablesInUse()).dump() << "}";
+      << ", \"malloc_tunables\": " << nlohmann::json(mallocTunablesInUse()).dump()
+      << ", \"prefault_audit\": " << (prefaultInUse() ? "true" : "false") << "}";
     return s.str();
   }
 };
@@ -1040,7 +1041,10 @@ int main(int argc, char** argv) {
   }
   // The window is another program: it starts with the malloc tunables set instead.
   if (cmd == "view") {
-    if (const auto tunables = mallocTunables()) setenv("GLIBC_TUNABLES", tunables->c_str(), 1);
+    if (const auto tunables = mallocTunables()) {
+      setenv("GLIBC_TUNABLES", tunables->c_str(), 1);
+      if (const auto audit = prefaultAudit()) setenv("LD_AUDIT", audit->c_str(), 1);
+    }
     return viewCommand(argv[0], argc, argv);
   }
   // glibc's malloc tuned for large blocks (malloc_tunables.h): returns unless it restarts.
