@@ -107,3 +107,39 @@ TEST(HugePages, TheRestartedProcessHasTheTunables) {
 }
 
 }  // namespace
+
+namespace {
+
+// The prefault module's choice (malloc_tunables.h prefaultAudit): the module beside the build,
+// or another named by GP_PREFAULT_MODULE; nothing with GP_PREFAULT=0, with the user's own
+// LD_AUDIT, or in a sanitized build.
+TEST(Prefault, TheModuleIsNamedUnlessSwitchedOffOrTheUserAuditsAlready) {
+  unsetenv("GP_PREFAULT");
+  unsetenv("LD_AUDIT");
+  unsetenv("GP_PREFAULT_MODULE");
+  const auto found = gp::prefaultAudit();
+  if (sanitized()) {
+    EXPECT_FALSE(found.has_value());
+    return;
+  }
+  ASSERT_TRUE(found.has_value());
+  EXPECT_EQ(*found, std::string(GP_BINARY_DIR) + "/viewer/gltf-preview-prefault.so");
+  const auto other = gp::test::scratchDir("prefault", "other") / "gltf-preview-prefault.so";
+  std::ofstream(other) << "";
+  setenv("GP_PREFAULT_MODULE", other.c_str(), 1);
+  EXPECT_EQ(gp::prefaultAudit().value_or(""), other.string());
+  setenv("GP_PREFAULT_MODULE", "/nonexistent/gltf-preview-prefault.so", 1);
+  EXPECT_EQ(gp::prefaultAudit().value_or(""), *found) << "a missing override falls back to the usual places";
+  unsetenv("GP_PREFAULT_MODULE");
+  setenv("GP_PREFAULT", "0", 1);
+  EXPECT_FALSE(gp::prefaultAudit().has_value());
+  unsetenv("GP_PREFAULT");
+  setenv("LD_AUDIT", "/usr/lib/someone-elses-audit.so", 1);
+  EXPECT_FALSE(gp::prefaultAudit().has_value());
+  EXPECT_FALSE(gp::prefaultInUse());
+  setenv("LD_AUDIT", found->c_str(), 1);
+  EXPECT_TRUE(gp::prefaultInUse());
+  unsetenv("LD_AUDIT");
+}
+
+}  // namespace
