@@ -14,7 +14,8 @@
 #                        puts FILE between DOC's <!-- MARK:begin --> and <!-- MARK:end -->
 src="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
-now() { date +%s.%N; }
+# Seconds, from bash's own clock (no process started for it).
+now() { echo "$EPOCHREALTIME"; }
 stats() {
   printf '%s\n' "$@" | sort -g | awk '{a[NR]=$1} END {m = (NR % 2) ? a[(NR+1)/2] : (a[NR/2] + a[NR/2+1]) / 2;
     printf "%.3f (%.3f..%.3f)", m, a[1], a[NR]}'

@@ -20,12 +20,15 @@ run_gp=("$build/viewer/gltf-preview" render "$scene" --size 512 -o "$tmp/gp.png"
 tf="" tg=""
 for ((i = 0; i < runs; i++)); do
   s=$(now); "${run_f3d[@]}" >/dev/null 2>&1; tf+="$(echo "$(now) - $s" | bc) "
+  sleep 1  # what the other tool left running (xvfb-run stopping its X server) ends first
   s=$(now); "${run_gp[@]}" 2>/dev/null; tg+="$(echo "$(now) - $s" | bc) "
+  sleep 1
 done
 echo "machine: $(machine)"
 echo "scene: samples/nissibeach/nissibeach.gltf at 512x512, $runs alternating runs"
 # shellcheck disable=SC2086
-echo "f3d $(f3d --version 2>&1 | head -1 | awk '{print $2}') (xvfb-run: ${DISPLAY:+no}${DISPLAY:-yes}): $(stats $tf) s"
+xvfb=yes; [[ -n "${DISPLAY:-}" ]] && xvfb="no, DISPLAY $DISPLAY"
+echo "f3d $(f3d --version 2>&1 | head -1 | awk '{print $2}') (xvfb-run per run: $xvfb): $(stats $tf) s"
 # shellcheck disable=SC2086
 echo "gltf-preview: $(stats $tg) s"
 # shellcheck disable=SC2086

@@ -35,6 +35,9 @@ echo "runs: $runs per case and binary, alternating before/after"
 sample_copies "$tmp/in" 100
 
 # One run of case $1 with binary $2; prints "seconds peak_kb" (batch: "thumbnails/s peak_kb").
+# The time is the process's own, from bash's clock around it (no `date`, `env` or
+# /usr/bin/time started in between: those cost a few milliseconds each here); the peak
+# resident set comes from a second, untimed run of the same command under /usr/bin/time -v.
 one() {
   local c=$1 bin=$2 s e
   local cmd=()
@@ -43,13 +46,15 @@ one() {
     heavy_thumb_256) cmd=("$bin" thumbnail -s 256 "$heavy" "$tmp/h.png") ;;
     batch_100_j2) rm -rf "$tmp/o"; cmd=("$bin" render "$tmp/in" --size 256 --camera auto -j 2 -q --out-dir "$tmp/o") ;;
   esac
-  local envs=()
-  if [[ $c == worksheet_cold ]]; then
-    rm -rf "$tmp/mesa-cold"; mkdir -p "$tmp/mesa-cold"; envs=(MESA_SHADER_CACHE_DIR="$tmp/mesa-cold")
-  fi
-  s=$(now)
-  env "${envs[@]}" /usr/bin/time -v -o "$tmp/time" "${cmd[@]}" >/dev/null 2>&1
-  e=$(now)
+  # (one runs in its own subshell: the export ends with it.)
+  cold() { [[ $c != worksheet_cold ]] || { rm -rf "$tmp/mesa-cold"; mkdir -p "$tmp/mesa-cold"; export MESA_SHADER_CACHE_DIR="$tmp/mesa-cold"; }; }
+  cold
+  s=$EPOCHREALTIME
+  "${cmd[@]}" >/dev/null 2>&1
+  e=$EPOCHREALTIME
+  cold
+  [[ $c == batch_100_j2 ]] && rm -rf "$tmp/o"
+  /usr/bin/time -v -o "$tmp/time" "${cmd[@]}" >/dev/null 2>&1
   local kb; kb=$(awk -F: '/Maximum resident/ {gsub(/ /, "", $2); print $2}' "$tmp/time")
   if [[ $c == batch_100_j2 ]]; then echo "$(echo "100 / ($e - $s)" | bc -l) $kb"; else echo "$(echo "$e - $s" | bc -l) $kb"; fi
 }
