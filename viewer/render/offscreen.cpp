@@ -149,37 +149,48 @@ std::vector<uint8_t> downsampleRgba(const std::vector<uint8_t>& px, int width, i
       std::memcpy(out.data() + size_t(y) * row, px.data() + size_t(height - 1 - y) * row, row);
     return out;
   }
+  // Tables of each byte's linear value and of alpha / 255, so that no sample divides.
   static const std::array<float, 256> lut = [] {
     std::array<float, 256> t{};
     for (int i = 0; i < 256; ++i) t[size_t(i)] = srgbToLinear(float(i) / 255.0f);
     return t;
   }();
+  static const std::array<float, 256> alpha = [] {
+    std::array<float, 256> t{};
+    for (int i = 0; i < 256; ++i) t[size_t(i)] = float(i) / 255.0f;
+    return t;
+  }();
+  const ThresholdEncoder& encode = srgbResolveEncoder();  // lround(linearToSrgb(l) * 255), by table
   const int w = width / f, h = height / f;
   std::vector<uint8_t> out(size_t(w) * size_t(h) * 4);
   const float inv = 1.0f / float(f * f);
+  const size_t stride = size_t(width) * 4;
   // Output rows [y0, y1), top row first; source row r of a bottom-up buffer is height-1-r.
   auto rows = [&](int y0, int y1) {
-    for (int y = y0; y < y1; ++y)
-      for (int x = 0; x < w; ++x) {
+    for (int y = y0; y < y1; ++y) {
+      uint8_t* o = &out[size_t(y) * size_t(w) * 4];
+      for (int x = 0; x < w; ++x, o += 4) {
         float sum[4] = {0, 0, 0, 0};
         for (int sy = 0; sy < f; ++sy) {
           const int r = y * f + sy;
-          const size_t src_row = size_t(order == RowOrder::BottomUp ? height - 1 - r : r);
-          for (int sx = 0; sx < f; ++sx) {
-            const uint8_t* p = &px[(src_row * size_t(width) + size_t(x * f + sx)) * 4];
+          const uint8_t* p = px.data() + size_t(order == RowOrder::BottomUp ? height - 1 - r : r) * stride + size_t(x * f) * 4;
+          for (int sx = 0; sx < f; ++sx, p += 4) {
             // Straight alpha: average colour weighted by alpha, so transparent pixels add none.
-            const float a = float(p[3]) / 255.0f;
-            for (int c = 0; c < 3; ++c) sum[c] += lut[p[c]] * a;
+            const float a = alpha[p[3]];
+            sum[0] += lut[p[0]] * a;
+            sum[1] += lut[p[1]] * a;
+            sum[2] += lut[p[2]] * a;
             sum[3] += a;
           }
         }
-        uint8_t* o = &out[(size_t(y) * size_t(w) + size_t(x)) * 4];
-        for (int c = 0; c < 3; ++c) {
-          const float l = sum[3] > 0.0f ? std::clamp(sum[c] / sum[3], 0.0f, 1.0f) : 0.0f;
-          o[c] = encodeSrgb8(l);  // lround(linearToSrgb(l) * 255), by table
-        }
-        o[3] = uint8_t(std::lround(std::clamp(sum[3] * inv, 0.0f, 1.0f) * 255.0f));
+        for (int c = 0; c < 3; ++c) o[c] = encode(sum[3] > 0.0f ? std::clamp(sum[c] / sum[3], 0.0f, 1.0f) : 0.0f);
+        // lround of a non-negative value, without the library call: up from the integer part
+        // when the rest is a half or more (x - trunc(x) is exact in float).
+        const float av = std::clamp(sum[3] * inv, 0.0f, 1.0f) * 255.0f;
+        const int ai = int(av);
+        o[3] = uint8_t(ai + (av - float(ai) >= 0.5f ? 1 : 0));
       }
+    }
   };
   // Halves of the picture on two threads where it is worth a thread (a 512 x 512 picture at
   // --ssaa 2: 7 -> 4 ms here); each output pixel is computed as on one.
