@@ -25,10 +25,11 @@ target_link_options(gp_fuzz_loader_lib PUBLIC ${GP_FUZZ_FLAGS})
 # image callback and never writes).
 target_compile_definitions(gp_fuzz_loader_lib PUBLIC GLM_FORCE_XYZW_ONLY TINYGLTF_NO_STB_IMAGE
                            TINYGLTF_NO_STB_IMAGE_WRITE)
-# libmeshoptimizer is linked as in the product; Draco and WebP decode in their modules
-# (GP_DRACO_MODULE, GP_WEBP_MODULE: run_fuzz.sh), opened as in the product.
-target_link_libraries(gp_fuzz_loader_lib PUBLIC glm::glm PNG::PNG PkgConfig::TURBOJPEG meshoptimizer::meshoptimizer
-                      ${CMAKE_DL_LIBS})
+# libmeshoptimizer and libdeflate (the PNG writer's compressor) are linked as in the product;
+# Draco and WebP decode in their modules (GP_DRACO_MODULE, GP_WEBP_MODULE: run_fuzz.sh),
+# opened as in the product.
+target_link_libraries(gp_fuzz_loader_lib PUBLIC glm::glm PNG::PNG PkgConfig::TURBOJPEG PkgConfig::DEFLATE
+                      meshoptimizer::meshoptimizer ${CMAKE_DL_LIBS})
 target_compile_definitions(gp_fuzz_loader_lib PRIVATE GP_MODULE_BUILD_DIR="${CMAKE_BINARY_DIR}/viewer")
 
 foreach(harness container loader image)
