@@ -22,6 +22,11 @@ std::string env(const char* name) {
   return v ? v : "";
 }
 
+// Valgrind preloads its malloc; a second start would also leave valgrind behind.
+bool underValgrind() { return env("LD_PRELOAD").find("vgpreload") != std::string::npos; }
+
+constexpr const char* kPrefaultModule = "gltf-preview-prefault.so";
+
 }  // namespace
 
 bool sanitizedBuild() {
@@ -37,11 +42,6 @@ bool sanitizedBuild() {
   return false;
 #endif
 }
-
-// Valgrind preloads its malloc; a second start would also leave valgrind behind.
-bool underValgrind() { return env("LD_PRELOAD").find("vgpreload") != std::string::npos; }
-
-constexpr const char* kPrefaultModule = "gltf-preview-prefault.so";
 
 std::optional<std::string> prefaultAudit() {
   if (env("GP_PREFAULT") == "0" || std::getenv("LD_AUDIT") || sanitizedBuild() || underValgrind())
@@ -74,19 +74,22 @@ bool mallocOnHugePages() { return env("GLIBC_TUNABLES").find(std::string(kHugeTl
 
 std::string mallocTunablesInUse() { return env("GLIBC_TUNABLES"); }
 
-void restartWithMallocTunables(char** argv) {
+bool setRestartEnvironment() {
   const std::optional<std::string> tunables = mallocTunables();
-  if (!tunables) return;
-  const std::optional<std::string> audit = prefaultAudit();
+  if (!tunables || setenv("GLIBC_TUNABLES", tunables->c_str(), 1) != 0) return false;
+  if (const std::optional<std::string> audit = prefaultAudit()) setenv("LD_AUDIT", audit->c_str(), 1);
+  return true;
+}
+
+void restartWithMallocTunables(char** argv) {
   const std::string before = env("GLIBC_TUNABLES");
-  const bool had = std::getenv("GLIBC_TUNABLES") != nullptr;
-  if (setenv("GLIBC_TUNABLES", tunables->c_str(), 1) != 0) return;
-  if (audit) setenv("LD_AUDIT", audit->c_str(), 1);
+  const bool had = std::getenv("GLIBC_TUNABLES") != nullptr, audited = std::getenv("LD_AUDIT") != nullptr;
+  if (!setRestartEnvironment()) return;
   execv("/proc/self/exe", argv);
   // Not started again: go on as before, with the environment as it was.
   if (had) setenv("GLIBC_TUNABLES", before.c_str(), 1);
   else unsetenv("GLIBC_TUNABLES");
-  if (audit) unsetenv("LD_AUDIT");
+  if (!audited) unsetenv("LD_AUDIT");
 }
 
 }  // namespace gp

@@ -44,9 +44,14 @@ std::string mallocTunablesInUse();
 // start then, and the process ends through exit() so that LeakSanitizer runs.
 bool sanitizedBuild();
 
-// Starts this program again (/proc/self/exe, the same arguments) with mallocTunables() set,
-// and LD_AUDIT set to prefaultAudit() when it gives one, when mallocTunables() gives a value;
-// returns when it does not, or when the start fails (the process then goes on as it is).
+// Sets GLIBC_TUNABLES to mallocTunables(), and LD_AUDIT to prefaultAudit() when it gives one,
+// for a program started next (the window, started by `gltf-preview view`) or this one again;
+// false (nothing set) when mallocTunables() gives no value.
+bool setRestartEnvironment();
+
+// Starts this program again (/proc/self/exe, the same arguments) with setRestartEnvironment()'s
+// variables, when it sets them; returns when it does not, or when the start fails (the
+// process then goes on with the environment as it was).
 void restartWithMallocTunables(char** argv);
 
 }  // namespace gp

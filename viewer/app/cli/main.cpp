@@ -1041,10 +1041,7 @@ int main(int argc, char** argv) {
   }
   // The window is another program: it starts with the malloc tunables set instead.
   if (cmd == "view") {
-    if (const auto tunables = mallocTunables()) {
-      setenv("GLIBC_TUNABLES", tunables->c_str(), 1);
-      if (const auto audit = prefaultAudit()) setenv("LD_AUDIT", audit->c_str(), 1);
-    }
+    setRestartEnvironment();
     return viewCommand(argv[0], argc, argv);
   }
   // glibc's malloc tuned for large blocks (malloc_tunables.h): returns unless it restarts.
