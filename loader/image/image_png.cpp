@@ -1,8 +1,9 @@
 // PNG through libpng; the rows of a written PNG are compressed by libdeflate (one call over
-// the whole image, faster than zlib and smaller at its level 1: docs/performance.md). libpng reports errors by longjmp: each setjmp below lives in a
-// function whose own locals are trivial, and every object that owns memory (the libpng
-// structs, the pixel and row buffers) lives in the caller, so a longjmp leaks nothing
-// and the caller clears a half-filled image.
+// the whole image, faster than zlib and smaller at its level 1: docs/performance.md).
+// libpng reports errors by longjmp: each setjmp below lives in a function whose own locals
+// are trivial, and every object that owns memory (the libpng structs, the pixel and row
+// buffers) lives in the caller, so a longjmp leaks nothing and the caller clears a
+// half-filled image.
 #include <libdeflate.h>
 #include <png.h>
 

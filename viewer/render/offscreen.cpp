@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstring>
 #include <thread>
 
 #include "gl/gl.h"
@@ -13,20 +12,29 @@
 namespace gp {
 
 namespace {
-// The RGBA colour of `fbo` as `type` (GL_UNSIGNED_BYTE or GL_FLOAT, T to match), top row
-// first: OpenGL reads the bottom row first, images are written top row first.
+// The RGBA colour of `fbo` as `type` (GL_UNSIGNED_BYTE or GL_FLOAT, T to match), as OpenGL
+// reads it: bottom row first.
 template <typename T>
-std::vector<T> readTopRowFirst(GLuint fbo, int w, int h, GLenum type) {
+std::vector<T> readBottomUp(GLuint fbo, int w, int h, GLenum type) {
   glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
   glPixelStorei(GL_PACK_ALIGNMENT, 4);  // RGBA rows are whole multiples of 4 bytes
-  std::vector<T> bottom_up(size_t(w) * size_t(h) * 4);
-  glReadPixels(0, 0, w, h, GL_RGBA, type, bottom_up.data());
+  std::vector<T> px(size_t(w) * size_t(h) * 4);
+  glReadPixels(0, 0, w, h, GL_RGBA, type, px.data());
   glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
-  std::vector<T> out(bottom_up.size());
+  return px;
+}
+
+// Turns h rows of w RGBA texels over in place: bottom row first becomes top row first (images
+// are written top row first), and back.
+template <typename T>
+void turnOver(std::vector<T>* px, int w, int h) {
   const size_t row = size_t(w) * 4;
-  for (int y = 0; y < h; ++y)
-    std::memcpy(out.data() + size_t(y) * row, bottom_up.data() + size_t(h - 1 - y) * row, row * sizeof(T));
-  return out;
+  std::vector<T> tmp(row);
+  for (size_t y = 0, z = size_t(h) - 1; h > 1 && y < z; ++y, --z) {
+    std::copy_n(px->data() + y * row, row, tmp.data());
+    std::copy_n(px->data() + z * row, row, px->data() + y * row);
+    std::copy_n(tmp.data(), row, px->data() + z * row);
+  }
 }
 
 bool attach(gl::Framebuffer* fbo, gl::Renderbuffer* color, gl::Renderbuffer* depth, int w, int h,
@@ -83,7 +91,9 @@ bool OffscreenTarget::createAudit(int width, int height, std::string* err) {
 }
 
 std::vector<float> OffscreenTarget::readRgbaFloat() {
-  return readTopRowFirst<float>(fbo_.id(), width_, height_, GL_FLOAT);
+  std::vector<float> px = readBottomUp<float>(fbo_.id(), width_, height_, GL_FLOAT);
+  turnOver(&px, width_, height_);
+  return px;
 }
 
 std::vector<uint8_t> OffscreenTarget::readRgbaBottomUp() {
@@ -92,11 +102,7 @@ std::vector<uint8_t> OffscreenTarget::readRgbaBottomUp() {
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo_.id());
     glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   }
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_.id());
-  glPixelStorei(GL_PACK_ALIGNMENT, 4);  // RGBA rows are whole multiples of 4 bytes
-  std::vector<uint8_t> out(size_t(width_) * size_t(height_) * 4);
-  glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, out.data());
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+  std::vector<uint8_t> out = readBottomUp<uint8_t>(fbo_.id(), width_, height_, GL_UNSIGNED_BYTE);
   // Over the transparent clear (0, 0, 0, 0) the framebuffer holds colour times alpha (BLEND
   // surfaces, multisample resolve); images are straight alpha. Alpha 0 and 255 are unchanged.
   for (size_t i = 0; i < out.size(); i += 4) {
@@ -109,14 +115,7 @@ std::vector<uint8_t> OffscreenTarget::readRgbaBottomUp() {
 
 std::vector<uint8_t> OffscreenTarget::readRgba() {
   std::vector<uint8_t> px = readRgbaBottomUp();
-  // Top row first, swapped in place.
-  const size_t row = size_t(width_) * 4;
-  std::vector<uint8_t> tmp(row);
-  for (size_t y = 0, z = size_t(height_) - 1; y < z; ++y, --z) {
-    std::memcpy(tmp.data(), px.data() + y * row, row);
-    std::memcpy(px.data() + y * row, px.data() + z * row, row);
-    std::memcpy(px.data() + z * row, tmp.data(), row);
-  }
+  turnOver(&px, width_, height_);
   return px;
 }
 
@@ -143,10 +142,8 @@ std::vector<uint8_t> SupersampledTarget::read() {
 std::vector<uint8_t> downsampleRgba(const std::vector<uint8_t>& px, int width, int height, int f, RowOrder order) {
   if (f <= 1 && order == RowOrder::TopFirst) return px;
   if (f <= 1) {  // the rows turned over, nothing averaged
-    std::vector<uint8_t> out(px.size());
-    const size_t row = size_t(width) * 4;
-    for (int y = 0; y < height; ++y)
-      std::memcpy(out.data() + size_t(y) * row, px.data() + size_t(height - 1 - y) * row, row);
+    std::vector<uint8_t> out = px;
+    turnOver(&out, width, height);
     return out;
   }
   // Tables of each byte's linear value and of alpha / 255, so that no sample divides.
