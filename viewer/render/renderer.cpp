@@ -58,6 +58,40 @@ glm::mat3 cubeLookupMatrix(const glm::dquat& rotation, double rotate_deg) {
   return glm::mat3(glm::transpose(glm::mat3_cast(rotation)) * ry);
 }
 
+// How a texture's levels are written: into storage allocated once for all of them
+// (ARB_texture_storage: immutable, exact), or level by level with the level count set before
+// the first (no extension). Left to itself, Mesa sizes a texture from its first level on a
+// guess of the levels to come and allocates it again when the rest arrive: 50 MB more at the
+// peak for a DamagedHelmet-sized scene (docs/performance.md).
+class LevelWriter {
+ public:
+  // `target`: GL_TEXTURE_2D or GL_TEXTURE_CUBE_MAP, bound; `levels` of a `width` x `height`
+  // level 0, each a halving (rounded down, at least 1) of the one above.
+  LevelWriter(bool storage, GLenum target, int levels, GLenum internal, int width, int height)
+      : storage_(storage), internal_(internal) {
+    if (storage_) glTexStorage2D(target, levels, internal, width, height);
+    else glTexParameteri(target, GL_TEXTURE_MAX_LEVEL, levels - 1);
+  }
+  // Level `level` of `face` (GL_TEXTURE_2D, or a cube face's target).
+  void write(GLenum face, int level, int width, int height, GLenum format, GLenum type, const void* data) const {
+    if (storage_) glTexSubImage2D(face, level, 0, 0, width, height, format, type, data);
+    else glTexImage2D(face, level, GLint(internal_), width, height, 0, format, type, data);
+  }
+
+ private:
+  bool storage_;
+  GLenum internal_;
+};
+
+// Whether `levels` images (level 0 first) form the chain LevelWriter allocates.
+template <class LevelAt>
+bool halvingChain(size_t levels, const LevelAt& at) {
+  for (size_t l = 1; l < levels; ++l)
+    if (at(l).width != std::max(1, at(l - 1).width / 2) || at(l).height != std::max(1, at(l - 1).height / 2))
+      return false;
+  return true;
+}
+
 }  // namespace
 
 unsigned linkProgram(const std::string& vertex_src, const std::string& fragment_src, std::string* err) {
@@ -90,6 +124,7 @@ bool Renderer::init(std::string* err) {
     return false;
   }
   reversed_z_ = GLAD_GL_ARB_clip_control && glClipControl != nullptr;
+  texture_storage_ = GLAD_GL_ARB_texture_storage && glTexStorage2D != nullptr;
   // Cube faces are filtered across their edges.
   glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
   const float quad[] = {-1, -1, 0.999f, 1, -1, 0.999f, -1, 1, 0.999f, 1, 1, 0.999f};
@@ -276,14 +311,15 @@ void Renderer::uploadTexture(TextureJob* job) {
   // The plan's format rule (plan/plan.h), on the level as uploaded.
   const GLenum internal = glInternalFormat(textureFormatFor(img.channels, img.isFloat(), job->plan.srgb));
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  const std::vector<Image>& below = job->levels.below;
   // Uploaded unflipped: texture coordinate (0, 0) is the image's first row.
+  const LevelWriter writer(texture_storage_, GL_TEXTURE_2D, int(below.size()) + 1, internal, img.width, img.height);
   auto upload = [&](int level, const Image& l) {
-    if (l.isFloat())
-      glTexImage2D(GL_TEXTURE_2D, level, GLint(internal), l.width, l.height, 0, format, GL_FLOAT, l.pixelsf.data());
-    else
-      glTexImage2D(GL_TEXTURE_2D, level, GLint(internal), l.width, l.height, 0, format, GL_UNSIGNED_BYTE, l.pixels8.data());
+    writer.write(GL_TEXTURE_2D, level, l.width, l.height, format, l.isFloat() ? GL_FLOAT : GL_UNSIGNED_BYTE,
+                 l.isFloat() ? static_cast<const void*>(l.pixelsf.data()) : l.pixels8.data());
   };
   upload(0, img);
+  for (size_t l = 0; l < below.size(); ++l) upload(int(l + 1), below[l]);
   if (img.first_channel > 0) {
     // Channels the loader kept of an RGB(A) image, put back where the shader reads them
     // (a metallicRoughness map's green and blue); the others read 0, alpha 1.
@@ -299,9 +335,6 @@ void Renderer::uploadTexture(TextureJob* job) {
     const GLint swz[4] = {GL_RED, GL_RED, GL_RED, img.channels == 2 ? GL_GREEN : GL_ONE};
     glTexParameteriv(GL_TEXTURE_2D, GL_TEXTURE_SWIZZLE_RGBA, swz);
   }
-  const std::vector<Image>& below = job->levels.below;
-  for (size_t l = 0; l < below.size(); ++l) upload(int(l + 1), below[l]);
-  if (!below.empty()) glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, GLint(below.size()));
   const Sampler& sampler = job->plan.sampler;
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, sampler.min_filter);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, sampler.mag_filter);
@@ -316,10 +349,18 @@ bool Renderer::uploadEnvironment(const Environment& env, std::string* err) {
   env_cube_ = gl::makeTexture();
   glBindTexture(GL_TEXTURE_CUBE_MAP, env_cube_.id());
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  GLint max_level = 0;
   // Faces go to +X + i in the file's order, top row first, unflipped (conventions.md);
   // their levels are made on the CPU, each face on its own, in linear light, on one thread
-  // per core.
+  // per core. Every face has the full chain of its (square, shared) size; 8-bit faces are
+  // uploaded widened to four channels (uploadLevels).
+  int levels = 1;
+  for (int w = env.faces[0].width; w > 1; w /= 2) ++levels;
+  const bool is_float = env.faces[0].isFloat();
+  bool one_format = true;
+  for (const Image& face : env.faces) one_format = one_format && face.isFloat() == is_float;
+  // (Faces of mixed kinds leave the cube incomplete, as before: each level takes its own format.)
+  const LevelWriter writer(texture_storage_ && one_format, GL_TEXTURE_CUBE_MAP, levels,
+                           is_float ? GL_RGB16F : GL_SRGB8_ALPHA8, env.faces[0].width, env.faces[0].height);
   std::array<UploadLevels, 6> faces;
   const size_t failed = prepareThenUpload(
       6, [&](size_t f) { faces[f] = uploadLevels(env.faces[f], MipFilter::SrgbColor, true); },
@@ -327,15 +368,18 @@ bool Renderer::uploadEnvironment(const Environment& env, std::string* err) {
         const std::vector<Image>& below = faces[f].below;
         for (size_t level = 0; level <= below.size(); ++level) {
           const Image& img = level == 0 ? faces[f].level0(env.faces[f]) : below[level - 1];
-          if (img.isFloat())
-            glTexImage2D(GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f), GLint(level), GL_RGB16F, img.width, img.height, 0,
+          const GLenum face = GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f);
+          if (one_format)
+            writer.write(face, GLint(level), img.width, img.height, img.channels == 4 ? GL_RGBA : GL_RGB,
+                         img.isFloat() ? GL_FLOAT : GL_UNSIGNED_BYTE,
+                         img.isFloat() ? static_cast<const void*>(img.pixelsf.data()) : img.pixels8.data());
+          else if (img.isFloat())
+            glTexImage2D(face, GLint(level), GL_RGB16F, img.width, img.height, 0,
                          img.channels == 4 ? GL_RGBA : GL_RGB, GL_FLOAT, img.pixelsf.data());
           else
-            glTexImage2D(GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f), GLint(level),
-                         img.channels == 4 ? GL_SRGB8_ALPHA8 : GL_SRGB8, img.width, img.height, 0,
+            glTexImage2D(face, GLint(level), img.channels == 4 ? GL_SRGB8_ALPHA8 : GL_SRGB8, img.width, img.height, 0,
                          img.channels == 4 ? GL_RGBA : GL_RGB, GL_UNSIGNED_BYTE, img.pixels8.data());
         }
-        max_level = GLint(below.size());
         faces[f] = UploadLevels();
       },
       nullptr);
@@ -343,7 +387,6 @@ bool Renderer::uploadEnvironment(const Environment& env, std::string* err) {
     *err = "out of memory while making the environment's levels";
     return false;
   }
-  glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAX_LEVEL, max_level);
   glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
   glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   for (GLenum w : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R})
@@ -363,10 +406,13 @@ bool Renderer::uploadRoughEnvironment(const Environment& env, std::string* err) 
   glBindTexture(GL_TEXTURE_CUBE_MAP, env_rough_.id());
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   const int levels = int(env.rough_levels.size());
+  // Every level as RGB16F: a light may mix RGBD (float) and sRGB mips, and a cube map's
+  // levels must share one format to be complete.
+  const Image& top = env.rough_levels[0][0];
+  const bool chain = halvingChain(size_t(levels), [&](size_t l) -> const Image& { return env.rough_levels[l][0]; });
+  const LevelWriter writer(texture_storage_ && chain, GL_TEXTURE_CUBE_MAP, levels, GL_RGB16F, top.width, top.height);
   for (int level = 0; level < levels; ++level)
     for (int f = 0; f < 6; ++f) {
-      // Every level as RGB16F: a light may mix RGBD (float) and sRGB mips, and a cube map's
-      // levels must share one format to be complete.
       const Image& img = env.rough_levels[size_t(level)][size_t(f)];
       std::vector<float> linear;
       if (!img.isFloat()) {
@@ -375,12 +421,11 @@ bool Renderer::uploadRoughEnvironment(const Environment& env, std::string* err) 
           linear[i] = srgbToLinear(img.pixels8[i] / 255.0f);
         }
       }
-      glTexImage2D(GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f), level, GL_RGB16F, img.width, img.height, 0, GL_RGB,
-                   GL_FLOAT, img.isFloat() ? img.pixelsf.data() : linear.data());
+      writer.write(GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f), level, img.width, img.height, GL_RGB, GL_FLOAT,
+                   img.isFloat() ? img.pixelsf.data() : linear.data());
     }
   // Level i is roughness i / (levels - 1): a chain that may stop above 1x1.
   glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_BASE_LEVEL, 0);
-  glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAX_LEVEL, levels - 1);
   glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
   glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   for (GLenum w : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R})

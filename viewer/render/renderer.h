@@ -128,6 +128,7 @@ class Renderer {
   void drawPrimitive(const CameraMatrices& camera, const MeshInstance& inst, const GpuPrimitive& gp);
 
   bool reversed_z_ = false;
+  bool texture_storage_ = false;  // ARB_texture_storage: every texture's levels allocated at once
   RenderSettings settings_;
   const Scene* scene_ = nullptr;
   std::map<ShaderKey, Program> programs_;
