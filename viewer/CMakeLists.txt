@@ -19,11 +19,31 @@ set_target_properties(gp_glad PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # The CPU-only targets are built with GP_NO_GL_HEADERS: viewer/gl/gl.h, the one include of
 # the OpenGL loader, stops their build if one of their files reaches it (and they do not
 # link gp_glad, so glad's own header is not on their path either).
+# The built-in sky and the BRDF table (plan/builtin_sky.h): gp_bake_builtin computes what pbr
+# reads of them once, at build time, and the plan embeds the file (plan/builtin_data.cpp).
+add_library(gp_builtin_sky STATIC plan/builtin_sky.cpp)
+target_include_directories(gp_builtin_sky PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/plan)
+target_compile_options(gp_builtin_sky PRIVATE ${GP_WARNINGS})
+target_link_libraries(gp_builtin_sky PUBLIC gp_loader glm::glm)
+target_compile_definitions(gp_builtin_sky PRIVATE GP_NO_GL_HEADERS)
+add_executable(gp_bake_builtin plan/bake_builtin_main.cpp)
+target_compile_options(gp_bake_builtin PRIVATE ${GP_WARNINGS})
+target_compile_definitions(gp_bake_builtin PRIVATE GP_NO_GL_HEADERS)
+target_link_libraries(gp_bake_builtin PRIVATE gp_builtin_sky)
+set(GP_BUILTIN_BLOB ${CMAKE_CURRENT_BINARY_DIR}/builtin_sky.bin)
+add_custom_command(OUTPUT ${GP_BUILTIN_BLOB} COMMAND gp_bake_builtin ${GP_BUILTIN_BLOB} DEPENDS gp_bake_builtin
+                   COMMENT "Computing the built-in sky's prefiltered levels and irradiance, and the BRDF table")
+add_custom_target(gp_builtin_blob DEPENDS ${GP_BUILTIN_BLOB})
+set_source_files_properties(plan/builtin_data.cpp PROPERTIES COMPILE_DEFINITIONS "GP_BUILTIN_BLOB=\"${GP_BUILTIN_BLOB}\""
+                            OBJECT_DEPENDS ${GP_BUILTIN_BLOB})
+
 foreach(suffix "" "_hooks")
-  add_library(gp_plan${suffix} STATIC plan/settings.cpp plan/plan.cpp plan/environment_prep.cpp plan/levels.cpp plan/camera.cpp)
+  add_library(gp_plan${suffix} STATIC plan/settings.cpp plan/plan.cpp plan/environment_prep.cpp plan/levels.cpp plan/camera.cpp
+    plan/builtin_data.cpp)
   target_include_directories(gp_plan${suffix} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_options(gp_plan${suffix} PRIVATE ${GP_WARNINGS})
-  target_link_libraries(gp_plan${suffix} PUBLIC gp_loader glm::glm)
+  target_link_libraries(gp_plan${suffix} PUBLIC gp_builtin_sky gp_loader glm::glm)
+  add_dependencies(gp_plan${suffix} gp_builtin_blob)
   target_compile_definitions(gp_plan${suffix} PRIVATE GP_NO_GL_HEADERS)
   add_library(gp_render${suffix} STATIC
     render/renderer.cpp render/offscreen.cpp render/window_target.cpp gl/objects.cpp)

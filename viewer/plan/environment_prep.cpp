@@ -20,30 +20,12 @@ double msSince(Clock::time_point t) { return std::chrono::duration<double, std::
 
 constexpr char kBrdfMagic[8] = {'G', 'P', 'B', 'R', 'D', 'F', '1', '\n'};
 constexpr char kShMagic[8] = {'G', 'P', 'S', 'H', '9', 'E', '1', '\n'};
-// Hashed with the faces: a change of the projection's definition renames its cache files.
-constexpr int kShVersion = 1;
 
 std::string brdfCacheFile(const std::string& dir) {
   if (dir.empty()) return "";
   return (fs::path(dir) / ("brdf-table-v2-" + std::to_string(kBrdfTableSize) + "x" + std::to_string(kBrdfTableSize) +
                            "-" + std::to_string(kBrdfTableSamples) + ".bin"))
       .string();
-}
-
-BrdfTable computeBrdfTable() {
-  BrdfTable t;
-  t.size = kBrdfTableSize;
-  t.ab.resize(size_t(t.size) * size_t(t.size) * 2);
-  for (int j = 0; j < t.size; ++j)
-    for (int i = 0; i < t.size; ++i) {
-      glm::dvec2 ab = brdf::splitSumBRDF((i + 0.5) / t.size, (j + 0.5) / t.size, kBrdfTableSamples);
-      // A + B is the directional albedo of a white metal: at most 1. The 512-sample estimate
-      // overshoots by up to about 1 % at grazing n.v for middle roughness; scaled back to 1.
-      if (ab.x + ab.y > 1.0) ab /= ab.x + ab.y;
-      t.ab[(size_t(j) * size_t(t.size) + size_t(i)) * 2] = float(ab.x);
-      t.ab[(size_t(j) * size_t(t.size) + size_t(i)) * 2 + 1] = float(ab.y);
-    }
-  return t;
 }
 
 }  // namespace
@@ -57,11 +39,15 @@ void planLoad(const RenderSettings& s, LoadOptions* lo) {
   lo->env_mips = s.roughness;
 }
 
-const BrdfTable& brdfTable(const std::string& cache_dir, bool* from_cache) {
+const BrdfTable& brdfTable(const std::string& cache_dir, const char** source) {
   static std::once_flag once;
   static BrdfTable table;
-  static bool cached = false;
+  static const char* made = "";
   std::call_once(once, [&] {
+    if (embeddedBrdfTable(&table)) {
+      made = "embedded";
+      return;
+    }
     const std::string file = brdfCacheFile(cache_dir);
     BrdfTable t;
     t.size = kBrdfTableSize;
@@ -73,39 +59,16 @@ const BrdfTable& brdfTable(const std::string& cache_dir, bool* from_cache) {
                  t.ab[i] + t.ab[i + 1] <= 1.0f + 1e-6f;
       if (finite) {
         table = std::move(t);
-        cached = true;
+        made = "cache";
         return;
       }
     }
     table = computeBrdfTable();
+    made = "computed";
     if (!file.empty()) writeCacheFile(file, kBrdfMagic, table.ab.data(), table.ab.size() * sizeof(float));
   });
-  if (from_cache) *from_cache = cached;
+  if (source) *source = made;
   return table;
-}
-
-glm::vec3 builtinSky(glm::vec3 d) { return builtinSkyOf(d); }
-
-std::array<Image, 6> bakeBuiltinEnvironment(int size) {
-  std::array<Image, 6> faces;
-  constexpr int k = 2;  // samples per texel and axis
-  forEachFace([&](int f) {
-    Image& img = faces[size_t(f)] = Image::floats(size, size, 3);
-    for (int y = 0; y < size; ++y)
-      for (int x = 0; x < size; ++x) {
-        glm::vec3 sum(0.0f);
-        for (int j = 0; j < k; ++j)
-          for (int i = 0; i < k; ++i) {
-            const glm::dvec3 c = cubeFaceDirection(f, -1.0 + (x + (i + 0.5) / k) * 2.0 / size,
-                                                   -1.0 + (y + (j + 0.5) / k) * 2.0 / size);
-            // The lookup rule reads world d at GL cube coordinate (-d.x, d.y, d.z).
-            sum += builtinSky(glm::normalize(glm::vec3(float(-c.x), float(c.y), float(c.z))));
-          }
-        sum /= float(k * k);
-        std::memcpy(&img.pixelsf[(size_t(y) * size_t(size) + size_t(x)) * 3], &sum[0], sizeof sum);
-      }
-  });
-  return faces;
 }
 
 void prepareEnvironment(Scene* scene, const RenderSettings& settings, const PrepareOptions& o, PrepareInfo* info) {
@@ -113,14 +76,20 @@ void prepareEnvironment(Scene* scene, const RenderSettings& settings, const Prep
   info->needs = environmentNeeds(*scene, settings);
   const EnvironmentNeeds& n = info->needs;
   if (n.builtin_cube && !scene->environment) {
-    // 128-pixel faces: one texel is about 0.7 degrees at a face's centre, under the sun's
-    // 2.6-degree radius, and the prefilter's level 0 is 128 pixels anyway.
     const auto t = Clock::now();
     Environment env;
     env.source = "the built-in sky";
-    env.faces = bakeBuiltinEnvironment(128);
+    std::array<glm::dvec3, 9> sh;
+    if (embeddedBuiltinSky(&env.rough_levels, &sh)) {
+      // What the faces give (the prefiltered levels and the coefficients) came with the
+      // binary: no faces are made.
+      env.irradiance_sh = sh;
+      info->builtin_embedded = true;
+    } else {
+      env.faces = bakeBuiltinEnvironment(kBuiltinFaceSize);
+      info->builtin_baked = true;
+    }
     scene->environment = std::move(env);
-    info->builtin_baked = true;
     info->prefilter_ms += msSince(t);
   }
   if (n.prefiltered && scene->environment) {
@@ -135,7 +104,7 @@ void prepareEnvironment(Scene* scene, const RenderSettings& settings, const Prep
     Environment& env = *scene->environment;
     const auto t = Clock::now();
     if (env.irradiance_sh) {
-      info->irradiance = "light";
+      info->irradiance = info->builtin_embedded ? "embedded" : "light";
     } else {
       PrefilterOptions key;
       key.face_size = 0;
@@ -172,7 +141,7 @@ void prepareEnvironment(Scene* scene, const RenderSettings& settings, const Prep
   }
   if (n.brdf_table) {
     const auto t = Clock::now();
-    brdfTable(o.cache_dir, &info->brdf_from_cache);
+    brdfTable(o.cache_dir, &info->brdf_source);
     info->brdf_ms = msSince(t);
   }
   if (o.env_cache && scene->environment) o.env_cache->keepPrepared(*scene->environment);

@@ -12,6 +12,7 @@
 
 #include <glm/glm.hpp>
 
+#include "builtin_sky.h"
 #include "environment/prefilter.h"
 #include "loader.h"
 #include "settings.h"
@@ -23,21 +24,11 @@ namespace gp {
 // --roughness (and, decided by the loader, for pbr).
 void planLoad(const RenderSettings& settings, LoadOptions* options);
 
-// The split-sum BRDF table (Karis 2013): kBrdfTableSize x kBrdfTableSize texels of (A, B),
-// row j = roughness (j + 0.5) / size, column i = n.v (i + 0.5) / size, each from
-// brdf::splitSumBRDF with kBrdfTableSamples GGX samples, A + B scaled back to 1 where the
-// estimate overshoots it. The specular light of the pbr model is prefiltered(r) * (F0 A + B).
-constexpr int kBrdfTableSize = 64;
-constexpr int kBrdfTableSamples = 512;
-struct BrdfTable {
-  int size = 0;
-  std::vector<float> ab;  // size * size * 2, row-major, roughness rows
-};
-
-// The process's table: read from `cache_dir` (brdf-table-v2-64x64-512.bin), else computed and
-// written there ("" = no cache); computed once per process either way. `from_cache` says
-// which happened on the first call.
-const BrdfTable& brdfTable(const std::string& cache_dir, bool* from_cache = nullptr);
+// The process's table (computeBrdfTable): the one embedded in the binary, else read from
+// `cache_dir` (brdf-table-v2-64x64-512.bin), else computed and written there ("" = no cache);
+// made once per process. `source` says which happened on the first call: "embedded",
+// "cache" or "computed".
+const BrdfTable& brdfTable(const std::string& cache_dir, const char** source = nullptr);
 
 struct PrepareOptions {
   std::string cache_dir;  // "" = no cache (--no-cache)
@@ -50,45 +41,21 @@ struct PrepareInfo {
   EnvironmentNeeds needs;
   bool prefiltered = false;  // rough levels are there (the light's, the cache's or computed)
   PrefilterInfo prefilter;
-  const char* irradiance = "";  // "light" (irradianceCoefficients), "cache", "projected" or ""
+  // "light" (irradianceCoefficients), "embedded" (the built-in sky's), "cache", "projected" or ""
+  const char* irradiance = "";
   std::string irradiance_cache_file;
-  bool builtin_baked = false;  // the built-in sky was baked into a cube for pbr
-  bool brdf_from_cache = false;
+  bool builtin_embedded = false;  // the built-in sky's levels and coefficients came with the binary
+  bool builtin_baked = false;  // the built-in sky was baked into a cube for pbr (none embedded)
+  const char* brdf_source = "";  // brdfTable's `source`
   double prefilter_ms = 0.0, irradiance_ms = 0.0, brdf_ms = 0.0;
 };
 
 // Fills what environmentNeeds(scene, settings) asks for: scene->environment's rough levels
 // (prefilterEnvironment), its irradiance_sh (the light's coefficients, else the projection of
-// its faces, cached) and the BRDF table; for the built-in sky, a baked cube first
-// (bakeBuiltinEnvironment). Nothing for a scene that needs none of them. Then, with
+// its faces, cached) and the BRDF table; for the built-in sky, what the binary embeds
+// (embeddedBuiltinSky), else a baked cube first (bakeBuiltinEnvironment). Nothing for a scene that needs none of them. Then, with
 // options.env_cache, what it added to a kept environment goes into the cache.
 void prepareEnvironment(Scene* scene, const RenderSettings& settings, const PrepareOptions& options,
                         PrepareInfo* info);
-
-// The built-in analytic sky of preview.frag (builtinEnvironment) on the CPU, as six linear
-// float faces of `size` texels (2 x 2 samples a texel) in GL face slots, such that the lookup
-// rule of conventions.md with an unrotated light returns the sky's world direction.
-std::array<Image, 6> bakeBuiltinEnvironment(int size);
-glm::vec3 builtinSky(glm::vec3 d);  // the shader's function, in float
-
-// preview.frag's builtinEnvironment line for line, in float (builtinSky, the shader's
-// precision) or double (the CPU reference's builtinEnvironmentReference).
-template <class T>
-glm::vec<3, T> builtinSkyOf(const glm::vec<3, T>& d) {
-  using V = glm::vec<3, T>;
-  const T pi = T(3.14159265358979323846);
-  const V zenith(T(0.10), T(0.25), T(0.65)), horizon(T(0.80), T(0.82), T(0.85)), ground(T(0.22), T(0.16), T(0.10));
-  const T y = std::clamp(d.y, T(-1), T(1));
-  V c;
-  if (y >= T(0)) {
-    c = glm::mix(horizon, zenith, std::pow(y, T(0.5)));
-  } else {
-    const T cells = std::floor(std::atan2(d.z, d.x) * T(8) / pi) + std::floor(std::asin(y) * T(8) / pi);
-    const T m = cells - T(2) * std::floor(cells / T(2));  // GLSL mod(cells, 2.0)
-    c = glm::mix(horizon * T(0.5), ground, std::pow(-y, T(0.35))) * (m < T(0.5) ? T(1) : T(0.6));
-  }
-  const T sun = glm::dot(d, glm::normalize(V(T(0.5), T(0.6), T(0.62))));
-  return sun > T(0.9990) ? V(T(4)) : c;
-}
 
 }  // namespace gp

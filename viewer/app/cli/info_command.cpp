@@ -148,7 +148,7 @@ std::string sceneInfoJson(const Scene& scene, const Options& options) {
   j["environment_data"] = {{"irradiance_sh", needs.irradiance_sh},
                            {"brdf_table", needs.brdf_table},
                            {"prefiltered_cube", needs.prefiltered},
-                           {"builtin_sky_baked", needs.builtin_cube}};
+                           {"builtin_sky_cube", needs.builtin_cube}};
   j["background_shader_defines"] = plan.background_pass ? defineList(plan.background_key.defines()) : Json(nullptr);
   j["warnings"] = scene.warnings;
   return j.dump(2);

@@ -681,22 +681,32 @@ class Headless {
     const PrefilterInfo& pi = info.prefilter;
     if (info.prefiltered)
       std::cerr << "gltf-preview: prefiltered environment: "
-                << (info.builtin_baked ? std::string("the built-in sky baked into 128-pixel faces, ") : std::string())
-                << (pi.from_cache ? "read from " + pi.cache_file
-                    : pi.computed ? (pi.cache_file.empty() ? std::string("computed, not cached")
-                                                           : "computed, cached in " + pi.cache_file)
-                                  : std::string("the light's own mips"))
+                << (info.builtin_embedded ? std::string("the built-in sky's, embedded in the binary")
+                    : info.builtin_baked  ? std::string("the built-in sky baked into 128-pixel faces, ")
+                                          : std::string())
+                << (info.builtin_embedded ? std::string()
+                    : pi.from_cache       ? "read from " + pi.cache_file
+                    : pi.computed         ? (pi.cache_file.empty() ? std::string("computed, not cached")
+                                                                   : "computed, cached in " + pi.cache_file)
+                                          : std::string("the light's own mips"))
                 << "\n";
-    if (*info.irradiance)
+    if (*info.irradiance) {
+      const std::string how = info.irradiance;
       std::cerr << "gltf-preview: irradiance coefficients: "
-                << (std::string(info.irradiance) == "light"   ? std::string("the light's irradianceCoefficients")
-                    : std::string(info.irradiance) == "cache" ? "read from " + info.irradiance_cache_file
-                    : info.irradiance_cache_file.empty()      ? std::string("projected from the faces, not cached")
-                                                              : "projected from the faces, cached in " + info.irradiance_cache_file)
+                << (how == "light"                       ? std::string("the light's irradianceCoefficients")
+                    : how == "embedded"                  ? std::string("the built-in sky's, embedded in the binary")
+                    : how == "cache"                     ? "read from " + info.irradiance_cache_file
+                    : info.irradiance_cache_file.empty() ? std::string("projected from the faces, not cached")
+                                                         : "projected from the faces, cached in " + info.irradiance_cache_file)
                 << "\n";
-    if (info.needs.brdf_table)
+    }
+    if (info.needs.brdf_table) {
+      const std::string how = info.brdf_source;
       std::cerr << "gltf-preview: BRDF table " << kBrdfTableSize << "x" << kBrdfTableSize << ", " << kBrdfTableSamples
-                << " samples: " << (info.brdf_from_cache ? "read from the cache" : "computed") << "\n";
+                << " samples: "
+                << (how == "embedded" ? "embedded in the binary" : how == "cache" ? "read from the cache" : "computed")
+                << "\n";
+    }
   }
 
   std::string outputPath(const std::string& input) const {
