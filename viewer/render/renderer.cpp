@@ -300,6 +300,15 @@ void Renderer::prepareTexture(TextureJob* job) const {
   const MipFilter filter = job->plan.srgb ? MipFilter::SrgbColor : job->plan.normal_map ? MipFilter::NormalMap
                                                                                         : MipFilter::Linear;
   job->levels = uploadLevels(img, filter, job->plan.mipmaps);
+  if (job->levels.widened.width > 0) freeTexels(job->plan.image);  // the widened copy is uploaded
+}
+
+void Renderer::freeTexels(int image) const {
+  if (!free_images_ || free_images_ != scene_) return;
+  // Each job has an image of its own (the plan keys textures by image): no other thread reads it.
+  Image& img = free_images_->images[size_t(image)];
+  std::vector<uint8_t>().swap(img.pixels8);
+  std::vector<float>().swap(img.pixelsf);
 }
 
 void Renderer::uploadTexture(TextureJob* job) {
@@ -343,6 +352,7 @@ void Renderer::uploadTexture(TextureJob* job) {
   textures_.emplace(job->plan.image, std::move(tex));
   ++uploads_.textures;
   job->levels = UploadLevels();  // the CPU copies are not kept
+  freeTexels(job->plan.image);
 }
 
 bool Renderer::uploadEnvironment(const Environment& env, std::string* err) {
@@ -603,7 +613,14 @@ bool Renderer::configure(const RenderSettings& settings, std::string* err) {
     }
   std::vector<TextureJob> jobs;  // the plan's textures not uploaded yet
   for (const TexturePlan& t : plan_.textures)
-    if (!textures_.count(t.image)) jobs.push_back({t, {}});
+    if (!textures_.count(t.image)) {
+      const Image& img = scene.images[size_t(t.image)];
+      if (free_images_ == scene_ && img.pixels8.empty() && img.pixelsf.empty()) {
+        *err = "image " + std::to_string(t.image) + " was freed after the first upload (freeImagesOnUpload)";
+        return false;
+      }
+      jobs.push_back({t, {}});
+    }
   // The textures' levels are made on the other cores while this one compiles the variants,
   // then on all of them; each is uploaded here as it is ready.
   bool compiled = true;

@@ -46,6 +46,13 @@ class Renderer {
   // picture is the one a fresh setScene with `settings` draws. False + `err` on failure.
   bool configure(const RenderSettings& settings, std::string* err);
 
+  // For a front end that draws one scene under one set of settings (render, thumbnail): the
+  // next setScene of `scene` frees each image's texels once they are copied into its texture
+  // (or into the four-channel copy that is uploaded), so that the decoded images and their
+  // textures are not all in memory at once (docs/performance.md). configure can then not
+  // upload an image that setScene did not: it fails, saying so.
+  void freeImagesOnUpload(Scene* scene) { free_images_ = scene; }
+
   // What setScene and configure have uploaded since init, counted per object.
   struct Uploads {
     int meshes = 0;  // primitives' geometry (positions, normals, indices)
@@ -123,6 +130,7 @@ class Renderer {
     UploadLevels levels;
   };
   void prepareTexture(TextureJob* job) const;  // CPU only: any thread; may throw std::bad_alloc
+  void freeTexels(int image) const;  // of a scene given to freeImagesOnUpload; else nothing
   void uploadTexture(TextureJob* job);  // GL errors: configure's glGetError
   void drawBackground(const CameraMatrices& camera);
   void drawPrimitive(const CameraMatrices& camera, const MeshInstance& inst, const GpuPrimitive& gp);
@@ -131,6 +139,7 @@ class Renderer {
   bool texture_storage_ = false;  // ARB_texture_storage: every texture's levels allocated at once
   RenderSettings settings_;
   const Scene* scene_ = nullptr;
+  Scene* free_images_ = nullptr;  // freeImagesOnUpload's scene
   std::map<ShaderKey, Program> programs_;
   std::vector<GpuMesh> meshes_;
   std::map<int, gl::Texture> textures_;  // by image index

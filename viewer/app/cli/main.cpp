@@ -631,6 +631,8 @@ class Headless {
       return kGl;
     }
     auto t = Clock::now();
+    // One scene, one set of settings: no image is uploaded twice.
+    renderer_.freeImagesOnUpload(&scene);
     if (!renderer_.setScene(scene, rs, &err)) {
       std::cerr << input << ": " << err << "\n";
       return kGl;
