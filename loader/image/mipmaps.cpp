@@ -3,6 +3,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "image/srgb.h"
 
@@ -58,7 +63,7 @@ using Roles = std::array<Role, 4>;
 
 // One averaged texel back to 8 bits by its channels' roles (a normal renormalised first).
 inline void encodeTexel(float* v, int ch, const Roles& role, const ThresholdEncoder& srgb, uint8_t* o) {
-  if (role[0] == Role::NormalXyz) {
+  if (ch >= 3 && role[0] == Role::NormalXyz) {
     const float len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
     if (len > 1e-6f) {
       v[0] /= len, v[1] /= len, v[2] /= len;
@@ -81,14 +86,14 @@ inline void encodeTexel(float* v, int ch, const Roles& role, const ThresholdEnco
 // plain data; the 2048 x 2048 RGB level measured 26-56 ms against 58-84 ms, and 12-17 ms
 // against 31-34 ms).
 template <int CH>
-void halveEven(const Image& src, const Decode& decode, const Roles& role, Image* dst) {
+void halveEven(const Image& src, const Decode& decode, const Roles& role, Image* dst, int first_column = 0) {
   const size_t row_in = size_t(src.width) * CH, row_out = size_t(dst->width) * CH;
   const ThresholdEncoder& srgb = srgbRoundedEncoder();
   for (int j = 0; j < dst->height; ++j) {
     const uint8_t* p0 = src.pixels8.data() + size_t(2 * j) * row_in;
     const uint8_t* p1 = p0 + row_in;
     uint8_t* o = dst->pixels8.data() + size_t(j) * row_out;
-    for (int i = 0; i < dst->width; ++i) {
+    for (int i = first_column; i < dst->width; ++i) {
       float v[CH];
       const size_t k = size_t(2 * i) * CH;
       for (int c = 0; c < CH; ++c) {
@@ -102,6 +107,95 @@ void halveEven(const Image& src, const Decode& decode, const Roles& role, Image*
       encodeTexel(v, CH, role, srgb, o + size_t(i) * CH);
     }
   }
+}
+
+// The even-sides loop for data averaged in linear form (every role but sRGB colour), four
+// destination texels at a time in SSE2 (x86-64's baseline): the same operations as halveEven
+// in the same order (each decode is the table's own expression, k / 255 or k * (2 / 255) - 1,
+// the four weighted texels added left to right, the normal's length and divisions, the
+// truncating encode), so the same bytes (tests/unit/mipmaps_test.cpp checks them against the
+// general loop); the texels past the last group of four take halveEven. `normal`: the first
+// three channels are NormalXyz, the fourth Plain; else all Plain. Returns false where there is
+// no SSE2 build (then halveEven does it all).
+template <int CH>
+bool halveEvenLinear(const Image& src, bool normal, Image* dst, int* done) {
+#if defined(__SSE2__)
+  static_assert(CH == 1 || CH == 2 || CH == 4);
+  const size_t row_in = size_t(src.width) * CH, row_out = size_t(dst->width) * CH;
+  const int groups = dst->width / 4;
+  const __m128 quarter = _mm_set1_ps(0.25f), k255 = _mm_set1_ps(255.0f), half = _mm_set1_ps(0.5f);
+  const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f), two_255 = _mm_set1_ps(2.0f / 255.0f);
+  const __m128i byte = _mm_set1_epi32(255);
+  // Channel c of the four texels whose bytes start at bit `shift` of each 32-bit lane.
+  auto channel = [&](__m128i lanes, int shift) { return _mm_cvtepi32_ps(_mm_and_si128(_mm_srli_epi32(lanes, shift), byte)); };
+  auto decode = [&](__m128 k, bool xyz) { return xyz ? _mm_sub_ps(_mm_mul_ps(k, two_255), one) : _mm_div_ps(k, k255); };
+  auto encode = [&](__m128 v) {  // encodeUnit: clamp(v * 255 + 0.5, 0, 255), truncated
+    const __m128 x = _mm_min_ps(_mm_max_ps(_mm_add_ps(_mm_mul_ps(v, k255), half), zero), k255);
+    return _mm_cvttps_epi32(x);
+  };
+  for (int j = 0; j < dst->height; ++j) {
+    const uint8_t* rows[2] = {src.pixels8.data() + size_t(2 * j) * row_in, src.pixels8.data() + size_t(2 * j + 1) * row_in};
+    uint8_t* o = dst->pixels8.data() + size_t(j) * row_out;
+    for (int g = 0; g < groups; ++g) {
+      // Per row, the left and right source texels of four destination texels, one texel a
+      // 32-bit lane (CH 2: both in one lane, right in the upper half).
+      __m128i left[2], right[2];
+      for (int r = 0; r < 2; ++r) {
+        const uint8_t* p = rows[r] + size_t(8 * g) * CH;
+        if constexpr (CH == 4) {
+          const __m128 a = _mm_castsi128_ps(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)));
+          const __m128 b = _mm_castsi128_ps(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 16)));
+          left[r] = _mm_castps_si128(_mm_shuffle_ps(a, b, _MM_SHUFFLE(2, 0, 2, 0)));
+          right[r] = _mm_castps_si128(_mm_shuffle_ps(a, b, _MM_SHUFFLE(3, 1, 3, 1)));
+        } else if constexpr (CH == 2) {
+          left[r] = right[r] = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
+        } else {
+          const __m128i w = _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)), _mm_setzero_si128());
+          const __m128 lo = _mm_castsi128_ps(_mm_unpacklo_epi16(w, _mm_setzero_si128()));
+          const __m128 hi = _mm_castsi128_ps(_mm_unpackhi_epi16(w, _mm_setzero_si128()));
+          left[r] = _mm_castps_si128(_mm_shuffle_ps(lo, hi, _MM_SHUFFLE(2, 0, 2, 0)));
+          right[r] = _mm_castps_si128(_mm_shuffle_ps(lo, hi, _MM_SHUFFLE(3, 1, 3, 1)));
+        }
+      }
+      const int right_shift = CH == 2 ? 16 : 0;
+      __m128 v[4];
+      for (int c = 0; c < CH; ++c) {
+        const bool xyz = normal && c < 3;
+        __m128 acc = _mm_mul_ps(quarter, decode(channel(left[0], 8 * c), xyz));
+        acc = _mm_add_ps(acc, _mm_mul_ps(quarter, decode(channel(right[0], right_shift + 8 * c), xyz)));
+        acc = _mm_add_ps(acc, _mm_mul_ps(quarter, decode(channel(left[1], 8 * c), xyz)));
+        acc = _mm_add_ps(acc, _mm_mul_ps(quarter, decode(channel(right[1], right_shift + 8 * c), xyz)));
+        v[c] = acc;
+      }
+      if (normal && CH == 4) {
+        const __m128 len = _mm_sqrt_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(v[0], v[0]), _mm_mul_ps(v[1], v[1])),
+                                                  _mm_mul_ps(v[2], v[2])));
+        const __m128 ok = _mm_cmpgt_ps(len, _mm_set1_ps(1e-6f));
+        for (int c = 0; c < 3; ++c) {
+          const __m128 unit = _mm_div_ps(v[c], len), fallback = c == 2 ? one : zero;
+          v[c] = _mm_or_ps(_mm_and_ps(ok, unit), _mm_andnot_ps(ok, fallback));
+          v[c] = _mm_add_ps(_mm_mul_ps(v[c], half), half);
+        }
+      }
+      // Back to bytes: channel c of texel t at byte t * CH + c.
+      __m128i packed = encode(v[0]);
+      for (int c = 1; c < CH; ++c) packed = _mm_or_si128(packed, _mm_slli_epi32(encode(v[c]), 8 * c));
+      uint8_t* out = o + size_t(4 * g) * CH;
+      if constexpr (CH == 4) {
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(out), packed);
+      } else {
+        alignas(16) uint32_t lanes[4];
+        _mm_store_si128(reinterpret_cast<__m128i*>(lanes), packed);
+        for (int t = 0; t < 4; ++t) std::memcpy(out + t * CH, &lanes[t], CH);
+      }
+    }
+  }
+  *done = 4 * groups;
+  return true;
+#else
+  (void)src, (void)normal, (void)dst, (void)done;
+  return false;
+#endif
 }
 
 }  // namespace
@@ -132,7 +226,24 @@ Image detail::halveImage(const Image& src, MipFilter filter, bool even_fast_path
   const size_t row_in = size_t(src.width) * size_t(ch), row_out = size_t(dst.width) * size_t(ch);
   if (is_float) dst.pixelsf.resize(row_out * size_t(dst.height));
   else dst.pixels8.resize(row_out * size_t(dst.height));
-  // (Normal maps stay on the general loop: the fast one measured slower for them here.)
+  if (even_fast_path && !is_float && src.width % 2 == 0 && src.height % 2 == 0 && role[0] != Role::Srgb &&
+      (ch == 1 || ch == 2 || ch == 4)) {
+    // Linear data and normal maps of one, two or four channels: four texels at a time (SSE2).
+    const bool normal = role[0] == Role::NormalXyz;
+    int done = 0;
+    const bool simd = ch == 1   ? halveEvenLinear<1>(src, normal, &dst, &done)
+                      : ch == 2 ? halveEvenLinear<2>(src, normal, &dst, &done)
+                                : halveEvenLinear<4>(src, normal, &dst, &done);
+    if (simd) {
+      if (done < dst.width) {
+        if (ch == 1) halveEven<1>(src, decode, role, &dst, done);
+        else if (ch == 2) halveEven<2>(src, decode, role, &dst, done);
+        else halveEven<4>(src, decode, role, &dst, done);
+      }
+      return dst;
+    }
+  }
+  // (Normal maps stay on the general loop otherwise: the scalar fast one measured slower for them.)
   if (even_fast_path && !is_float && role[0] != Role::NormalXyz && src.width % 2 == 0 && src.height % 2 == 0) {
     switch (ch) {
       case 1: halveEven<1>(src, decode, role, &dst); return dst;

@@ -99,7 +99,7 @@ TEST(Mipmaps, TheEvenSidesLoopGivesTheGeneralLoopsBytes) {
   int compared = 0;
   for (int ch = 1; ch <= 4; ++ch)
     for (MipFilter f : {MipFilter::SrgbColor, MipFilter::NormalMap, MipFilter::Linear})
-      for (int w : {2, 4, 64, 130, 1, 7})
+      for (int w : {2, 4, 8, 18, 64, 130, 1, 7})
         for (int h : {2, 8, 66, 1, 5}) {
           Image img;
           img.width = w;
@@ -112,7 +112,32 @@ TEST(Mipmaps, TheEvenSidesLoopGivesTheGeneralLoopsBytes) {
           EXPECT_EQ(fast.pixels8, halveImage(img, f).pixels8);
           ++compared;
         }
-  EXPECT_EQ(compared, 4 * 3 * 6 * 5);
+  EXPECT_EQ(compared, 4 * 3 * 8 * 5);
+}
+
+// The four-texels-at-a-time loop (SSE2) on the cases random texels rarely reach: a normal whose
+// average is zero (+Z), one just past the 1e-6 length, every byte value in every channel.
+TEST(Mipmaps, TheFourTexelLoopGivesTheGeneralLoopsBytesOnEdgeCases) {
+  for (int ch : {1, 2, 4})
+    for (MipFilter f : {MipFilter::NormalMap, MipFilter::Linear}) {
+      // 64 x 2: 32 destination texels a row, the source's values a ramp over all 256 bytes
+      // (column x, channel c: (x * 4 + c * 67) mod 256 in row 0, its mirror in row 1), then
+      // pairs that cancel ((0, 255) and (1, 254) in x, y and z).
+      Image img;
+      img.width = 64, img.height = 4, img.channels = ch;
+      img.pixels8.resize(size_t(64 * 4 * ch));
+      for (int y = 0; y < 2; ++y)
+        for (int x = 0; x < 64; ++x)
+          for (int c = 0; c < ch; ++c) {
+            const int v = (x * 4 + c * 67) % 256;
+            img.pixels8[size_t((y * 64 + x) * ch + c)] = uint8_t(y == 0 ? v : 255 - v);
+          }
+      for (int y = 2; y < 4; ++y)
+        for (int x = 0; x < 64; ++x)
+          for (int c = 0; c < ch; ++c) img.pixels8[size_t((y * 64 + x) * ch + c)] = uint8_t(x % 2 == 0 ? x / 2 % 3 : 255 - x / 2 % 3);
+      const Image fast = detail::halveImage(img, f, true), general = detail::halveImage(img, f, false);
+      ASSERT_EQ(fast.pixels8, general.pixels8) << ch << " channels, filter " << int(f);
+    }
 }
 
 // What the renderer uploads: an 8-bit RGB image widened to RGBA with alpha 255, every level
