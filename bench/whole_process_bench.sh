@@ -11,6 +11,12 @@
 #   worksheet_512   render samples/worksheet/worksheet.gltf at 512 x 512, defaults, warm caches
 #   worksheet_cold  the same with an empty Mesa shader cache each run (a first run)
 #   heavy_thumb_256 thumbnail -s 256 of HEAVY_MODEL, warm caches
+#   heavy_thumb_fresh  the same with a cache folder only thumbnails have used (XDG_CACHE_HOME):
+#                   as on a desktop where nothing but the thumbnailer runs the tool, whose
+#                   sandboxed worker writes Mesa's shader cache but not the prefilter cache
+#   heavy_thumb_idle   heavy_thumb_256 after 2 s of idle: this VM hands freed memory back to
+#                   its host within about a second, and a process's first touch of each page
+#                   then costs 1.0-1.7 ms/MB instead of 0.09 (docs/performance.md)
 #   batch_100_j2    thumbnails per second: 100 copies of the samples at 256 x 256, -j 2
 set -euo pipefail
 # shellcheck source=bench/common.sh
@@ -43,12 +49,14 @@ one() {
   local cmd=()
   case $c in
     worksheet_512 | worksheet_cold) cmd=("$bin" render "$src/samples/worksheet/worksheet.gltf" -o "$tmp/w.png") ;;
-    heavy_thumb_256) cmd=("$bin" thumbnail -s 256 "$heavy" "$tmp/h.png") ;;
+    heavy_thumb_256 | heavy_thumb_fresh | heavy_thumb_idle) cmd=("$bin" thumbnail -s 256 "$heavy" "$tmp/h.png") ;;
     batch_100_j2) rm -rf "$tmp/o"; cmd=("$bin" render "$tmp/in" --size 256 --camera auto -j 2 -q --out-dir "$tmp/o") ;;
   esac
   # (one runs in its own subshell: the export ends with it.)
   cold() { [[ $c != worksheet_cold ]] || { rm -rf "$tmp/mesa-cold"; mkdir -p "$tmp/mesa-cold"; export MESA_SHADER_CACHE_DIR="$tmp/mesa-cold"; }; }
   cold
+  [[ $c != heavy_thumb_fresh ]] || export XDG_CACHE_HOME="$tmp/thumb-cache-$(echo "$bin" | md5sum | cut -c1-8)"
+  [[ $c != heavy_thumb_idle ]] || sleep 2
   s=$EPOCHREALTIME
   "${cmd[@]}" >/dev/null 2>&1
   e=$EPOCHREALTIME
@@ -59,10 +67,10 @@ one() {
   if [[ $c == batch_100_j2 ]]; then echo "$(echo "100 / ($e - $s)" | bc -l) $kb"; else echo "$(echo "$e - $s" | bc -l) $kb"; fi
 }
 
-cases=(worksheet_512 worksheet_cold heavy_thumb_256 batch_100_j2)
+cases=(worksheet_512 worksheet_cold heavy_thumb_256 heavy_thumb_fresh heavy_thumb_idle batch_100_j2)
 declare -A t m
 # Warm the caches (page cache, Mesa's shader cache, the prefilter cache) for both binaries.
-for c in worksheet_512 heavy_thumb_256; do one $c "$before" >/dev/null; one $c "$after" >/dev/null; done
+for c in worksheet_512 heavy_thumb_256 heavy_thumb_fresh; do one $c "$before" >/dev/null; one $c "$after" >/dev/null; done
 for ((i = 0; i < runs; i++)); do
   for c in "${cases[@]}"; do
     # Alternate which binary goes first, so that a drift of the shared machine hits both.
