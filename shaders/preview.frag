@@ -33,6 +33,8 @@
 //                                      background colour
 //   METALLIC_ROUGHNESS_MAP, MR_UV1, MR_UV_TRANSFORM      unit 4: blue = metal, green = roughness
 //   OCCLUSION_MAP, OCCLUSION_UV1, OCCLUSION_UV_TRANSFORM unit 5: red, on the indirect light
+//   OCCLUSION_FROM_MR                  (with OCCLUSION_MAP) an ORM texture: the occlusion is the
+//                                      red of the metallicRoughness read, unit 5 unused
 //   EMISSIVE, EMISSIVE_MAP, EMISSIVE_UV1, EMISSIVE_UV_TRANSFORM
 //                                      u_emissive (factor x strength), times unit 6 (sRGB)
 //   VERTEX_COLOR                       COLOR_0 (v_color) multiplies the base colour (pbr only)
@@ -76,7 +78,9 @@ uniform sampler2D u_metallic_roughness_map;  // unit 4
 uniform mat3 u_metallic_roughness_uv_transform;
 #endif
 #ifdef OCCLUSION_MAP
+#ifndef OCCLUSION_FROM_MR
 uniform sampler2D u_occlusion_map;  // unit 5
+#endif
 uniform float u_occlusion_strength;
 #endif
 #ifdef OCCLUSION_UV_TRANSFORM
@@ -169,7 +173,7 @@ vec2 metallicRoughnessUv() {
 }
 #endif
 
-#ifdef OCCLUSION_MAP
+#if defined(OCCLUSION_MAP) && !defined(OCCLUSION_FROM_MR)
 vec2 occlusionUv() {
 #ifdef OCCLUSION_UV1
   vec2 uv = v_texcoord1;
@@ -397,7 +401,12 @@ void main() {
     vec3 diffuse = base.rgb * (1.0 - metallic) * (1.0 - (0.04 * ab.x + ab.y)) * irradiance(n) / 3.14159265358979;
     color = diffuse + specular;
 #ifdef OCCLUSION_MAP
-    color *= 1.0 + u_occlusion_strength * (texture(u_occlusion_map, occlusionUv()).r - 1.0);
+#ifdef OCCLUSION_FROM_MR
+    float occlusion = mr.r;  // the same texel the metallicRoughness read gave
+#else
+    float occlusion = texture(u_occlusion_map, occlusionUv()).r;
+#endif
+    color *= 1.0 + u_occlusion_strength * (occlusion - 1.0);
 #endif
 #ifdef EMISSIVE
     vec3 emissive = u_emissive;

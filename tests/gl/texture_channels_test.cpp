@@ -2,9 +2,12 @@
 // occlusion map keeps red, a metallicRoughness map green and blue, an image both use keeps
 // all three, and the renderer puts the kept channels back where the shader reads them, so
 // the picture is the one the full image gives. A grey metallicRoughness or occlusion image
-// reads as grey in every channel, as glTF viewers expand it.
+// reads as grey in every channel, as glTF viewers expand it. An ORM texture (one image for
+// both maps, read the same way) is read once: the variant has no occlusion sampler and the
+// picture is that of the same texels in two images.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -134,6 +137,52 @@ TEST(TextureChannels, KeptChannelsGiveTheFullImagesPicture) {
 TEST(TextureChannels, GreyMapsReadAsGreyInEveryChannel) {
   ASSERT_TRUE(test::ensureContext());
   expectTheExpandedPicture(kGreyPng, 1, true, 0);
+}
+
+TEST(TextureChannels, AnOrmTextureIsReadOnce) {
+  ASSERT_TRUE(test::ensureContext());
+  const std::string orm =
+      "{\"pbrMetallicRoughness\": {\"metallicRoughnessTexture\": {\"index\": 0}}, \"occlusionTexture\": {\"index\": 0}}";
+  const Scene packed = load(quad(orm, kRgbPng, kRgbPng));
+  const Scene apart = load(quad(kMrOcclusion, kRgbPng, kRgbPng));  // the same texels in two images
+  RenderSettings rs;
+  rs.shading = Shading::Pbr;
+  auto keyOf = [&](const Scene& s) {
+    return primitiveShaderKey(s.meshes[0].primitives[0], &s.materials[0], s.env_kind, rs, true);
+  };
+  const ShaderKey one = keyOf(packed), two = keyOf(apart);
+  ASSERT_TRUE(one.occlusion_map && one.metallic_roughness_map);
+  EXPECT_TRUE(one.occlusion_from_mr);
+  EXPECT_NE(one.defines().find("#define OCCLUSION_FROM_MR"), std::string::npos);
+  EXPECT_FALSE(two.occlusion_from_mr) << "two images are two reads";
+  // A transform on one of the two reads, or another texture coordinate set, is two reads.
+  Scene moved = packed;
+  moved.materials[0].occlusion_texture.has_uv_transform = true;
+  moved.materials[0].occlusion_texture.uv_transform[2][0] = 0.5f;
+  EXPECT_FALSE(keyOf(moved).occlusion_from_mr);
+  // The variant has no occlusion sampler, and the picture is the one of two reads.
+  Renderer r;
+  std::string err;
+  Scene s = packed;
+  PrepareInfo info;
+  prepareEnvironment(&s, rs, PrepareOptions{}, &info);
+  ASSERT_TRUE(r.init(&err) && r.setScene(s, rs, &err)) << err;
+  bool compiled = false;
+  for (const ShaderKey& k : r.compiledKeys())
+    if (k.occlusion_from_mr) {
+      compiled = true;
+      const std::vector<std::string> u = r.activeUniforms(k);
+      EXPECT_EQ(std::find(u.begin(), u.end(), "u_occlusion_map"), u.end());
+      EXPECT_NE(std::find(u.begin(), u.end(), "u_occlusion_strength"), u.end());
+    }
+  EXPECT_TRUE(compiled);
+  glFinish();
+  const test::Pixels a = draw(packed), b = draw(apart);
+  EXPECT_EQ(a.rgba, b.rgba);
+  // And occlusion matters in this picture: without it, another one.
+  Scene none = packed;
+  none.materials[0].occlusion_texture = TextureRef();
+  EXPECT_NE(draw(none).rgba, a.rgba);
 }
 
 }  // namespace

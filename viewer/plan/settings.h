@@ -93,6 +93,9 @@ struct ShaderKey {
   bool occlusion_map = false;  // OCCLUSION_MAP (unit 5; strength != 0)
   bool occlusion_uv1 = false;  // OCCLUSION_UV1
   bool occlusion_uv_transform = false;  // OCCLUSION_UV_TRANSFORM
+  // OCCLUSION_FROM_MR: the occlusion map is the metallicRoughness map's image read the same
+  // way (an ORM texture, glTF's packing): its red comes from that one read, no second one.
+  bool occlusion_from_mr = false;
   bool emissive = false;  // EMISSIVE: factor x strength is not black
   bool emissive_map = false;  // EMISSIVE_MAP (unit 6)
   bool emissive_uv1 = false;  // EMISSIVE_UV1

@@ -767,7 +767,7 @@ void Renderer::drawPbrUniforms(const Program& p, const GpuPrimitive& gp, const M
   };
   if (!mat) return;
   bind(gp.key.metallic_roughness_map, GL_TEXTURE4, mat->metallic_roughness_texture, p.u_metallic_roughness_uv_transform);
-  bind(gp.key.occlusion_map, GL_TEXTURE5, mat->occlusion_texture, p.u_occlusion_uv_transform);
+  bind(gp.key.occlusion_map && !gp.key.occlusion_from_mr, GL_TEXTURE5, mat->occlusion_texture, p.u_occlusion_uv_transform);
   bind(gp.key.emissive_map, GL_TEXTURE6, mat->emissive_texture, p.u_emissive_uv_transform);
   if (p.u_occlusion_strength >= 0) glUniform1f(p.u_occlusion_strength, mat->occlusion_strength);
   if (p.u_emissive >= 0) {
