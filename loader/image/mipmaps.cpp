@@ -226,31 +226,24 @@ Image detail::halveImage(const Image& src, MipFilter filter, bool even_fast_path
   const size_t row_in = size_t(src.width) * size_t(ch), row_out = size_t(dst.width) * size_t(ch);
   if (is_float) dst.pixelsf.resize(row_out * size_t(dst.height));
   else dst.pixels8.resize(row_out * size_t(dst.height));
-  if (even_fast_path && !is_float && src.width % 2 == 0 && src.height % 2 == 0 && role[0] != Role::Srgb &&
-      (ch == 1 || ch == 2 || ch == 4)) {
-    // Linear data and normal maps of one, two or four channels: four texels at a time (SSE2).
-    const bool normal = role[0] == Role::NormalXyz;
+  if (even_fast_path && !is_float && src.width % 2 == 0 && src.height % 2 == 0) {
+    // Linear data and normal maps of one, two or four channels: four texels at a time (SSE2),
+    // the columns past the last group of four by halveEven.
+    const bool normal = role[0] == Role::NormalXyz, linear = role[0] != Role::Srgb;
     int done = 0;
-    const bool simd = ch == 1   ? halveEvenLinear<1>(src, normal, &dst, &done)
-                      : ch == 2 ? halveEvenLinear<2>(src, normal, &dst, &done)
-                                : halveEvenLinear<4>(src, normal, &dst, &done);
-    if (simd) {
-      if (done < dst.width) {
-        if (ch == 1) halveEven<1>(src, decode, role, &dst, done);
-        else if (ch == 2) halveEven<2>(src, decode, role, &dst, done);
-        else halveEven<4>(src, decode, role, &dst, done);
+    const bool simd = linear && (ch == 1   ? halveEvenLinear<1>(src, normal, &dst, &done)
+                                 : ch == 2 ? halveEvenLinear<2>(src, normal, &dst, &done)
+                                 : ch == 4 ? halveEvenLinear<4>(src, normal, &dst, &done)
+                                           : false);
+    // Without it normal maps stay on the general loop: the scalar even loop measured slower for them.
+    if (simd || !normal) {
+      switch (ch) {
+        case 1: halveEven<1>(src, decode, role, &dst, done); return dst;
+        case 2: halveEven<2>(src, decode, role, &dst, done); return dst;
+        case 3: halveEven<3>(src, decode, role, &dst, done); return dst;
+        case 4: halveEven<4>(src, decode, role, &dst, done); return dst;
+        default: break;
       }
-      return dst;
-    }
-  }
-  // (Normal maps stay on the general loop otherwise: the scalar fast one measured slower for them.)
-  if (even_fast_path && !is_float && role[0] != Role::NormalXyz && src.width % 2 == 0 && src.height % 2 == 0) {
-    switch (ch) {
-      case 1: halveEven<1>(src, decode, role, &dst); return dst;
-      case 2: halveEven<2>(src, decode, role, &dst); return dst;
-      case 3: halveEven<3>(src, decode, role, &dst); return dst;
-      case 4: halveEven<4>(src, decode, role, &dst); return dst;
-      default: break;
     }
   }
   std::vector<float> line(row_in), acc(row_out);

@@ -54,7 +54,6 @@ glm::vec<3, T> builtinSkyOf(const glm::vec<3, T>& d) {
   return sun > T(0.9990) ? V(T(4)) : c;
 }
 
-
 // The built-in sky's cube for pbr: 128-pixel faces. One texel is about 0.7 degrees at a
 // face's centre, under the sun's 2.6-degree radius, and the prefilter's level 0 is 128 pixels
 // anyway.

@@ -47,9 +47,11 @@ ShaderKey shaderKeyFor(const Primitive& prim, const Material* mat, EnvKind env, 
     k.occlusion_map = mat && mat->occlusion_strength != 0.0f && usable(mat->occlusion_texture);
     k.occlusion_uv1 = k.occlusion_map && mat->occlusion_texture.texcoord == 1;
     k.occlusion_uv_transform = k.occlusion_map && mat->occlusion_texture.has_uv_transform;
-    const TextureRef &o = mat ? mat->occlusion_texture : TextureRef(), &m = mat ? mat->metallic_roughness_texture : TextureRef();
-    k.occlusion_from_mr = k.occlusion_map && k.metallic_roughness_map && o.image == m.image && o.texcoord == m.texcoord &&
-                          o.has_uv_transform == m.has_uv_transform && (!o.has_uv_transform || o.uv_transform == m.uv_transform);
+    if (k.occlusion_map && k.metallic_roughness_map) {  // both imply a material
+      const TextureRef &o = mat->occlusion_texture, &m = mat->metallic_roughness_texture;
+      k.occlusion_from_mr = o.image == m.image && o.texcoord == m.texcoord && o.has_uv_transform == m.has_uv_transform &&
+                            (!o.has_uv_transform || o.uv_transform == m.uv_transform);
+    }
     if (k.occlusion_from_mr) k.occlusion_uv1 = k.occlusion_uv_transform = false;  // the metallicRoughness read's
     const glm::vec3 e = mat ? mat->emissive_factor * mat->emissive_strength : glm::vec3(0.0f);
     k.emissive = e.x > 0.0f || e.y > 0.0f || e.z > 0.0f;

@@ -681,16 +681,15 @@ class Headless {
       timings_.add("prefilter", info.prefilter_ms + info.irradiance_ms + info.brdf_ms);
     if (o_.verbosity < 2) return;
     const PrefilterInfo& pi = info.prefilter;
-    if (info.prefiltered)
+    if (info.prefiltered && info.builtin_embedded)
+      std::cerr << "gltf-preview: prefiltered environment: the built-in sky's, embedded in the binary\n";
+    else if (info.prefiltered)
       std::cerr << "gltf-preview: prefiltered environment: "
-                << (info.builtin_embedded ? std::string("the built-in sky's, embedded in the binary")
-                    : info.builtin_baked  ? std::string("the built-in sky baked into 128-pixel faces, ")
-                                          : std::string())
-                << (info.builtin_embedded ? std::string()
-                    : pi.from_cache       ? "read from " + pi.cache_file
-                    : pi.computed         ? (pi.cache_file.empty() ? std::string("computed, not cached")
-                                                                   : "computed, cached in " + pi.cache_file)
-                                          : std::string("the light's own mips"))
+                << (info.builtin_baked ? std::string("the built-in sky baked into 128-pixel faces, ") : std::string())
+                << (pi.from_cache ? "read from " + pi.cache_file
+                    : pi.computed ? (pi.cache_file.empty() ? std::string("computed, not cached")
+                                                           : "computed, cached in " + pi.cache_file)
+                                  : std::string("the light's own mips"))
                 << "\n";
     if (*info.irradiance) {
       const std::string how = info.irradiance;
