@@ -81,6 +81,30 @@ TEST(Levels, ReducedNormalMapRendersWithinTheBaselineTolerance) {
   EXPECT_GT(overPercent(a, c), 0.1);
 }
 
+// pbr's textures are bounded as the worksheet's are: the worksheet's normal map moved to each
+// of metallicRoughness, occlusion and emissive in turn gets the level it had as a normal map
+// (whose render at that level the test above holds to the baseline tolerance).
+TEST(Levels, PbrTexturesAreBoundedLikeTheNormalMap) {
+  const Scene full = load(nullptr);
+  ASSERT_FALSE(full.materials.empty());
+  const TextureRef normal = full.materials[0].normal_texture;
+  ASSERT_TRUE(normal.present());
+  const int bound = levelsFor(full)[size_t(normal.image)];
+  ASSERT_GE(bound, 1);
+  auto moved = [&](TextureRef Material::*slot) {
+    Scene s = full;
+    for (Material& m : s.materials) {
+      m.normal_texture = TextureRef{};
+      m.base_color_texture = TextureRef{};
+      m.*slot = normal;
+    }
+    return s;
+  };
+  for (TextureRef Material::*slot :
+       {&Material::metallic_roughness_texture, &Material::occlusion_texture, &Material::emissive_texture})
+    EXPECT_EQ(levelsFor(moved(slot))[size_t(normal.image)], bound);
+}
+
 TEST(Levels, LevelZeroWhereTheBoundDoesNotHold) {
   Scene scene = load(nullptr);
   // A sampler without mipmaps reads level 0 whatever the distance.

@@ -42,7 +42,10 @@ std::vector<int> finestUsefulLevels(const Scene& scene, const std::vector<LevelV
     for (const Primitive& prim : scene.meshes[size_t(inst.mesh)].primitives) {
       if (prim.material < 0 || size_t(prim.material) >= scene.materials.size()) continue;
       const Material& mat = scene.materials[size_t(prim.material)];
-      for (const TextureRef* ref : {&mat.base_color_texture, &mat.normal_texture}) {
+      // Every texture a material may read, pbr's among them (an image the chosen shading
+      // leaves unread is not decoded at all, so bounding it too changes nothing there).
+      for (const TextureRef* ref : {&mat.base_color_texture, &mat.normal_texture, &mat.metallic_roughness_texture,
+                                    &mat.occlusion_texture, &mat.emissive_texture}) {
         if (!ref->present() || size_t(ref->image) >= n) continue;
         const std::vector<glm::vec2>& uv = ref->texcoord == 1 ? prim.texcoords1 : prim.texcoords0;
         if (uv.size() != prim.positions.size()) continue;  // that set is absent: never sampled
