@@ -8,6 +8,7 @@
 #include <cstring>
 #include <fstream>
 #include <memory>
+#include <new>
 
 namespace gp {
 
@@ -37,13 +38,32 @@ bool oiioDecode(const std::vector<uint8_t>& bytes, const char* ext, const std::s
   img.channels = channels;
   const size_t count = size_t(spec.width) * size_t(spec.height) * size_t(channels);
   const bool hdr = std::strcmp(ext, "hdr") == 0 || std::strcmp(ext, "exr") == 0;
-  bool ok;
-  if (hdr) {
-    img.pixelsf.assign(count, 0.0f);
-    ok = input->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, img.pixelsf.data());
-  } else {
-    img.pixels8.assign(count, 0);
-    ok = input->read_image(0, 0, 0, channels, OIIO::TypeDesc::UINT8, img.pixels8.data());
+  const OIIO::TypeDesc type = hdr ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8;
+  bool ok = true;
+  try {
+    void* data;
+    if (hdr) {
+      img.pixelsf.assign(count, 0.0f);
+      data = img.pixelsf.data();
+    } else {
+      img.pixels8.assign(count, 0);
+      data = img.pixels8.data();
+    }
+    if (spec.tile_width > 0) {
+      ok = input->read_image(0, 0, 0, channels, type, data);
+    } else {
+      // A scanline file row by row: read_image converts through a buffer of at least 256
+      // rows whatever the height (OpenImageIO's read_chunk), so that a 60-byte Radiance HDR
+      // claiming one row of 67 million pixels asked for 206 GB and ended the process with an
+      // uncaught std::bad_alloc (a fuzz finding, docs/fuzzing.md). One row is the most
+      // read_scanline holds besides the image itself.
+      const size_t row = size_t(spec.width) * size_t(channels) * type.size();
+      for (int y = 0; ok && y < spec.height; ++y)
+        ok = input->read_scanline(spec.y + y, 0, type, static_cast<char*>(data) + size_t(y) * row);
+    }
+  } catch (const std::bad_alloc&) {
+    *err = namedMessage(what, std::string("cannot decode the ") + ext + " image (out of memory)");
+    return false;
   }
   if (!ok) {
     *err = namedMessage(what, std::string("cannot decode the ") + ext + " image (" + input->geterror() + ")");

@@ -231,6 +231,23 @@ TEST(ImageDecoders, AChunkThatClaimsGigabytesIsSkippedNotAllocated) {
   }
 }
 
+// Found by fuzz_image: a 54-byte Radiance HDR claiming one row of 844 244 pixels (within the
+// pixels limit: a 10 MB image). OpenImageIO's read_image converted it through a buffer of 256
+// such rows, 2.6 GB; one claiming 67 million pixels asked for 206 GB and ended the process
+// with an uncaught std::bad_alloc. Now the rows are read one by one, and the address space
+// grows by the image and one row, not by the claim times 256.
+TEST(ImageDecoders, AWideHdrRowIsReadWithoutAHugeBuffer) {
+  const auto bytes = bytesOf(fs::path(GP_SOURCE_DIR) / "tests/data/hostile/fuzz_hdr_wide_row.hdr");
+  ImageProbe probe;
+  std::string err;
+  ASSERT_TRUE(probeImage(bytes, "images[0]", &probe, &err)) << err;  // also opens the module first
+  ASSERT_EQ(probe.width, 844244);
+  ASSERT_EQ(probe.height, 1);
+  const uint64_t before = procStatusKib("VmSize:");
+  expectFailsCleanly(bytes, "a row of 844 244 pixels", "Read error reading pixels on scanline 0");
+  EXPECT_LT(procStatusKib("VmPeak:"), before + (256u << 10)) << "KiB; OpenImageIO sized 256 rows";
+}
+
 TEST(ImageDecoders, AncillaryChunksThePixelsDoNotNeedChangeNothing) {
   // A text chunk, a compressed text chunk, an sRGB and a gAMA chunk, all well formed:
   // the pixels are the seed's.
