@@ -4,7 +4,8 @@ small inputs, a few hundred bytes to a few KB each, so that libFuzzer runs fast 
 
 image/   PNG in every colour type and bit depth (palette, tRNS, 16 bits, Adam7), JPEG
          (baseline, progressive, grey, 4:2:0, restart markers) through libjpeg-turbo, and
-         Radiance HDR (flat and run-length encoded).
+         Radiance HDR (flat and run-length encoded), OpenEXR (scanline uncompressed and
+         ZIPS, tiled uncompressed; written here after the OpenEXR file layout).
 loader/  one-triangle assets that reach every layer: data: buffers, GLB with BIN images,
          external .bin/.png files, textures, cameras, an EXT_lights_image_based light.
 container/ the loader seeds and GLB headers with odd chunk layouts.
@@ -146,6 +147,48 @@ def write_hdrs():
             rows += bytes((128 + 8,)) + comp[:1] + bytes((8,)) + comp[8:16]
     out('image', 'rle.hdr', b'#?RGBE\nFORMAT=32-bit_rle_rgbe\n\n-Y 2 +X %d\n' % w + rows)
 
+# ---- OpenEXR (single part, half RGB; all three decode to the same 8 x 4 pixels) ---------
+def exr_attr(name, kind, value): return name + b'\0' + kind + b'\0' + struct.pack('<i', len(value)) + value
+
+def exr_header(w, h, compression, tiles=None):
+    chlist = b''.join(c + b'\0' + struct.pack('<iB3xii', 1, 0, 1, 1) for c in (b'B', b'G', b'R')) + b'\0'
+    box = struct.pack('<iiii', 0, 0, w - 1, h - 1)
+    attrs = [exr_attr(b'channels', b'chlist', chlist), exr_attr(b'compression', b'compression', bytes((compression,))),
+             exr_attr(b'dataWindow', b'box2i', box), exr_attr(b'displayWindow', b'box2i', box),
+             exr_attr(b'lineOrder', b'lineOrder', b'\0'), exr_attr(b'pixelAspectRatio', b'float', f32(1.0)),
+             exr_attr(b'screenWindowCenter', b'v2f', f32(0.0, 0.0)), exr_attr(b'screenWindowWidth', b'float', f32(1.0))]
+    if tiles: attrs.append(exr_attr(b'tiles', b'tiledesc', struct.pack('<IIB', tiles[0], tiles[1], 0)))
+    return b'\x76\x2f\x31\x01' + struct.pack('<I', 2 | (0x200 if tiles else 0)) + b''.join(sorted(attrs)) + b'\0'
+
+def exr_value(c, x, y): return 0.1 * (c + 1) + 0.05 * x + 0.2 * y
+
+def exr_zip(raw):
+    # OpenEXR's ZIP: the bytes split into even and odd halves, delta-predicted, then zlib.
+    t = raw[0::2] + raw[1::2]
+    return zlib.compress(bytes([t[0]] + [(t[i] - t[i - 1] + 128 + 256) & 255 for i in range(1, len(t))]), 9)
+
+def exr_file(head, blocks):
+    at, offsets = len(head) + 8 * len(blocks), []
+    for b in blocks:
+        offsets.append(at)
+        at += len(b)
+    return head + struct.pack('<%dQ' % len(blocks), *offsets) + b''.join(blocks)
+
+def write_exrs():
+    w, h = 8, 4
+    for name, compression in (('scanline_none.exr', 0), ('scanline_zips.exr', 2)):
+        blocks = []
+        for y in range(h):  # a block is one scanline: each channel's row of halves in turn
+            data = b''.join(struct.pack('<%de' % w, *[exr_value(c, x, y) for x in range(w)]) for c in range(3))
+            if compression == 2: data = exr_zip(data)
+            blocks.append(struct.pack('<ii', y, len(data)) + data)
+        out('image', name, exr_file(exr_header(w, h, compression), blocks))
+    blocks = []
+    for tx in range(2):  # 4 x 4 tiles, one level
+        data = b''.join(struct.pack('<4e', *[exr_value(c, 4 * tx + x, y) for x in range(4)]) for y in range(h) for c in range(3))
+        blocks.append(struct.pack('<iiiii', tx, 0, 0, 0, len(data)) + data)
+    out('image', 'tiled_none.exr', exr_file(exr_header(w, h, 0, tiles=(4, 4)), blocks))
+
 # ---- glTF ----------------------------------------------------------------------------
 def f32(*v): return struct.pack('<%df' % len(v), *v)
 BIN = f32(0, 0, 0, 1, 0, 0, 0, 1, 0) + f32(0, 0, 1, 0, 0, 1, 0, 0, 1) + f32(0, 0, 1, 0, 0, 1) + \
@@ -249,6 +292,7 @@ if __name__ == '__main__':
     write_pngs()
     jpeg = write_jpegs()
     write_hdrs()
+    write_exrs()
     os.makedirs(os.path.join(SEEDS, 'container'), exist_ok=True)
     write_gltf(jpeg)
     for kind in ('container', 'loader', 'image'):

@@ -50,7 +50,7 @@ for h in "${harnesses[@]}"; do
   case "$h" in
     image) dict=$src/fuzz/dict/image.dict
        # The hostile images of tests/data/hostile (earlier findings among them) as well.
-       find "$src/tests/data/hostile" -type f -size -20k \( -name '*.png' -o -name '*.jpg' -o -name '*.hdr' -o -name '*.webp' \) \
+       find "$src/tests/data/hostile" -type f -size -20k \( -name '*.png' -o -name '*.jpg' -o -name '*.hdr' -o -name '*.exr' -o -name '*.webp' \) \
          ! -name '*_slow_*' | while read -r f; do cp "$f" "$dir/extra/$(basename "$f")"; done ;;
     *) dict=$src/fuzz/dict/gltf.dict
        find "$src/tests/data" /usr/share/assimp/models/glTF2 -type f -size -20k \( -name '*.gltf' -o -name '*.glb' \) \

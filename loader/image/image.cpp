@@ -5,6 +5,7 @@
 
 #include <cerrno>
 #include <cstdio>
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -99,6 +100,51 @@ const OiioApi* heavy(const std::string& what, std::string* err) {
   if (!api) *err = namedMessage(what, *err);
   return api;
 }
+
+// OpenEXR reads each header attribute's claimed size before the bytes it sizes: one unknown
+// attribute claiming 2 GB in a 280-byte file was a 2 GB allocation inside the probe (a fuzz
+// finding, docs/fuzzing.md). The header walk here (every part's attributes: name, type, a
+// 32-bit size, the value) refuses a size past the end of the file before OpenImageIO sees the
+// bytes; what else is wrong with a header is OpenEXR's to say.
+bool exrClaimsFit(const std::vector<uint8_t>& b, std::string* reason) {
+  const size_t n = b.size();
+  if (n < 8) return true;
+  const uint32_t version = uint32_t(b[4]) | uint32_t(b[5]) << 8 | uint32_t(b[6]) << 16 | uint32_t(b[7]) << 24;
+  const bool multipart = (version & 0x1000u) != 0;
+  size_t pos = 8;
+  // A NUL-terminated string of at most 255 characters at `pos`; false where none ends there.
+  auto str = [&](std::string* out) {
+    for (size_t k = pos; k < n && k < pos + 256; ++k)
+      if (b[k] == 0) {
+        out->assign(reinterpret_cast<const char*>(b.data() + pos), k - pos);
+        pos = k + 1;
+        return true;
+      }
+    return false;
+  };
+  auto le32 = [&](size_t at) {
+    return uint32_t(b[at]) | uint32_t(b[at + 1]) << 8 | uint32_t(b[at + 2]) << 16 | uint32_t(b[at + 3]) << 24;
+  };
+  for (;;) {  // each header (one, or a multi-part file's until an empty one)
+    if (multipart && pos < n && b[pos] == 0) return true;
+    for (;;) {  // each attribute, until the header's terminating NUL
+      std::string name, type;
+      if (!str(&name)) return true;
+      if (name.empty()) break;
+      if (!str(&type) || n - pos < 4) return true;
+      const int32_t size = int32_t(le32(pos));
+      pos += 4;
+      if (size < 0 || size_t(size) > n - pos) {
+        for (char& c : name)
+          if (c < 0x20 || c > 0x7e) c = '?';  // the message stays one printable line
+        *reason = "header attribute '" + name + "' claims " + std::to_string(size) + " bytes, past the end of the file";
+        return false;
+      }
+      pos += size_t(size);
+    }
+    if (!multipart) return true;
+  }
+}
 }  // namespace
 
 bool decodeImage(const std::vector<uint8_t>& bytes, const std::string& what, Image* out, std::string* err,
@@ -110,6 +156,11 @@ bool decodeImage(const std::vector<uint8_t>& bytes, const std::string& what, Ima
   }
   if (webp(ext)) return webpDecode(bytes, what, out, err, max_pixels);
   if (!light(ext)) {
+    std::string reason;
+    if (std::strcmp(ext, "exr") == 0 && !exrClaimsFit(bytes, &reason)) {
+      *err = namedMessage(what, "cannot decode the exr image (" + reason + ")");
+      return false;
+    }
     // The module's decode allocates from the header: check the limit on the header first.
     const OiioApi* api = heavy(what, err);
     ImageProbe probe;
@@ -164,6 +215,11 @@ bool probeImage(const std::vector<uint8_t>& bytes, const std::string& what, Imag
   }
   if (webp(ext)) return webpProbe(bytes, what, out, err);
   if (!light(ext)) {
+    std::string reason;
+    if (std::strcmp(ext, "exr") == 0 && !exrClaimsFit(bytes, &reason)) {
+      *err = namedMessage(what, "cannot read the header of the exr image (" + reason + ")");
+      return false;
+    }
     const OiioApi* api = heavy(what, err);
     return api && api->probe(bytes, ext, what, out, err);
   }

@@ -5,22 +5,64 @@
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
 
+#include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <memory>
 #include <new>
 
 namespace gp {
+namespace {
+
+// The file's bytes for OpenImageIO's readers. Not OIIO::Filesystem::IOMemReader: its pread
+// in 2.4 clamps a read with `size - offset` in unsigned arithmetic, so a read at an offset
+// past the end (an EXR offset table pointing outside the file, a fuzz finding,
+// docs/fuzzing.md) copied from beyond the buffer. Here every read is bounded by the bytes.
+class BoundedReader final : public OIIO::Filesystem::IOProxy {
+ public:
+  BoundedReader(const uint8_t* data, size_t size) : IOProxy("", Read), data_(data), size_(size) {}
+  const char* proxytype() const override { return "gltf-preview bounded reader"; }
+  size_t read(void* buf, size_t n) override {
+    const size_t got = pread(buf, n, m_pos);
+    m_pos += int64_t(got);
+    return got;
+  }
+  size_t pread(void* buf, size_t n, int64_t offset) override {
+    if (!buf || offset < 0 || uint64_t(offset) >= size_) return 0;
+    n = std::min(n, size_ - size_t(offset));
+    std::memcpy(buf, data_ + offset, n);
+    return n;
+  }
+  size_t write(const void*, size_t) override { return 0; }
+  size_t pwrite(const void*, size_t, int64_t) override { return 0; }
+  size_t size() const override { return size_; }
+
+ private:
+  const uint8_t* data_;
+  size_t size_;
+};
+
+// The proxy for `ext`'s reader: the bounded one for the formats the product sends here
+// (image.cpp: Radiance HDR and EXR). OpenImageIO's JPEG reader, which only tests reach (the
+// cross-check of the project's own decoders), does not read through a proxy of another type,
+// so the others keep IOMemReader.
+std::unique_ptr<OIIO::Filesystem::IOProxy> readerFor(const char* ext, const std::vector<uint8_t>& bytes) {
+  if (std::strcmp(ext, "hdr") == 0 || std::strcmp(ext, "exr") == 0)
+    return std::make_unique<BoundedReader>(bytes.data(), bytes.size());
+  return std::make_unique<OIIO::Filesystem::IOMemReader>(bytes.data(), bytes.size());
+}
+
+}  // namespace
 
 bool oiioDecode(const std::vector<uint8_t>& bytes, const char* ext, const std::string& what, Image* out,
                 std::string* err) {
-  OIIO::Filesystem::IOMemReader proxy(bytes.data(), bytes.size());
+  const std::unique_ptr<OIIO::Filesystem::IOProxy> proxy = readerFor(ext, bytes);
   OIIO::ImageSpec config;
   config.attribute("oiio:UnassociatedAlpha", 1);
   const std::string name = std::string("image.") + ext;
   auto input = OIIO::ImageInput::create(ext, false, &config);
   OIIO::ImageSpec opened;
-  if (!input || !input->set_ioproxy(&proxy) || !input->open(name, opened, config)) {
+  if (!input || !input->set_ioproxy(proxy.get()) || !input->open(name, opened, config)) {
     *err = namedMessage(what, std::string("cannot decode the ") + ext + " image (" + OIIO::geterror() + ")");
     return false;
   }
@@ -77,11 +119,11 @@ bool oiioDecode(const std::vector<uint8_t>& bytes, const char* ext, const std::s
 bool oiioProbe(const std::vector<uint8_t>& bytes, const char* ext, const std::string& what, ImageProbe* out,
                std::string* err) {
   // open() reads the header only; no pixel is decoded here.
-  OIIO::Filesystem::IOMemReader proxy(bytes.data(), bytes.size());
+  const std::unique_ptr<OIIO::Filesystem::IOProxy> proxy = readerFor(ext, bytes);
   OIIO::ImageSpec config;
   auto input = OIIO::ImageInput::create(ext, false, &config);
   OIIO::ImageSpec opened;
-  if (!input || !input->set_ioproxy(&proxy) || !input->open(std::string("image.") + ext, opened, config)) {
+  if (!input || !input->set_ioproxy(proxy.get()) || !input->open(std::string("image.") + ext, opened, config)) {
     *err = namedMessage(what, std::string("cannot read the header of the ") + ext + " image (" + OIIO::geterror() + ")");
     return false;
   }

@@ -248,6 +248,43 @@ TEST(ImageDecoders, AWideHdrRowIsReadWithoutAHugeBuffer) {
   EXPECT_LT(procStatusKib("VmPeak:"), before + (256u << 10)) << "KiB; OpenImageIO sized 256 rows";
 }
 
+// Found by fuzz_image with EXR seeds: a 281-byte OpenEXR file one of whose header attributes
+// claims 1.6 GB; OpenEXR allocated the claim inside the header probe before reading it. The
+// header's claims are now checked against the file's length before OpenImageIO sees the bytes
+// (the module is not even opened for it), and a well-formed EXR still decodes.
+TEST(ImageDecoders, AnExrAttributeThatClaimsGigabytesIsRefusedFirst) {
+  const auto bytes = bytesOf(fs::path(GP_SOURCE_DIR) / "tests/data/hostile/fuzz_exr_attribute_claims_2gb.exr");
+  const uint64_t before = procStatusKib("VmSize:");
+  ImageProbe probe;
+  std::string err;
+  EXPECT_FALSE(probeImage(bytes, "images[1]", &probe, &err));
+  EXPECT_EQ(err, "images[1]: cannot read the header of the exr image (header attribute 'da??Window' claims "
+                 "1634692198 bytes, past the end of the file)");
+  expectFailsCleanly(bytes, "EXR attribute of 1.6 GB", "claims 1634692198 bytes, past the end of the file");
+  EXPECT_LT(procStatusKib("VmPeak:"), before + (256u << 10)) << "KiB; the claim was allocated";
+
+  const fs::path d = test::scratchDir("image-decoders", "exr");
+  std::vector<uint8_t> px(8 * 4 * 3);
+  for (size_t i = 0; i < px.size(); ++i) px[i] = uint8_t(i * 7);
+  ASSERT_TRUE(writeImage((d / "ok.exr").string(), 8, 4, 3, px.data(), &err)) << err;
+  Image img;
+  ASSERT_TRUE(decodeImage(bytesOf(d / "ok.exr"), "images[0]", &img, &err)) << err;
+  EXPECT_EQ(img.width, 8);
+  EXPECT_EQ(img.height, 4);
+  EXPECT_TRUE(img.isFloat());
+}
+
+// Found by fuzz_image with EXR seeds: a 337-byte OpenEXR file whose offset table points past
+// its end. OpenImageIO 2.4's in-memory reader clamped that read in unsigned arithmetic and
+// copied from beyond the buffer (ASan: heap-buffer-overflow in IOMemReader::pread); OpenEXR
+// then complained of whatever bytes it found there. The module's own reader stops at the last
+// byte, so OpenEXR sees the file end where it ends (the sanitized suite also catches a read
+// past the buffer here).
+TEST(ImageDecoders, AnExrOffsetPastTheEndReadsNothingBeyondTheFile) {
+  const auto bytes = bytesOf(fs::path(GP_SOURCE_DIR) / "tests/data/hostile/fuzz_exr_offset_past_end.exr");
+  expectFailsCleanly(bytes, "EXR offset past the end", "Unexpected end of file.");
+}
+
 TEST(ImageDecoders, AncillaryChunksThePixelsDoNotNeedChangeNothing) {
   // A text chunk, a compressed text chunk, an sRGB and a gAMA chunk, all well formed:
   // the pixels are the seed's.
