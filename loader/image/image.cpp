@@ -5,7 +5,6 @@
 
 #include <cerrno>
 #include <cstdio>
-#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -109,8 +108,10 @@ const OiioApi* heavy(const std::string& what, std::string* err) {
 bool exrClaimsFit(const std::vector<uint8_t>& b, std::string* reason) {
   const size_t n = b.size();
   if (n < 8) return true;
-  const uint32_t version = uint32_t(b[4]) | uint32_t(b[5]) << 8 | uint32_t(b[6]) << 16 | uint32_t(b[7]) << 24;
-  const bool multipart = (version & 0x1000u) != 0;
+  auto le32 = [&](size_t at) {
+    return uint32_t(b[at]) | uint32_t(b[at + 1]) << 8 | uint32_t(b[at + 2]) << 16 | uint32_t(b[at + 3]) << 24;
+  };
+  const bool multipart = (le32(4) & 0x1000u) != 0;  // the version field's multi-part bit
   size_t pos = 8;
   // A NUL-terminated string of at most 255 characters at `pos`; false where none ends there.
   auto str = [&](std::string* out) {
@@ -121,9 +122,6 @@ bool exrClaimsFit(const std::vector<uint8_t>& b, std::string* reason) {
         return true;
       }
     return false;
-  };
-  auto le32 = [&](size_t at) {
-    return uint32_t(b[at]) | uint32_t(b[at + 1]) << 8 | uint32_t(b[at + 2]) << 16 | uint32_t(b[at + 3]) << 24;
   };
   for (;;) {  // each header (one, or a multi-part file's until an empty one)
     if (multipart && pos < n && b[pos] == 0) return true;
@@ -145,6 +143,16 @@ bool exrClaimsFit(const std::vector<uint8_t>& b, std::string* reason) {
     if (!multipart) return true;
   }
 }
+
+// exrClaimsFit for an EXR (`doing`: "cannot decode" or "cannot read the header of"): true,
+// with `err` set, where its header claims more than the file holds; false for other formats.
+bool exrClaimsRefused(const std::vector<uint8_t>& bytes, const char* ext, const std::string& what,
+                      const char* doing, std::string* err) {
+  std::string reason;
+  if (std::strcmp(ext, "exr") != 0 || exrClaimsFit(bytes, &reason)) return false;
+  *err = namedMessage(what, std::string(doing) + " the exr image (" + reason + ")");
+  return true;
+}
 }  // namespace
 
 bool decodeImage(const std::vector<uint8_t>& bytes, const std::string& what, Image* out, std::string* err,
@@ -156,11 +164,7 @@ bool decodeImage(const std::vector<uint8_t>& bytes, const std::string& what, Ima
   }
   if (webp(ext)) return webpDecode(bytes, what, out, err, max_pixels);
   if (!light(ext)) {
-    std::string reason;
-    if (std::strcmp(ext, "exr") == 0 && !exrClaimsFit(bytes, &reason)) {
-      *err = namedMessage(what, "cannot decode the exr image (" + reason + ")");
-      return false;
-    }
+    if (exrClaimsRefused(bytes, ext, what, "cannot decode", err)) return false;
     // The module's decode allocates from the header: check the limit on the header first.
     const OiioApi* api = heavy(what, err);
     ImageProbe probe;
@@ -215,11 +219,7 @@ bool probeImage(const std::vector<uint8_t>& bytes, const std::string& what, Imag
   }
   if (webp(ext)) return webpProbe(bytes, what, out, err);
   if (!light(ext)) {
-    std::string reason;
-    if (std::strcmp(ext, "exr") == 0 && !exrClaimsFit(bytes, &reason)) {
-      *err = namedMessage(what, "cannot read the header of the exr image (" + reason + ")");
-      return false;
-    }
+    if (exrClaimsRefused(bytes, ext, what, "cannot read the header of", err)) return false;
     const OiioApi* api = heavy(what, err);
     return api && api->probe(bytes, ext, what, out, err);
   }

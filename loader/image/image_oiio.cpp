@@ -42,13 +42,15 @@ class BoundedReader final : public OIIO::Filesystem::IOProxy {
   size_t size_;
 };
 
+// Radiance HDR and EXR: decoded as float, and read through BoundedReader.
+bool floatFormat(const char* ext) { return std::strcmp(ext, "hdr") == 0 || std::strcmp(ext, "exr") == 0; }
+
 // The proxy for `ext`'s reader: the bounded one for the formats the product sends here
 // (image.cpp: Radiance HDR and EXR). OpenImageIO's JPEG reader, which only tests reach (the
 // cross-check of the project's own decoders), does not read through a proxy of another type,
 // so the others keep IOMemReader.
 std::unique_ptr<OIIO::Filesystem::IOProxy> readerFor(const char* ext, const std::vector<uint8_t>& bytes) {
-  if (std::strcmp(ext, "hdr") == 0 || std::strcmp(ext, "exr") == 0)
-    return std::make_unique<BoundedReader>(bytes.data(), bytes.size());
+  if (floatFormat(ext)) return std::make_unique<BoundedReader>(bytes.data(), bytes.size());
   return std::make_unique<OIIO::Filesystem::IOMemReader>(bytes.data(), bytes.size());
 }
 
@@ -79,7 +81,7 @@ bool oiioDecode(const std::vector<uint8_t>& bytes, const char* ext, const std::s
   img.height = spec.height;
   img.channels = channels;
   const size_t count = size_t(spec.width) * size_t(spec.height) * size_t(channels);
-  const bool hdr = std::strcmp(ext, "hdr") == 0 || std::strcmp(ext, "exr") == 0;
+  const bool hdr = floatFormat(ext);
   const OIIO::TypeDesc type = hdr ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8;
   bool ok = true;
   try {
@@ -135,7 +137,7 @@ bool oiioProbe(const std::vector<uint8_t>& bytes, const char* ext, const std::st
   out->width = spec.width;
   out->height = spec.height;
   out->channels = std::min(spec.nchannels, 4);
-  out->is_float = std::strcmp(ext, "hdr") == 0 || std::strcmp(ext, "exr") == 0;
+  out->is_float = floatFormat(ext);
   return true;
 }
 
