@@ -1,11 +1,12 @@
 // The second start with glibc's malloc tuned (viewer/app/malloc_tunables.h,
 // docs/performance.md): the tool runs with glibc.malloc.hugetlb=1 wherever the kernel offers
-// transparent huge pages and nothing else owns malloc, and with the heap's mmap and trim
+// transparent huge pages, the host takes no freed memory back and nothing else owns malloc, and with the heap's mmap and trim
 // thresholds and one arena; it keeps the user's own GLIBC_TUNABLES (a tunable the user named
 // is not added again) and leaves malloc alone when GP_MALLOC_TUNABLES=0.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <string>
 
@@ -28,12 +29,15 @@ bool sanitized() {
   return false;
 }
 
-// What this machine and build allow, found apart from the code under test.
+// What this machine and build allow: the kernel's THP mode found apart from the code under
+// test; the host's free page reporting by freePageReporting, whose rule the fixtures of
+// FreePageReporting below pin.
 bool hugePagesExpected() {
   if (sanitized()) return false;
   std::ifstream thp("/sys/kernel/mm/transparent_hugepage/enabled");
   std::string mode;
-  return std::getline(thp, mode) && mode.find("[never]") == std::string::npos;
+  return std::getline(thp, mode) && mode.find("[never]") == std::string::npos &&
+         !gp::freePageReporting(gp::kVirtioDevices);
 }
 
 std::string timingsOf(const std::string& env) {
@@ -47,6 +51,13 @@ std::string timingsOf(const std::string& env) {
 
 TEST(HugePages, TheToolRunsOnThemWhereTheKernelOffersThem) {
   const std::string expected = std::string("\"malloc_huge_pages\": ") + (hugePagesExpected() ? "true" : "false");
+  const std::string out = timingsOf("");
+  EXPECT_NE(out.find(expected), std::string::npos) << out;
+}
+
+TEST(HugePages, TimingsSayWhetherTheHostTakesFreedMemoryBack) {
+  const std::string expected =
+      std::string("\"free_page_reporting\": ") + (gp::freePageReporting(gp::kVirtioDevices) ? "true" : "false");
   const std::string out = timingsOf("");
   EXPECT_NE(out.find(expected), std::string::npos) << out;
 }
@@ -104,6 +115,48 @@ TEST(HugePages, TheRestartedProcessHasTheTunables) {
                      "glibc.malloc.mmap_threshold=33554432:glibc.malloc.trim_threshold=1073741824\""),
             std::string::npos)
       << out;
+}
+
+// A fake /sys/bus/virtio/devices: one device folder per entry, with its device id, the
+// features its driver took (sysfs writes them as a string of bits, bit 0 first) and, when
+// bound, a driver entry.
+struct FakeDevice {
+  const char* id;
+  const char* features;
+  bool bound;
+};
+std::string fakeVirtio(const std::string& name, std::initializer_list<FakeDevice> devices) {
+  const auto dir = gp::test::scratchDir("virtio", name);
+  std::filesystem::remove_all(dir);
+  int k = 0;
+  for (const FakeDevice& d : devices) {
+    const auto dev = dir / ("virtio" + std::to_string(k++));
+    std::filesystem::create_directories(dev);
+    std::ofstream(dev / "device") << d.id << "\n";
+    std::ofstream(dev / "features") << d.features << "\n";
+    if (d.bound) std::filesystem::create_directories(dev / "driver");
+  }
+  return dir.string();
+}
+
+// Bit 5 (VIRTIO_BALLOON_F_REPORTING) set, with bits 1 and 2 besides, as this project's
+// machines show it.
+constexpr const char* kReporting = "0110010100000000000000000000000010000000";
+constexpr const char* kNoReporting = "0110000100000000000000000000000010000000";
+
+TEST(FreePageReporting, ABoundBalloonThatReportsIsFound) {
+  EXPECT_TRUE(gp::freePageReporting(
+      fakeVirtio("reporting", {{"0x0002", kNoReporting, true}, {"0x0005", kReporting, true}})));
+}
+
+TEST(FreePageReporting, NoReportingBitNoDriverOrAnotherDeviceIsNot) {
+  EXPECT_FALSE(gp::freePageReporting(fakeVirtio("no-bit", {{"0x0005", kNoReporting, true}})));
+  EXPECT_FALSE(gp::freePageReporting(fakeVirtio("unbound", {{"0x0005", kReporting, false}})));
+  // Bit 5 of a network or block device means something else.
+  EXPECT_FALSE(gp::freePageReporting(fakeVirtio("other", {{"0x0001", kReporting, true}, {"0x0002", kReporting, true}})));
+  EXPECT_FALSE(gp::freePageReporting(fakeVirtio("short", {{"0x0005", "01100", true}})));
+  EXPECT_FALSE(gp::freePageReporting(fakeVirtio("none", {})));
+  EXPECT_FALSE(gp::freePageReporting(gp::test::scratchDir("virtio", "missing").string() + "/absent"));
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 
 #include "module_open.h"
@@ -28,6 +29,18 @@ bool underValgrind() { return env("LD_PRELOAD").find("vgpreload") != std::string
 constexpr const char* kPrefaultModule = "gltf-preview-prefault.so";
 
 }  // namespace
+
+bool freePageReporting(const std::string& virtio_devices) {
+  std::error_code ec;
+  for (const auto& d : std::filesystem::directory_iterator(virtio_devices, ec)) {
+    std::ifstream device(d.path() / "device"), features(d.path() / "features");
+    std::string id, bits;
+    // Device 5 is the balloon; bit 5 of the features the driver took is VIRTIO_BALLOON_F_REPORTING.
+    if (!(device >> id) || id != "0x0005" || !(features >> bits) || bits.size() <= 5 || bits[5] != '1') continue;
+    if (std::filesystem::exists(d.path() / "driver", ec)) return true;
+  }
+  return false;
+}
 
 bool sanitizedBuild() {
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
@@ -64,7 +77,9 @@ std::optional<std::string> mallocTunables() {
   };
   std::ifstream thp("/sys/kernel/mm/transparent_hugepage/enabled");
   std::string mode;
-  if (std::getline(thp, mode) && mode.find("[never]") == std::string::npos) add(kHugeTlb, "1");
+  if (std::getline(thp, mode) && mode.find("[never]") == std::string::npos &&
+      !freePageReporting(kVirtioDevices))
+    add(kHugeTlb, "1");
   for (const auto& t : kOthers) add(t[0], t[1]);
   if (!added) return std::nullopt;
   return tunables;

@@ -5,7 +5,9 @@
 // so the tool starts itself once more with these added, each only where GLIBC_TUNABLES does
 // not name it already (the user's choice stands):
 //   glibc.malloc.hugetlb=1            large blocks and the heap on transparent huge pages
-//                                     (only where the kernel offers them);
+//                                     (only where the kernel offers them, and not where
+//                                     freed memory goes back to the host: see
+//                                     freePageReporting below);
 //   glibc.malloc.mmap_threshold=32 MiB blocks up to 32 MiB from the heap, not each its own
 //                                     fresh mapping: a freed image's pages serve the next
 //                                     allocation instead of being faulted in and zeroed anew;
@@ -32,6 +34,16 @@ std::optional<std::string> mallocTunables();
 // GP_PREFAULT=0 is set, LD_AUDIT is set already (the user's choice), a sanitizer or valgrind
 // runs, or the module is not found.
 std::optional<std::string> prefaultAudit();
+// Whether a virtio balloon under `virtio_devices` (/sys/bus/virtio/devices) reports free
+// memory to its host (VIRTIO_BALLOON_F_REPORTING taken by a bound driver). There a free 2 MiB
+// block goes back to the host within seconds, and a huge page is such a block: its first
+// touch after an idle moment traps to the host, and a render on huge pages took 0.12 s instead
+// of 0.07 s (the worksheet) and 0.34 s instead of 0.18 s (the heavy thumbnail), against 0.09
+// and 0.23 s on 4 KiB pages either way (docs/performance.md, "Huge pages and free page
+// reporting"). No hugetlb then.
+bool freePageReporting(const std::string& virtio_devices);
+inline constexpr const char* kVirtioDevices = "/sys/bus/virtio/devices";
+
 // Whether this process runs with the prefault module in LD_AUDIT, for --timings.
 bool prefaultInUse();
 

@@ -205,6 +205,8 @@ struct Timings {
   int gl_contexts = 0, shader_variants = 0, images_decoded = 0;
   // --env environments decoded and cube maps uploaded: once each for a batch sharing one.
   int environment_decodes = 0, environment_uploads = 0;
+  // Read when the process starts, before a sandboxed worker loses /sys.
+  bool free_page_reporting = freePageReporting(kVirtioDevices);
   void add(const std::string& k, double v) { ms[k] += v; }
   std::string json() const {
     std::ostringstream s;
@@ -220,6 +222,7 @@ struct Timings {
       << ", \"images_decoded\": " << images_decoded << ", \"environment_decodes\": " << environment_decodes
       << ", \"environment_uploads\": " << environment_uploads
       << ", \"malloc_huge_pages\": " << (mallocOnHugePages() ? "true" : "false")
+      << ", \"free_page_reporting\": " << (free_page_reporting ? "true" : "false")
       << ", \"malloc_tunables\": " << nlohmann::json(mallocTunablesInUse()).dump()
       << ", \"prefault_audit\": " << (prefaultInUse() ? "true" : "false") << "}";
     return s.str();
