@@ -3,12 +3,15 @@
 // TIFF, comparison) through the OpenImageIO module, opened on first use (image_oiio.h).
 #include "image/image.h"
 
+#include <algorithm>
 #include <cerrno>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <utility>
 
 #include "codec_modules.h"
 #include "extension.h"
@@ -103,45 +106,147 @@ const OiioApi* heavy(const std::string& what, std::string* err) {
 // OpenEXR reads each header attribute's claimed size before the bytes it sizes: one unknown
 // attribute claiming 2 GB in a 280-byte file was a 2 GB allocation inside the probe (a fuzz
 // finding, docs/fuzzing.md). The header walk here (every part's attributes: name, type, a
-// 32-bit size, the value) refuses a size past the end of the file before OpenImageIO sees the
-// bytes; what else is wrong with a header is OpenEXR's to say.
+// 32-bit size, the value) runs before OpenImageIO sees the bytes and refuses:
+// - a size past the end of the file;
+// - a value whose size is not the one OpenEXR's reader takes from the stream: the fixed-size
+//   types, a channel list (read up to its empty name, whatever its size says) and a preview
+//   (8 bytes and its pixels). OpenEXR goes on from where its reader stopped, so a wrong size
+//   would make this walk and OpenEXR read different attributes (a second fuzz finding: a
+//   channel list whose size swallowed the attributes after it, the tiles among them);
+// - a single-part image whose chunks (scanline blocks or tiles) need more than 64 MiB of
+//   buffer each, or whose offset table, 8 bytes a chunk, would not fit in the file. OpenEXR
+//   allocates about three chunks' worth per line buffer from the header alone, and two line
+//   buffers with the one thread the module gives it: a 181-byte file claiming 16 777 210 x 4
+//   pixels (and no compression attribute, so ZIP's 16 lines a chunk) took 25 GB of address
+//   space in the probe with OpenEXR's default two threads, 13 GB with one.
+// What else is wrong with a header is OpenEXR's to say.
+namespace exr {
+constexpr uint64_t kMaxChunkBytes = uint64_t(64) << 20;
+
+// The bytes OpenEXR 3.1's reader takes for a type of fixed size; 0 for the others.
+int fixedSize(const std::string& type) {
+  static const std::pair<const char*, int> kSizes[] = {
+      {"box2i", 16},    {"box2f", 16}, {"chromaticities", 32}, {"compression", 1}, {"deepImageState", 1},
+      {"double", 8},    {"envmap", 1}, {"float", 4},           {"int", 4},         {"keycode", 28},
+      {"lineOrder", 1}, {"m33f", 36},  {"m33d", 72},           {"m44f", 64},       {"m44d", 128},
+      {"rational", 8},  {"tiledesc", 9}, {"timecode", 8},      {"v2i", 8},         {"v2f", 8},
+      {"v2d", 16},      {"v3i", 12},   {"v3f", 12},            {"v3d", 24}};
+  for (const auto& [name, size] : kSizes)
+    if (type == name) return size;
+  return 0;
+}
+
+// Scanlines per chunk of each compression (OpenEXR's table; 0 for an unknown one, which
+// OpenEXR refuses itself).
+int linesPerChunk(int compression) {
+  static const int kLines[] = {1, 1, 1, 16, 32, 16, 32, 32, 32, 256};
+  return compression >= 0 && compression < 10 ? kLines[compression] : 0;
+}
+}  // namespace exr
+
 bool exrClaimsFit(const std::vector<uint8_t>& b, std::string* reason) {
   const size_t n = b.size();
   if (n < 8) return true;
   auto le32 = [&](size_t at) {
     return uint32_t(b[at]) | uint32_t(b[at + 1]) << 8 | uint32_t(b[at + 2]) << 16 | uint32_t(b[at + 3]) << 24;
   };
-  const bool multipart = (le32(4) & 0x1000u) != 0;  // the version field's multi-part bit
+  const uint32_t version = le32(4);
+  const bool multipart = (version & 0x1000u) != 0, tiled = (version & 0x200u) != 0;
   size_t pos = 8;
-  // A NUL-terminated string of at most 255 characters at `pos`; false where none ends there.
-  auto str = [&](std::string* out) {
-    for (size_t k = pos; k < n && k < pos + 256; ++k)
+  // A NUL-terminated string of at most 255 characters at `at`; false where none ends there.
+  auto str = [&](size_t* at, size_t end, std::string* out) {
+    for (size_t k = *at; k < end && k < *at + 256; ++k)
       if (b[k] == 0) {
-        out->assign(reinterpret_cast<const char*>(b.data() + pos), k - pos);
-        pos = k + 1;
+        out->assign(reinterpret_cast<const char*>(b.data() + *at), k - *at);
+        *at = k + 1;
         return true;
       }
     return false;
   };
+  auto refuse = [&](std::string name, const std::string& what) {
+    for (char& c : name)
+      if (c < 0x20 || c > 0x7e) c = '?';  // the message stays one printable line
+    *reason = "header attribute '" + name + "' " + what;
+    return false;
+  };
+  // What the single-part checks need: the data window, the channels' bytes per pixel, the
+  // compression and the tiles.
+  int32_t window[4] = {0, 0, -1, -1};
+  uint64_t pixel_bytes = 0;
+  int compression = 3;  // ZIP: OpenEXR's default header's, where the file names none
+  uint32_t tile[2] = {0, 0};
+  bool have_window = false, have_tiles = false;
   for (;;) {  // each header (one, or a multi-part file's until an empty one)
     if (multipart && pos < n && b[pos] == 0) return true;
     for (;;) {  // each attribute, until the header's terminating NUL
       std::string name, type;
-      if (!str(&name)) return true;
+      if (!str(&pos, n, &name)) return true;
       if (name.empty()) break;
-      if (!str(&type) || n - pos < 4) return true;
+      if (!str(&pos, n, &type) || n - pos < 4) return true;
       const int32_t size = int32_t(le32(pos));
       pos += 4;
-      if (size < 0 || size_t(size) > n - pos) {
-        for (char& c : name)
-          if (c < 0x20 || c > 0x7e) c = '?';  // the message stays one printable line
-        *reason = "header attribute '" + name + "' claims " + std::to_string(size) + " bytes, past the end of the file";
-        return false;
+      if (size < 0 || size_t(size) > n - pos)
+        return refuse(name, "claims " + std::to_string(size) + " bytes, past the end of the file");
+      const size_t value = pos, end = pos + size_t(size);
+      size_t taken = 0;  // what OpenEXR's reader would take; 0: the size itself
+      if (const int fixed = exr::fixedSize(type)) {
+        taken = size_t(fixed);
+      } else if (type == "chlist") {
+        size_t at = value;
+        uint64_t bytes = 0;
+        for (std::string channel;;) {
+          if (!str(&at, end, &channel)) return refuse(name, "has a channel list that runs past its " + std::to_string(size) + " bytes");
+          if (channel.empty()) break;
+          if (end - at < 16) return refuse(name, "has a channel list that runs past its " + std::to_string(size) + " bytes");
+          bytes += le32(at) == 0 ? 4 : le32(at) == 1 ? 2 : 4;  // UINT, HALF, FLOAT
+          at += 16;
+        }
+        taken = at - value;
+        pixel_bytes = bytes;
+      } else if (type == "preview") {
+        if (size < 8) return refuse(name, "is a preview of " + std::to_string(size) + " bytes");
+        const uint64_t pixels = uint64_t(le32(value)) * le32(value + 4);  // below 2^64
+        taken = pixels > (uint64_t(size) - 8) / 4 ? SIZE_MAX : size_t(8 + 4 * pixels);
       }
-      pos += size_t(size);
+      if (taken == SIZE_MAX) return refuse(name, "is a preview larger than its " + std::to_string(size) + " bytes");
+      if (taken != 0 && taken != size_t(size))
+        return refuse(name, "of type " + type + " holds " + std::to_string(taken) + " bytes, not the " +
+                                std::to_string(size) + " it claims");
+      if (!multipart) {
+        if (name == "dataWindow" && type == "box2i") {
+          for (int k = 0; k < 4; ++k) window[k] = int32_t(le32(value + 4 * size_t(k)));
+          have_window = true;
+        } else if (name == "compression" && type == "compression") {
+          compression = b[value];
+        } else if (name == "tiles" && type == "tiledesc") {
+          tile[0] = le32(value), tile[1] = le32(value + 4);
+          have_tiles = true;
+        }
+      }
+      pos = end;
     }
-    if (!multipart) return true;
+    if (!multipart) break;
   }
+  if (!have_window || window[2] < window[0] || window[3] < window[1]) return true;  // OpenEXR's to refuse
+  const uint64_t width = uint64_t(int64_t(window[2]) - window[0] + 1), height = uint64_t(int64_t(window[3]) - window[1] + 1);
+  // The chunk's texels: a tile, or a block of scanlines across the window.
+  uint64_t texels = 0, chunks = 0;
+  if (tiled && have_tiles && tile[0] > 0 && tile[1] > 0) {
+    texels = uint64_t(tile[0]) * tile[1];
+    chunks = ((width + tile[0] - 1) / tile[0]) * ((height + tile[1] - 1) / tile[1]);  // level 0 alone: at least
+  } else if (!tiled && exr::linesPerChunk(compression) > 0) {
+    const uint64_t lines = uint64_t(exr::linesPerChunk(compression));
+    texels = width * std::min<uint64_t>(lines, height);
+    chunks = (height + lines - 1) / lines;
+  }
+  const uint64_t texel_bytes = std::max<uint64_t>(pixel_bytes, 1);
+  if (texels != 0 && texels > exr::kMaxChunkBytes / texel_bytes)
+    return refuse(tiled ? "tiles" : "dataWindow", "asks for chunks of " + std::to_string(texels) + " texels of " +
+                                                      std::to_string(texel_bytes) + " bytes, more than 64 MiB each");
+  if (chunks > (n - pos) / 8)
+    return refuse(tiled ? "tiles" : "dataWindow", "asks for " + std::to_string(chunks) +
+                                                      " chunks, whose offsets alone would not fit in the file");
+  return true;
 }
 
 // exrClaimsFit for an EXR (`doing`: "cannot decode" or "cannot read the header of"): true,

@@ -285,6 +285,54 @@ TEST(ImageDecoders, AnExrOffsetPastTheEndReadsNothingBeyondTheFile) {
   expectFailsCleanly(bytes, "EXR offset past the end", "Unexpected end of file.");
 }
 
+// Three single-part OpenEXR files written by hand after the file layout (3 half channels):
+// - exr_scanline_claims_6gb.exr, 341 bytes: an uncompressed scanline image of 268 435 456 x 1
+//   pixels. OpenEXR and OpenImageIO allocated its line buffers inside the header probe: the
+//   process's address space grew by 6.2 GB before the pixels limit could refuse the image;
+// - exr_tiles_claim_2gb.exr: 8 x 4 pixels in tiles of 134 217 732 x 4 texels (what a fuzz
+//   finding claimed, docs/fuzzing.md); OpenEXR 3.1 refuses this one itself, with no message;
+// - exr_channel_list_swallows_attributes.exr: a channel list of 55 bytes that claims 200, so
+//   that the header walk skipped the attributes OpenEXR went on to read (the way the tile
+//   finding's claim got past the walk).
+// And one fuzz_image found with the walk that followed sizes, tiles and channel bytes:
+// - fuzz_exr_default_zip_claims_25gb.exr, 181 bytes: 16 777 210 x 4 pixels with no
+//   compression attribute, so OpenEXR's default, ZIP, 16 scanlines a chunk. The probe's
+//   address space grew by 25 GB (13 GB with OpenEXR on one thread).
+// The walk now refuses each, by name, before the module sees the bytes.
+TEST(ImageDecoders, AnExrThatClaimsHugeChunksIsRefusedBeforeTheModuleAllocates) {
+  const fs::path hostile = fs::path(GP_SOURCE_DIR) / "tests/data/hostile";
+  const uint64_t before = procStatusKib("VmSize:");
+  const std::pair<const char*, const char*> kCases[] = {
+      {"exr_scanline_claims_6gb.exr",
+       "header attribute 'dataWindow' asks for chunks of 268435456 texels of 6 bytes, more than 64 MiB each"},
+      {"exr_tiles_claim_2gb.exr",
+       "header attribute 'tiles' asks for chunks of 536870928 texels of 6 bytes, more than 64 MiB each"},
+      {"fuzz_exr_default_zip_claims_25gb.exr",
+       "header attribute 'dataWindow' asks for chunks of 67108840 texels of 8 bytes, more than 64 MiB each"},
+      {"exr_channel_list_swallows_attributes.exr",
+       "header attribute 'channels' of type chlist holds 55 bytes, not the 200 it claims"}};
+  for (const auto& [file, reason] : kCases) {
+    const auto bytes = bytesOf(hostile / file);
+    ImageProbe probe;
+    std::string err;
+    EXPECT_FALSE(probeImage(bytes, "images[1]", &probe, &err)) << file;
+    EXPECT_EQ(err, std::string("images[1]: cannot read the header of the exr image (") + reason + ")") << file;
+    expectFailsCleanly(bytes, file, reason);
+  }
+  EXPECT_LT(procStatusKib("VmPeak:"), before + (256u << 10)) << "KiB; a claimed chunk was allocated";
+}
+
+// The same walk passes every well-formed layout: the seeds (scanline uncompressed and ZIPS,
+// tiled) and what OpenImageIO writes.
+TEST(ImageDecoders, WellFormedExrHeadersPassTheWalk) {
+  for (const char* seed : {"scanline_none.exr", "scanline_zips.exr", "tiled_none.exr"}) {
+    Image img;
+    std::string err;
+    EXPECT_TRUE(decodeImage(bytesOf(kSeeds / seed), seed, &img, &err)) << err;
+    EXPECT_EQ(img.width, 8) << seed;
+  }
+}
+
 TEST(ImageDecoders, AncillaryChunksThePixelsDoNotNeedChangeNothing) {
   // A text chunk, a compressed text chunk, an sRGB and a gAMA chunk, all well formed:
   // the pixels are the seed's.
