@@ -202,7 +202,7 @@ bool exrClaimsFit(const std::vector<uint8_t>& b, std::string* reason) {
           at += 16;
         }
         taken = at - value;
-        pixel_bytes = bytes;
+        if (name == "channels") pixel_bytes = bytes;  // the image's; another name is an unknown attribute
       } else if (type == "preview") {
         if (size < 8) return refuse(name, "is a preview of " + std::to_string(size) + " bytes");
         const uint64_t pixels = uint64_t(le32(value)) * le32(value + 4);  // below 2^64
@@ -236,7 +236,7 @@ bool exrClaimsFit(const std::vector<uint8_t>& b, std::string* reason) {
     chunks = ((width + tile[0] - 1) / tile[0]) * ((height + tile[1] - 1) / tile[1]);  // level 0 alone: at least
   } else if (!tiled && exr::linesPerChunk(compression) > 0) {
     const uint64_t lines = uint64_t(exr::linesPerChunk(compression));
-    texels = width * std::min<uint64_t>(lines, height);
+    texels = width * lines;  // OpenEXR's line buffers hold a whole chunk's lines, however few the image has
     chunks = (height + lines - 1) / lines;
   }
   const uint64_t texel_bytes = std::max<uint64_t>(pixel_bytes, 1);

@@ -308,7 +308,7 @@ TEST(ImageDecoders, AnExrThatClaimsHugeChunksIsRefusedBeforeTheModuleAllocates) 
       {"exr_tiles_claim_2gb.exr",
        "header attribute 'tiles' asks for chunks of 536870928 texels of 6 bytes, more than 64 MiB each"},
       {"fuzz_exr_default_zip_claims_25gb.exr",
-       "header attribute 'dataWindow' asks for chunks of 67108840 texels of 8 bytes, more than 64 MiB each"},
+       "header attribute 'dataWindow' asks for chunks of 268435360 texels of 8 bytes, more than 64 MiB each"},
       {"exr_channel_list_swallows_attributes.exr",
        "header attribute 'channels' of type chlist holds 55 bytes, not the 200 it claims"}};
   for (const auto& [file, reason] : kCases) {
