@@ -210,10 +210,11 @@ bool oiioCompare(const std::string& a, const std::string& b, double fail_thresho
 
 extern "C" __attribute__((visibility("default"))) const gp::OiioApi* gp_oiio_api() {
   // No thread pool: a thumbnail compares or writes one small image, and pool threads left
-  // running at exit crash LeakSanitizer's tracer in the sanitizer build. OpenEXR's own pool
-  // of one: it allocates two line buffers per thread of it from the header (the loader
-  // decodes several images at once anyway).
-  static const bool one_thread = OIIO::attribute("threads", 1) && OIIO::attribute("exr_threads", 1);
+  // running at exit crash LeakSanitizer's tracer in the sanitizer build. OpenEXR gets no
+  // pool either (exr_threads -1: it decodes in the calling thread): it allocates two line
+  // buffers per pool thread from the header, one without a pool (the loader decodes several
+  // images at once anyway).
+  static const bool one_thread = OIIO::attribute("threads", 1) && OIIO::attribute("exr_threads", -1);
   (void)one_thread;
   static const gp::OiioApi api = {gp::OiioApi::module.version, gp::oiioDecode, gp::oiioProbe, gp::oiioWrite,
                                   gp::oiioCompare};
