@@ -298,6 +298,9 @@ TEST(ImageDecoders, AnExrOffsetPastTheEndReadsNothingBeyondTheFile) {
 // - fuzz_exr_default_zip_claims_25gb.exr, 181 bytes: 16 777 210 x 4 pixels with no
 //   compression attribute, so OpenEXR's default, ZIP, 16 scanlines a chunk. The probe's
 //   address space grew by 25 GB (13 GB with OpenEXR on one thread).
+// - fuzz_exr_one_line_full_zip_chunk.exr, 573 bytes, found with the walk above: one line of
+//   1 572 638 pixels (the last of its repeated dataWindow attributes, as in OpenEXR), ZIP by
+//   default. OpenEXR sizes its line buffers for 16 lines however few the image has: 1.4 GB.
 // The walk now refuses each, by name, before the module sees the bytes.
 TEST(ImageDecoders, AnExrThatClaimsHugeChunksIsRefusedBeforeTheModuleAllocates) {
   const fs::path hostile = fs::path(GP_SOURCE_DIR) / "tests/data/hostile";
@@ -309,6 +312,8 @@ TEST(ImageDecoders, AnExrThatClaimsHugeChunksIsRefusedBeforeTheModuleAllocates) 
        "header attribute 'tiles' asks for chunks of 536870928 texels of 6 bytes, more than 64 MiB each"},
       {"fuzz_exr_default_zip_claims_25gb.exr",
        "header attribute 'dataWindow' asks for chunks of 268435360 texels of 8 bytes, more than 64 MiB each"},
+      {"fuzz_exr_one_line_full_zip_chunk.exr",
+       "header attribute 'dataWindow' asks for chunks of 25162208 texels of 6 bytes, more than 64 MiB each"},
       {"exr_channel_list_swallows_attributes.exr",
        "header attribute 'channels' of type chlist holds 55 bytes, not the 200 it claims"}};
   for (const auto& [file, reason] : kCases) {
