@@ -113,12 +113,13 @@ const OiioApi* heavy(const std::string& what, std::string* err) {
 //   (8 bytes and its pixels). OpenEXR goes on from where its reader stopped, so a wrong size
 //   would make this walk and OpenEXR read different attributes (a second fuzz finding: a
 //   channel list whose size swallowed the attributes after it, the tiles among them);
-// - a single-part image whose chunks (scanline blocks or tiles) need more than 64 MiB of
-//   buffer each, or whose offset table, 8 bytes a chunk, would not fit in the file. OpenEXR
-//   allocates about three chunks' worth per line buffer from the header alone, and two line
-//   buffers with the one thread the module gives it: a 181-byte file claiming 16 777 210 x 4
-//   pixels (and no compression attribute, so ZIP's 16 lines a chunk) took 25 GB of address
-//   space in the probe with OpenEXR's default two threads, 13 GB with one.
+// - an image (or a part of a multi-part file) whose chunks (scanline blocks or tiles) need
+//   more than 64 MiB of buffer each, or a single part whose offset table, 8 bytes a chunk,
+//   would not fit in the file. OpenEXR allocates about three chunks' worth per line buffer
+//   from the header alone, two line buffers per thread of its pool: a 181-byte file claiming
+//   16 777 210 x 4 pixels (and no compression attribute, so ZIP's 16 lines a chunk) took
+//   25 GB of address space in the probe with OpenEXR's default two threads, 13 GB with one
+//   (the module gives it none, image_oiio.cpp).
 // What else is wrong with a header is OpenEXR's to say.
 namespace exr {
 constexpr uint64_t kMaxChunkBytes = uint64_t(64) << 20;
@@ -151,7 +152,7 @@ bool exrClaimsFit(const std::vector<uint8_t>& b, std::string* reason) {
     return uint32_t(b[at]) | uint32_t(b[at + 1]) << 8 | uint32_t(b[at + 2]) << 16 | uint32_t(b[at + 3]) << 24;
   };
   const uint32_t version = le32(4);
-  const bool multipart = (version & 0x1000u) != 0, tiled = (version & 0x200u) != 0;
+  const bool multipart = (version & 0x1000u) != 0;
   size_t pos = 8;
   // A NUL-terminated string of at most 255 characters at `at`; false where none ends there.
   auto str = [&](size_t* at, size_t end, std::string* out) {
@@ -169,15 +170,16 @@ bool exrClaimsFit(const std::vector<uint8_t>& b, std::string* reason) {
     *reason = "header attribute '" + name + "' " + what;
     return false;
   };
-  // What the single-part checks need: the data window, the channels' bytes per pixel, the
-  // compression and the tiles.
-  int32_t window[4] = {0, 0, -1, -1};
-  uint64_t pixel_bytes = 0;
-  int compression = 3;  // ZIP: OpenEXR's default header's, where the file names none
-  uint32_t tile[2] = {0, 0};
-  bool have_window = false, have_tiles = false;
   for (;;) {  // each header (one, or a multi-part file's until an empty one)
     if (multipart && pos < n && b[pos] == 0) return true;
+    // What the chunk checks need from this header: the data window, the bytes per pixel of
+    // its channels, the compression (ZIP, OpenEXR's default, where none is named), the tiles
+    // and, in a multi-part file, whether the part is tiled.
+    int32_t window[4] = {0, 0, -1, -1};
+    uint64_t pixel_bytes = 0;
+    int compression = 3;
+    uint32_t tile[2] = {0, 0};
+    bool tiled = !multipart && (version & 0x200u) != 0;
     for (;;) {  // each attribute, until the header's terminating NUL
       std::string name, type;
       if (!str(&pos, n, &name)) return true;
@@ -188,65 +190,68 @@ bool exrClaimsFit(const std::vector<uint8_t>& b, std::string* reason) {
       if (size < 0 || size_t(size) > n - pos)
         return refuse(name, "claims " + std::to_string(size) + " bytes, past the end of the file");
       const size_t value = pos, end = pos + size_t(size);
-      size_t taken = 0;  // what OpenEXR's reader would take; 0: the size itself
+      size_t taken = size_t(size);  // what OpenEXR's reader takes from the stream
       if (const int fixed = exr::fixedSize(type)) {
         taken = size_t(fixed);
       } else if (type == "chlist") {
+        const std::string overrun = "has a channel list that runs past its " + std::to_string(size) + " bytes";
         size_t at = value;
         uint64_t bytes = 0;
         for (std::string channel;;) {
-          if (!str(&at, end, &channel)) return refuse(name, "has a channel list that runs past its " + std::to_string(size) + " bytes");
+          if (!str(&at, end, &channel)) return refuse(name, overrun);
           if (channel.empty()) break;
-          if (end - at < 16) return refuse(name, "has a channel list that runs past its " + std::to_string(size) + " bytes");
-          bytes += le32(at) == 0 ? 4 : le32(at) == 1 ? 2 : 4;  // UINT, HALF, FLOAT
+          if (end - at < 16) return refuse(name, overrun);
+          bytes += le32(at) == 1 ? 2 : 4;  // HALF; UINT and FLOAT
           at += 16;
         }
         taken = at - value;
         if (name == "channels") pixel_bytes = bytes;  // the image's; another name is an unknown attribute
       } else if (type == "preview") {
-        if (size < 8) return refuse(name, "is a preview of " + std::to_string(size) + " bytes");
-        const uint64_t pixels = uint64_t(le32(value)) * le32(value + 4);  // below 2^64
-        taken = pixels > (uint64_t(size) - 8) / 4 ? SIZE_MAX : size_t(8 + 4 * pixels);
+        const uint64_t pixels = size < 8 ? 0 : uint64_t(le32(value)) * le32(value + 4);  // below 2^64
+        if (size < 8 || pixels > (uint64_t(size) - 8) / 4)
+          return refuse(name, "is a preview larger than its " + std::to_string(size) + " bytes");
+        taken = size_t(8 + 4 * pixels);
       }
-      if (taken == SIZE_MAX) return refuse(name, "is a preview larger than its " + std::to_string(size) + " bytes");
-      if (taken != 0 && taken != size_t(size))
+      if (taken != size_t(size))
         return refuse(name, "of type " + type + " holds " + std::to_string(taken) + " bytes, not the " +
                                 std::to_string(size) + " it claims");
-      if (!multipart) {
-        if (name == "dataWindow" && type == "box2i") {
-          for (int k = 0; k < 4; ++k) window[k] = int32_t(le32(value + 4 * size_t(k)));
-          have_window = true;
-        } else if (name == "compression" && type == "compression") {
-          compression = b[value];
-        } else if (name == "tiles" && type == "tiledesc") {
-          tile[0] = le32(value), tile[1] = le32(value + 4);
-          have_tiles = true;
-        }
+      if (name == "dataWindow" && type == "box2i") {
+        for (int k = 0; k < 4; ++k) window[k] = int32_t(le32(value + 4 * size_t(k)));
+      } else if (name == "compression" && type == "compression") {
+        compression = b[value];
+      } else if (name == "tiles" && type == "tiledesc") {
+        tile[0] = le32(value), tile[1] = le32(value + 4);
+      } else if (name == "type" && type == "string" && multipart) {
+        const std::string part(reinterpret_cast<const char*>(b.data() + value), size_t(size));
+        tiled = part == "tiledimage" || part == "deeptile";
       }
       pos = end;
     }
-    if (!multipart) break;
+    // The chunk: a tile, or a block of scanlines across the window (OpenEXR sizes its line
+    // buffers for the compression's whole block, however few lines the image has).
+    if (window[2] >= window[0] && window[3] >= window[1]) {  // else OpenEXR's to refuse
+      const uint64_t width = uint64_t(int64_t(window[2]) - window[0] + 1);
+      const uint64_t height = uint64_t(int64_t(window[3]) - window[1] + 1);
+      uint64_t texels = 0, chunks = 0;
+      if (tiled && tile[0] > 0 && tile[1] > 0) {
+        texels = uint64_t(tile[0]) * tile[1];
+        chunks = ((width + tile[0] - 1) / tile[0]) * ((height + tile[1] - 1) / tile[1]);  // level 0 alone: at least
+      } else if (!tiled && exr::linesPerChunk(compression) > 0) {
+        const uint64_t lines = uint64_t(exr::linesPerChunk(compression));
+        texels = width * lines;
+        chunks = (height + lines - 1) / lines;
+      }
+      const uint64_t texel_bytes = std::max<uint64_t>(pixel_bytes, 1);
+      if (texels > exr::kMaxChunkBytes / texel_bytes)
+        return refuse(tiled ? "tiles" : "dataWindow", "asks for chunks of " + std::to_string(texels) + " texels of " +
+                                                          std::to_string(texel_bytes) + " bytes, more than 64 MiB each");
+      // A single part's offset table follows its header (a multi-part file's follow them all).
+      if (!multipart && chunks > (n - pos) / 8)
+        return refuse(tiled ? "tiles" : "dataWindow", "asks for " + std::to_string(chunks) +
+                                                          " chunks, whose offsets alone would not fit in the file");
+    }
+    if (!multipart) return true;
   }
-  if (!have_window || window[2] < window[0] || window[3] < window[1]) return true;  // OpenEXR's to refuse
-  const uint64_t width = uint64_t(int64_t(window[2]) - window[0] + 1), height = uint64_t(int64_t(window[3]) - window[1] + 1);
-  // The chunk's texels: a tile, or a block of scanlines across the window.
-  uint64_t texels = 0, chunks = 0;
-  if (tiled && have_tiles && tile[0] > 0 && tile[1] > 0) {
-    texels = uint64_t(tile[0]) * tile[1];
-    chunks = ((width + tile[0] - 1) / tile[0]) * ((height + tile[1] - 1) / tile[1]);  // level 0 alone: at least
-  } else if (!tiled && exr::linesPerChunk(compression) > 0) {
-    const uint64_t lines = uint64_t(exr::linesPerChunk(compression));
-    texels = width * lines;  // OpenEXR's line buffers hold a whole chunk's lines, however few the image has
-    chunks = (height + lines - 1) / lines;
-  }
-  const uint64_t texel_bytes = std::max<uint64_t>(pixel_bytes, 1);
-  if (texels != 0 && texels > exr::kMaxChunkBytes / texel_bytes)
-    return refuse(tiled ? "tiles" : "dataWindow", "asks for chunks of " + std::to_string(texels) + " texels of " +
-                                                      std::to_string(texel_bytes) + " bytes, more than 64 MiB each");
-  if (chunks > (n - pos) / 8)
-    return refuse(tiled ? "tiles" : "dataWindow", "asks for " + std::to_string(chunks) +
-                                                      " chunks, whose offsets alone would not fit in the file");
-  return true;
 }
 
 // exrClaimsFit for an EXR (`doing`: "cannot decode" or "cannot read the header of"): true,

@@ -285,7 +285,9 @@ TEST(ImageDecoders, AnExrOffsetPastTheEndReadsNothingBeyondTheFile) {
   expectFailsCleanly(bytes, "EXR offset past the end", "Unexpected end of file.");
 }
 
-// Three single-part OpenEXR files written by hand after the file layout (3 half channels):
+// Four OpenEXR files written by hand after the file layout (3 half channels):
+// - exr_multipart_part_claims_5gb.exr: a multi-part file whose one scanline part claims
+//   16 777 210 x 4 pixels with ZIP's 16-line chunks; 5.2 GB of address space in the probe;
 // - exr_scanline_claims_6gb.exr, 341 bytes: an uncompressed scanline image of 268 435 456 x 1
 //   pixels. OpenEXR and OpenImageIO allocated its line buffers inside the header probe: the
 //   process's address space grew by 6.2 GB before the pixels limit could refuse the image;
@@ -314,6 +316,8 @@ TEST(ImageDecoders, AnExrThatClaimsHugeChunksIsRefusedBeforeTheModuleAllocates) 
        "header attribute 'dataWindow' asks for chunks of 268435360 texels of 8 bytes, more than 64 MiB each"},
       {"fuzz_exr_one_line_full_zip_chunk.exr",
        "header attribute 'dataWindow' asks for chunks of 25162208 texels of 6 bytes, more than 64 MiB each"},
+      {"exr_multipart_part_claims_5gb.exr",
+       "header attribute 'dataWindow' asks for chunks of 268435360 texels of 6 bytes, more than 64 MiB each"},
       {"exr_channel_list_swallows_attributes.exr",
        "header attribute 'channels' of type chlist holds 55 bytes, not the 200 it claims"}};
   for (const auto& [file, reason] : kCases) {
