@@ -109,12 +109,14 @@ const OiioApi* heavy(const std::string& what, std::string* err) {
 // 32-bit size, the value) runs before OpenImageIO sees the bytes and refuses:
 // - a size past the end of the file;
 // - a value whose size is not the one OpenEXR's reader takes from the stream: the fixed-size
-//   types, a channel list (read up to its empty name, whatever its size says) and a preview
-//   (8 bytes and its pixels). OpenEXR goes on from where its reader stopped, so a wrong size
+//   types, a channel list (read up to its empty name, whatever its size says), a float
+//   vector (whole floats), a string vector (lengths and strings) and a preview (8 bytes and
+//   its pixels). OpenEXR goes on from where its reader stopped, so a wrong size
 //   would make this walk and OpenEXR read different attributes (a second fuzz finding: a
 //   channel list whose size swallowed the attributes after it, the tiles among them);
 // - an image (or a part of a multi-part file) whose chunks (scanline blocks or tiles) need
-//   more than 64 MiB of buffer each, or a single part whose offset table, 8 bytes a chunk,
+//   more than 64 MiB of buffer each (64 times the file's size, up to 1 GiB, for a larger
+//   file), or a single part whose offset table, 8 bytes a chunk,
 //   would not fit in the file. OpenEXR allocates about three chunks' worth per line buffer
 //   from the header alone, two line buffers per thread of its pool: a 181-byte file claiming
 //   16 777 210 x 4 pixels (and no compression attribute, so ZIP's 16 lines a chunk) took
@@ -122,7 +124,15 @@ const OiioApi* heavy(const std::string& what, std::string* err) {
 //   (the module gives it none, image_oiio.cpp).
 // What else is wrong with a header is OpenEXR's to say.
 namespace exr {
-constexpr uint64_t kMaxChunkBytes = uint64_t(64) << 20;
+// A chunk's bytes may reach 64 MiB, or 64 times the file's size up to 1 GiB: a large file
+// may carry large chunks (a multi-layer render in DWAB's 256-line blocks), a small one that
+// claims them is a decompression bomb or a lie.
+uint64_t maxChunkBytes(size_t file_bytes) {
+  return std::clamp<uint64_t>(uint64_t(file_bytes) * 64, uint64_t(64) << 20, uint64_t(1) << 30);
+}
+
+// a * b, or UINT64_MAX where that does not fit.
+uint64_t saturatingProduct(uint64_t a, uint64_t b) { return b != 0 && a > UINT64_MAX / b ? UINT64_MAX : a * b; }
 
 // The bytes OpenEXR 3.1's reader takes for a type of fixed size; 0 for the others.
 int fixedSize(const std::string& type) {
@@ -179,7 +189,11 @@ bool exrClaimsFit(const std::vector<uint8_t>& b, std::string* reason) {
     uint64_t pixel_bytes = 0;
     int compression = 3;
     uint32_t tile[2] = {0, 0};
-    bool tiled = !multipart && (version & 0x200u) != 0;
+    // A multi-part or deep ("non-image", bit 11) file says per header, by its type attribute,
+    // whether the part is tiled (OpenEXR's writer sets bit 9 for a single-part tiled image
+    // only).
+    const bool typed = multipart || (version & 0x800u) != 0;
+    bool tiled = !typed && (version & 0x200u) != 0;
     for (;;) {  // each attribute, until the header's terminating NUL
       std::string name, type;
       if (!str(&pos, n, &name)) return true;
@@ -205,7 +219,19 @@ bool exrClaimsFit(const std::vector<uint8_t>& b, std::string* reason) {
           at += 16;
         }
         taken = at - value;
-        if (name == "channels") pixel_bytes = bytes;  // the image's; another name is an unknown attribute
+        // The image's; another name is an unknown attribute. OpenEXR adds a repeated list to
+        // the first, so the bytes add up.
+        if (name == "channels") pixel_bytes += bytes;
+      } else if (type == "floatvector") {
+        taken = size_t(size) & ~size_t(3);  // whole floats only; the rest is the next attribute's
+      } else if (type == "stringvector") {
+        // Each string: its 32-bit length, then its bytes; OpenEXR reads while it is inside the size.
+        size_t at = value;
+        while (at < end) {
+          if (end - at < 4 || le32(at) > end - at - 4)
+            return refuse(name, "has a string vector that runs past its " + std::to_string(size) + " bytes");
+          at += 4 + size_t(le32(at));
+        }
       } else if (type == "preview") {
         const uint64_t pixels = size < 8 ? 0 : uint64_t(le32(value)) * le32(value + 4);  // below 2^64
         if (size < 8 || pixels > (uint64_t(size) - 8) / 4)
@@ -221,7 +247,7 @@ bool exrClaimsFit(const std::vector<uint8_t>& b, std::string* reason) {
         compression = b[value];
       } else if (name == "tiles" && type == "tiledesc") {
         tile[0] = le32(value), tile[1] = le32(value + 4);
-      } else if (name == "type" && type == "string" && multipart) {
+      } else if (name == "type" && type == "string" && typed) {
         const std::string part(reinterpret_cast<const char*>(b.data() + value), size_t(size));
         tiled = part == "tiledimage" || part == "deeptile";
       }
@@ -235,16 +261,20 @@ bool exrClaimsFit(const std::vector<uint8_t>& b, std::string* reason) {
       uint64_t texels = 0, chunks = 0;
       if (tiled && tile[0] > 0 && tile[1] > 0) {
         texels = uint64_t(tile[0]) * tile[1];
-        chunks = ((width + tile[0] - 1) / tile[0]) * ((height + tile[1] - 1) / tile[1]);  // level 0 alone: at least
+        // Level 0 alone: at least that many.
+        chunks = exr::saturatingProduct((width + tile[0] - 1) / tile[0], (height + tile[1] - 1) / tile[1]);
       } else if (!tiled && exr::linesPerChunk(compression) > 0) {
         const uint64_t lines = uint64_t(exr::linesPerChunk(compression));
         texels = width * lines;
         chunks = (height + lines - 1) / lines;
       }
       const uint64_t texel_bytes = std::max<uint64_t>(pixel_bytes, 1);
-      if (texels > exr::kMaxChunkBytes / texel_bytes)
-        return refuse(tiled ? "tiles" : "dataWindow", "asks for chunks of " + std::to_string(texels) + " texels of " +
-                                                          std::to_string(texel_bytes) + " bytes, more than 64 MiB each");
+      const uint64_t cap = exr::maxChunkBytes(n);
+      if (texels > cap / texel_bytes)
+        return refuse(tiled ? "tiles" : "dataWindow",
+                      "asks for chunks of " + std::to_string(texels) + " texels of " + std::to_string(texel_bytes) +
+                          " bytes, more than the " + std::to_string(cap >> 20) + " MiB a chunk of a " +
+                          std::to_string(n) + "-byte file may have");
       // A single part's offset table follows its header (a multi-part file's follow them all).
       if (!multipart && chunks > (n - pos) / 8)
         return refuse(tiled ? "tiles" : "dataWindow", "asks for " + std::to_string(chunks) +

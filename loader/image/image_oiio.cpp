@@ -214,8 +214,9 @@ extern "C" __attribute__((visibility("default"))) const gp::OiioApi* gp_oiio_api
   // pool either (exr_threads -1: it decodes in the calling thread): it allocates two line
   // buffers per pool thread from the header, one without a pool (the loader decodes several
   // images at once anyway).
-  static const bool one_thread = OIIO::attribute("threads", 1) && OIIO::attribute("exr_threads", -1);
-  (void)one_thread;
+  static const bool one_thread = OIIO::attribute("threads", 1);
+  static const bool no_exr_pool = OIIO::attribute("exr_threads", -1);
+  (void)one_thread, (void)no_exr_pool;
   static const gp::OiioApi api = {gp::OiioApi::module.version, gp::oiioDecode, gp::oiioProbe, gp::oiioWrite,
                                   gp::oiioCompare};
   return &api;

@@ -303,21 +303,36 @@ TEST(ImageDecoders, AnExrOffsetPastTheEndReadsNothingBeyondTheFile) {
 // - fuzz_exr_one_line_full_zip_chunk.exr, 573 bytes, found with the walk above: one line of
 //   1 572 638 pixels (the last of its repeated dataWindow attributes, as in OpenEXR), ZIP by
 //   default. OpenEXR sizes its line buffers for 16 lines however few the image has: 1.4 GB.
+// And three that a review of the walk wrote (the probe's growth before, in address space):
+// - exr_deep_tiles_claim_6gb.exr: a single-part deep tiled file (version bit 11, no bit 9,
+//   as OpenEXR writes one) whose tiles are 23 170 x 23 170: +6.1 GB, since the walk took the
+//   part for a scanline one; the type attribute says now;
+// - exr_repeated_channels_hide_bytes.exr: 20 FLOAT channels, then a second channels
+//   attribute of one HALF, which OpenEXR adds to the first: +1.25 GB;
+// - exr_float_vector_desyncs_the_walk.exr: a floatvector of 5 bytes, of which OpenEXR reads 4
+//   and takes the fifth as the next attribute's name (a 268 435 456-pixel dataWindow): +1.5 GB.
 // The walk now refuses each, by name, before the module sees the bytes.
 TEST(ImageDecoders, AnExrThatClaimsHugeChunksIsRefusedBeforeTheModuleAllocates) {
   const fs::path hostile = fs::path(GP_SOURCE_DIR) / "tests/data/hostile";
   const uint64_t before = procStatusKib("VmSize:");
   const std::pair<const char*, const char*> kCases[] = {
       {"exr_scanline_claims_6gb.exr",
-       "header attribute 'dataWindow' asks for chunks of 268435456 texels of 6 bytes, more than 64 MiB each"},
+       "header attribute 'dataWindow' asks for chunks of 268435456 texels of 6 bytes, more than the 64 MiB a chunk of a 341-byte file may have"},
       {"exr_tiles_claim_2gb.exr",
-       "header attribute 'tiles' asks for chunks of 536870928 texels of 6 bytes, more than 64 MiB each"},
+       "header attribute 'tiles' asks for chunks of 536870928 texels of 6 bytes, more than the 64 MiB a chunk of a 561-byte file may have"},
       {"fuzz_exr_default_zip_claims_25gb.exr",
-       "header attribute 'dataWindow' asks for chunks of 268435360 texels of 8 bytes, more than 64 MiB each"},
+       "header attribute 'dataWindow' asks for chunks of 268435360 texels of 8 bytes, more than the 64 MiB a chunk of a 181-byte file may have"},
       {"fuzz_exr_one_line_full_zip_chunk.exr",
-       "header attribute 'dataWindow' asks for chunks of 25162208 texels of 6 bytes, more than 64 MiB each"},
+       "header attribute 'dataWindow' asks for chunks of 25162208 texels of 6 bytes, more than the 64 MiB a chunk of a 573-byte file may have"},
       {"exr_multipart_part_claims_5gb.exr",
-       "header attribute 'dataWindow' asks for chunks of 268435360 texels of 6 bytes, more than 64 MiB each"},
+       "header attribute 'dataWindow' asks for chunks of 268435360 texels of 6 bytes, more than the 64 MiB a chunk of a 385-byte file may have"},
+      {"exr_deep_tiles_claim_6gb.exr",
+       "header attribute 'tiles' asks for chunks of 536848900 texels of 8 bytes, more than the 64 MiB a chunk of a "
+       "1099-byte file may have"},
+      {"exr_repeated_channels_hide_bytes.exr",
+       "header attribute 'dataWindow' asks for chunks of 16777216 texels of 82 bytes, more than the 64 MiB a chunk of "
+       "a 730-byte file may have"},
+      {"exr_float_vector_desyncs_the_walk.exr", "header attribute 'fv' of type floatvector holds 4 bytes, not the 5 it claims"},
       {"exr_channel_list_swallows_attributes.exr",
        "header attribute 'channels' of type chlist holds 55 bytes, not the 200 it claims"}};
   for (const auto& [file, reason] : kCases) {
@@ -332,8 +347,18 @@ TEST(ImageDecoders, AnExrThatClaimsHugeChunksIsRefusedBeforeTheModuleAllocates) 
 }
 
 // The same walk passes every well-formed layout: the seeds (scanline uncompressed and ZIPS,
-// tiled) and what OpenImageIO writes.
+// tiled), what OpenImageIO writes, and a deep tiled file of 16 x 4096 pixels in 16 x 16
+// tiles (OpenImageIO's; its 256 tiles were once counted as 4096 scanline blocks).
 TEST(ImageDecoders, WellFormedExrHeadersPassTheWalk) {
+  {
+    ImageProbe probe;
+    std::string err;
+    EXPECT_TRUE(probeImage(bytesOf(fs::path(GP_SOURCE_DIR) / "tests/data/exr/deep_tile_16x4096.exr"), "deep", &probe,
+                           &err))
+        << err;
+    EXPECT_EQ(probe.width, 16);
+    EXPECT_EQ(probe.height, 4096);
+  }
   for (const char* seed : {"scanline_none.exr", "scanline_zips.exr", "tiled_none.exr"}) {
     Image img;
     std::string err;

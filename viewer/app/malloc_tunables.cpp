@@ -32,7 +32,9 @@ constexpr const char* kPrefaultModule = "gltf-preview-prefault.so";
 
 bool freePageReporting(const std::string& virtio_devices) {
   std::error_code ec;
-  for (const auto& d : std::filesystem::directory_iterator(virtio_devices, ec)) {
+  // Stepped with error codes: a device that goes away during the scan ends it, not the process.
+  for (std::filesystem::directory_iterator it(virtio_devices, ec), last; !ec && it != last; it.increment(ec)) {
+    const std::filesystem::directory_entry& d = *it;
     std::ifstream device(d.path() / "device"), features(d.path() / "features");
     std::string id, bits;
     // Device 5 is the balloon; bit 5 of the features the driver took is VIRTIO_BALLOON_F_REPORTING.
