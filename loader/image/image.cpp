@@ -182,10 +182,10 @@ bool exrClaimsFit(const std::vector<uint8_t>& b, std::string* reason) {
   };
   for (;;) {  // each header (one, or a multi-part file's until an empty one)
     if (multipart && pos < n && b[pos] == 0) return true;
-    // What the chunk checks need from this header: the data window, the bytes per pixel of
-    // its channels, the compression (ZIP, OpenEXR's default, where none is named), the tiles
-    // and, in a multi-part file, whether the part is tiled.
-    int32_t window[4] = {0, 0, -1, -1};
+    // What the chunk checks need from this header: the data window (64 x 64) and the
+    // compression (ZIP) as OpenEXR's default header has them where none is named, the bytes
+    // per pixel of its channels, the tiles and whether the part is tiled.
+    int32_t window[4] = {0, 0, 63, 63};  // OpenEXR's default header's, where the file names none
     uint64_t pixel_bytes = 0;
     int compression = 3;
     uint32_t tile[2] = {0, 0};

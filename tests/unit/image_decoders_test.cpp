@@ -311,6 +311,8 @@ TEST(ImageDecoders, AnExrOffsetPastTheEndReadsNothingBeyondTheFile) {
 //   attribute of one HALF, which OpenEXR adds to the first: +1.25 GB;
 // - exr_float_vector_desyncs_the_walk.exr: a floatvector of 5 bytes, of which OpenEXR reads 4
 //   and takes the fifth as the next attribute's name (a 268 435 456-pixel dataWindow): +1.5 GB.
+// - fuzz_exr_deep_tiles_default_window.exr, found after that review: the deep tiles with no
+//   dataWindow attribute, so OpenEXR's default 64 x 64 window; 2 GB in one allocation.
 // The walk now refuses each, by name, before the module sees the bytes.
 TEST(ImageDecoders, AnExrThatClaimsHugeChunksIsRefusedBeforeTheModuleAllocates) {
   const fs::path hostile = fs::path(GP_SOURCE_DIR) / "tests/data/hostile";
@@ -333,6 +335,9 @@ TEST(ImageDecoders, AnExrThatClaimsHugeChunksIsRefusedBeforeTheModuleAllocates) 
        "header attribute 'dataWindow' asks for chunks of 16777216 texels of 82 bytes, more than the 64 MiB a chunk of "
        "a 730-byte file may have"},
       {"exr_float_vector_desyncs_the_walk.exr", "header attribute 'fv' of type floatvector holds 4 bytes, not the 5 it claims"},
+      {"fuzz_exr_deep_tiles_default_window.exr",
+       "header attribute 'tiles' asks for chunks of 536848900 texels of 8 bytes, more than the 64 MiB a chunk of a "
+       "1099-byte file may have"},
       {"exr_channel_list_swallows_attributes.exr",
        "header attribute 'channels' of type chlist holds 55 bytes, not the 200 it claims"}};
   for (const auto& [file, reason] : kCases) {
