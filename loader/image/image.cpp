@@ -215,7 +215,11 @@ bool exrClaimsFit(const std::vector<uint8_t>& b, std::string* reason) {
           if (!str(&at, end, &channel)) return refuse(name, overrun);
           if (channel.empty()) break;
           if (end - at < 16) return refuse(name, overrun);
-          bytes += le32(at) == 1 ? 2 : 4;  // HALF; UINT and FLOAT
+          // UINT, HALF, FLOAT: OpenEXR reads any number here, and OpenImageIO aborts on the
+          // rest (an assertion in its pixel type conversion).
+          const uint32_t pixel_type = le32(at);
+          if (pixel_type > 2) return refuse(name, "has a channel of pixel type " + std::to_string(pixel_type));
+          bytes += pixel_type == 1 ? 2 : 4;
           at += 16;
         }
         taken = at - value;

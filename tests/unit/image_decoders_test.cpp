@@ -313,6 +313,8 @@ TEST(ImageDecoders, AnExrOffsetPastTheEndReadsNothingBeyondTheFile) {
 //   and takes the fifth as the next attribute's name (a 268 435 456-pixel dataWindow): +1.5 GB.
 // - fuzz_exr_deep_tiles_default_window.exr, found after that review: the deep tiles with no
 //   dataWindow attribute, so OpenEXR's default 64 x 64 window; 2 GB in one allocation.
+// - fuzz_exr_unknown_pixel_type.exr, from the fixed CI run of the harness: a channel of
+//   pixel type 8194, which OpenEXR reads and OpenImageIO aborts on (an assertion).
 // The walk now refuses each, by name, before the module sees the bytes.
 TEST(ImageDecoders, AnExrThatClaimsHugeChunksIsRefusedBeforeTheModuleAllocates) {
   const fs::path hostile = fs::path(GP_SOURCE_DIR) / "tests/data/hostile";
@@ -338,6 +340,7 @@ TEST(ImageDecoders, AnExrThatClaimsHugeChunksIsRefusedBeforeTheModuleAllocates) 
       {"fuzz_exr_deep_tiles_default_window.exr",
        "header attribute 'tiles' asks for chunks of 536848900 texels of 8 bytes, more than the 64 MiB a chunk of a "
        "1099-byte file may have"},
+      {"fuzz_exr_unknown_pixel_type.exr", "header attribute 'channels' has a channel of pixel type 8194"},
       {"exr_channel_list_swallows_attributes.exr",
        "header attribute 'channels' of type chlist holds 55 bytes, not the 200 it claims"}};
   for (const auto& [file, reason] : kCases) {
