@@ -19,13 +19,14 @@ run_f3d=(f3d "$scene" --output "$tmp/f3d.png" --resolution 512,512 --hdri "$tmp/
 [[ -n "${DISPLAY:-}" ]] || run_f3d=(xvfb-run -a -s "-screen 0 1024x768x24" "${run_f3d[@]}")
 run_gp=("$build/viewer/gltf-preview" render "$scene" --size 512 -o "$tmp/gp.png")
 before="${3:-}"
+run_before=("$before" render "$scene" --size 512 -o "$tmp/before.png")
 "${run_f3d[@]}" >/dev/null 2>&1 || { echo "f3d failed to render"; exit 1; }
 tf="" tg="" tb=""
 for ((i = 0; i < runs; i++)); do
   s=$(now); "${run_f3d[@]}" >/dev/null 2>&1; tf+="$(echo "$(now) - $s" | bc) "
   sleep 1  # what the other tool left running (xvfb-run stopping its X server) ends first
   if [[ -n "$before" ]]; then
-    s=$(now); "$before" render "$scene" --size 512 -o "$tmp/before.png" 2>/dev/null; tb+="$(echo "$(now) - $s" | bc) "
+    s=$(now); "${run_before[@]}" 2>/dev/null; tb+="$(echo "$(now) - $s" | bc) "
     sleep 1
   fi
   s=$(now); "${run_gp[@]}" 2>/dev/null; tg+="$(echo "$(now) - $s" | bc) "

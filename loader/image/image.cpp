@@ -230,11 +230,12 @@ bool exrClaimsFit(const std::vector<uint8_t>& b, std::string* reason) {
         taken = size_t(size) & ~size_t(3);  // whole floats only; the rest is the next attribute's
       } else if (type == "stringvector") {
         // Each string: its 32-bit length, then its bytes; OpenEXR reads while it is inside the size.
-        size_t at = value;
-        while (at < end) {
-          if (end - at < 4 || le32(at) > end - at - 4)
-            return refuse(name, "has a string vector that runs past its " + std::to_string(size) + " bytes");
-          at += 4 + size_t(le32(at));
+        const std::string overrun = "has a string vector that runs past its " + std::to_string(size) + " bytes";
+        for (size_t at = value; at < end;) {
+          if (end - at < 4) return refuse(name, overrun);
+          const uint32_t length = le32(at);
+          if (length > end - at - 4) return refuse(name, overrun);
+          at += 4 + size_t(length);
         }
       } else if (type == "preview") {
         const uint64_t pixels = size < 8 ? 0 : uint64_t(le32(value)) * le32(value + 4);  // below 2^64
@@ -274,15 +275,15 @@ bool exrClaimsFit(const std::vector<uint8_t>& b, std::string* reason) {
       }
       const uint64_t texel_bytes = std::max<uint64_t>(pixel_bytes, 1);
       const uint64_t cap = exr::maxChunkBytes(n);
+      const char* sized_by = tiled ? "tiles" : "dataWindow";  // the attribute the message names
       if (texels > cap / texel_bytes)
-        return refuse(tiled ? "tiles" : "dataWindow",
+        return refuse(sized_by,
                       "asks for chunks of " + std::to_string(texels) + " texels of " + std::to_string(texel_bytes) +
                           " bytes, more than the " + std::to_string(cap >> 20) + " MiB a chunk of a " +
                           std::to_string(n) + "-byte file may have");
       // A single part's offset table follows its header (a multi-part file's follow them all).
       if (!multipart && chunks > (n - pos) / 8)
-        return refuse(tiled ? "tiles" : "dataWindow", "asks for " + std::to_string(chunks) +
-                                                          " chunks, whose offsets alone would not fit in the file");
+        return refuse(sized_by, "asks for " + std::to_string(chunks) + " chunks, whose offsets alone would not fit in the file");
     }
     if (!multipart) return true;
   }

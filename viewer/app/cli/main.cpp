@@ -205,8 +205,9 @@ struct Timings {
   int gl_contexts = 0, shader_variants = 0, images_decoded = 0;
   // --env environments decoded and cube maps uploaded: once each for a batch sharing one.
   int environment_decodes = 0, environment_uploads = 0;
-  // Read when the process starts, before a sandboxed worker loses /sys.
-  bool free_page_reporting = freePageReporting(kVirtioDevices);
+  // For --timings alone, read when the process starts (Headless's constructor), before a
+  // sandboxed worker loses /sys.
+  bool free_page_reporting = false;
   void add(const std::string& k, double v) { ms[k] += v; }
   std::string json() const {
     std::ostringstream s;
@@ -248,7 +249,9 @@ std::string stemPath(const std::string& path) {
 class Headless {
  public:
   explicit Headless(const Options& o)
-      : o_(o) {}
+      : o_(o) {
+    if (o_.timings) timings_.free_page_reporting = freePageReporting(kVirtioDevices);
+  }
 
   int run() {
     const auto t0 = Clock::now();
