@@ -315,6 +315,8 @@ TEST(ImageDecoders, AnExrOffsetPastTheEndReadsNothingBeyondTheFile) {
 //   dataWindow attribute, so OpenEXR's default 64 x 64 window; 2 GB in one allocation.
 // - fuzz_exr_unknown_pixel_type.exr, from the fixed CI run of the harness: a channel of
 //   pixel type 8194, which OpenEXR reads and OpenImageIO aborts on (an assertion).
+// - exr_string_vector_runs_past.exr (hand-written): a 13-byte string vector whose second
+//   string claims 9 bytes, where OpenEXR would read past the value into the next attribute.
 // The walk now refuses each, by name, before the module sees the bytes.
 TEST(ImageDecoders, AnExrThatClaimsHugeChunksIsRefusedBeforeTheModuleAllocates) {
   const fs::path hostile = fs::path(GP_SOURCE_DIR) / "tests/data/hostile";
@@ -341,6 +343,7 @@ TEST(ImageDecoders, AnExrThatClaimsHugeChunksIsRefusedBeforeTheModuleAllocates) 
        "header attribute 'tiles' asks for chunks of 536848900 texels of 8 bytes, more than the 64 MiB a chunk of a "
        "1099-byte file may have"},
       {"fuzz_exr_unknown_pixel_type.exr", "header attribute 'channels' has a channel of pixel type 8194"},
+      {"exr_string_vector_runs_past.exr", "header attribute 'views' has a string vector that runs past its 13 bytes"},
       {"exr_channel_list_swallows_attributes.exr",
        "header attribute 'channels' of type chlist holds 55 bytes, not the 200 it claims"}};
   for (const auto& [file, reason] : kCases) {
