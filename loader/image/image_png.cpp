@@ -81,6 +81,10 @@ bool headerFromIhdr(png_structp png, png_infop info, Job* job) {
 bool run(png_structp png, png_infop info, Job* job) {
   if (setjmp(png_jmpbuf(png))) return job->header_only && headerFromIhdr(png, info, job);
   png_set_read_fn(png, job, onRead);
+  // zlib's Adler-32 of the inflated rows is not computed: each IDAT chunk's CRC-32, which
+  // libpng checks (a mismatch in a critical chunk is an error), already covers every
+  // compressed byte, and the sum cost as much as the inflate itself (docs/performance.md).
+  png_set_option(png, PNG_IGNORE_ADLER32, PNG_OPTION_ON);
   // libpng's own caps (the header's size, the memory one ancillary chunk may take).
   png_set_user_limits(png, 0x7fffffff, 0x7fffffff);
   png_set_chunk_malloc_max(png, kChunkCap);

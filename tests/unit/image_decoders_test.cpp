@@ -127,17 +127,6 @@ TEST(ImageDecoders, CorruptDataIsTheLibrarysReason) {
   expectFailsCleanly(jpg, "bad Huffman table", "Huffman");
 }
 
-// Found by fuzz_image: a run-length HDR whose second scanline breaks off. OpenImageIO
-// fails on it after the first; the decode must still leave the image as it was.
-TEST(ImageDecoders, HdrThatBreaksHalfWayLeavesNoImage) {
-  const auto bytes = bytesOf(fs::path(GP_SOURCE_DIR) / "tests/data/hostile/fuzz_hdr_short_scanline.hdr");
-  ImageProbe probe;
-  std::string err;
-  ASSERT_TRUE(probeImage(bytes, "images[1]", &probe, &err)) << err;
-  EXPECT_TRUE(probe.is_float);
-  expectFailsCleanly(bytes, "short HDR scanline", "cannot decode the hdr image");
-}
-
 void putBig32(std::vector<uint8_t>* out, size_t at, uint32_t v) {
   for (int k = 0; k < 4; ++k) (*out)[at + size_t(k)] = uint8_t(v >> (24 - 8 * k));
 }
@@ -149,6 +138,39 @@ uint32_t pngCrc(const uint8_t* p, size_t n) {
     for (int k = 0; k < 8; ++k) crc = (crc >> 1) ^ (0xedb88320u & (0u - (crc & 1u)));
   }
   return crc ^ 0xffffffffu;
+}
+
+// The zlib stream's Adler-32 (its last four bytes) is not checked: the IDAT chunk's CRC-32,
+// which libpng checks (above), covers those compressed bytes already. A wrong sum under a
+// right CRC decodes to the same pixels; a wrong CRC is still refused.
+TEST(ImageDecoders, AWrongAdler32UnderARightCrcDecodesTheSamePixels) {
+  const auto good = bytesOf(kSeeds / "rgb8.png");
+  auto png = good;
+  const char* tag = "IDAT";
+  const size_t idat = size_t(std::search(png.begin(), png.end(), tag, tag + 4) - png.begin());
+  const size_t length = size_t(png[idat - 4]) << 24 | size_t(png[idat - 3]) << 16 | size_t(png[idat - 2]) << 8 | png[idat - 1];
+  png[idat + 4 + length - 1] ^= 0x55;  // the Adler-32's low byte
+  putBig32(&png, idat + 4 + length, pngCrc(png.data() + idat, 4 + length));
+  Image want, got;
+  std::string err;
+  ASSERT_TRUE(decodeImage(good, "images[0]", &want, &err)) << err;
+  ASSERT_TRUE(decodeImage(png, "images[0]", &got, &err)) << err;
+  EXPECT_EQ(got.width, want.width);
+  EXPECT_EQ(got.channels, want.channels);
+  EXPECT_EQ(got.pixels8, want.pixels8);
+  png[idat + 4 + length] ^= 0x01;  // and now the CRC is wrong too
+  expectFailsCleanly(png, "IDAT CRC over a wrong Adler-32", "CRC error");
+}
+
+// Found by fuzz_image: a run-length HDR whose second scanline breaks off. OpenImageIO
+// fails on it after the first; the decode must still leave the image as it was.
+TEST(ImageDecoders, HdrThatBreaksHalfWayLeavesNoImage) {
+  const auto bytes = bytesOf(fs::path(GP_SOURCE_DIR) / "tests/data/hostile/fuzz_hdr_short_scanline.hdr");
+  ImageProbe probe;
+  std::string err;
+  ASSERT_TRUE(probeImage(bytes, "images[1]", &probe, &err)) << err;
+  EXPECT_TRUE(probe.is_float);
+  expectFailsCleanly(bytes, "short HDR scanline", "cannot decode the hdr image");
 }
 
 // The seed with IHDR's width and height replaced (and its CRC made right, or libpng stops
