@@ -532,19 +532,13 @@ class SceneBuilder {
 
   // One image to decode into `out`, halved `halvings` times by `filter`.
   struct DecodeJob {
-    DecodeJob(int image_, Image* out_, int halvings_ = 0, MipFilter filter_ = MipFilter::Linear, int first_ = 0,
-              int count_ = 4)
-        : image(image_),
-          out(out_),
-          halvings(halvings_),
-          filter(filter_),
-          keep_first(first_),
-          keep_count(count_) {}
+    DecodeJob(int image_, Image* out_, int halvings_ = 0, MipFilter filter_ = MipFilter::Linear, ChannelRun keep_ = {})
+        : image(image_), out(out_), halvings(halvings_), filter(filter_), keep(keep_) {}
     int image;
     Image* out;
     int halvings;
     MipFilter filter;
-    int keep_first, keep_count;  // the channels kept of an RGB(A) image (Image::first_channel)
+    ChannelRun keep;  // the channels kept of an RGB(A) image (Image::first_channel)
     bool ok = false;
     std::string err;
   };
@@ -567,8 +561,7 @@ class SceneBuilder {
         DecodeJob& j = (*jobs)[order[k]];
         try {
           j.ok = decodeImageReduced(m_.images[size_t(j.image)].image, "", j.halvings, j.filter, j.out, &j.err,
-                                    opt_.limits.pixels);
-          if (j.ok) keepChannels(j.out, j.keep_first, j.keep_count);
+                                    opt_.limits.pixels, j.keep);
         } catch (const std::bad_alloc&) {
           j.ok = false;
           j.err = "out of memory";
@@ -594,26 +587,6 @@ class SceneBuilder {
     }
   }
 
-  // The channels of an RGB(A) image that no material reads are dropped (Image::first_channel);
-  // the rest stay. Grey images keep theirs.
-  static void keepChannels(Image* img, int first_read, int count_read) {
-    const int ch = img->channels;
-    const ChannelRun kept = keptChannels(ch, {first_read, count_read});
-    if (kept.first == 0 && kept.count == ch) return;
-    const int first = kept.first, count = kept.count;
-    const size_t n = size_t(img->width) * size_t(img->height);
-    auto pick = [&](auto& px) {
-      for (size_t p = 0; p < n; ++p)
-        for (int c = 0; c < count; ++c) px[p * size_t(count) + size_t(c)] = px[p * size_t(ch) + size_t(first + c)];
-      px.resize(n * size_t(count));
-      px.shrink_to_fit();
-    };
-    if (img->isFloat()) pick(img->pixelsf);
-    else pick(img->pixels8);
-    img->channels = count;
-    img->first_channel = first;
-  }
-
   void decodeUsedImages() {
     // The same set validateModel probed and counted against the limits.
     const std::vector<bool>& used = v_.image_used;
@@ -629,8 +602,7 @@ class SceneBuilder {
       // The channels any material reads, over every material (the window can switch to any
       // shading).
       const ChannelRun run = channelsRead(s_->materials, int(i));
-      jobs.emplace_back(int(i), &s_->images[i], i < levels_.size() ? std::max(0, levels_[i]) : 0, filter, run.first,
-                        run.count);
+      jobs.emplace_back(int(i), &s_->images[i], i < levels_.size() ? std::max(0, levels_[i]) : 0, filter, run);
     }
     decodeAll(&jobs);
     for (const DecodeJob& j : jobs) s_->images[size_t(j.image)].srgb = image_srgb_[size_t(j.image)];

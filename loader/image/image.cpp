@@ -301,7 +301,7 @@ bool exrClaimsRefused(const std::vector<uint8_t>& bytes, const char* ext, const 
 }  // namespace
 
 bool decodeImage(const std::vector<uint8_t>& bytes, const std::string& what, Image* out, std::string* err,
-                 uint64_t max_pixels) {
+                 uint64_t max_pixels, ChannelRun keep) {
   const char* ext = formatExtension(bytes);
   if (!ext) {
     *err = namedMessage(what, "not a PNG, JPEG, WebP, HDR or EXR image");
@@ -322,14 +322,36 @@ bool decodeImage(const std::vector<uint8_t>& bytes, const std::string& what, Ima
   }
   std::string reason;
   const bool png = std::strcmp(ext, "png") == 0;
-  const bool ok = png ? codec::pngDecode(bytes.data(), bytes.size(), max_pixels, out, &reason)
+  const bool ok = png ? codec::pngDecode(bytes.data(), bytes.size(), max_pixels, out, &reason, keep)
                       : codec::jpegDecode(bytes.data(), bytes.size(), max_pixels, out, &reason);
   if (!ok) *err = namedMessage(what, std::string("cannot decode the ") + ext + " image (" + reason + ")");
   return ok;
 }
 
+namespace {
+// The channels of an RGB(A) image outside `keep` dropped (keptChannels): in place, then the
+// buffer shrunk. Grey images keep theirs.
+void keepChannels(Image* img, ChannelRun keep) {
+  const int ch = img->channels;
+  const ChannelRun kept = keptChannels(ch, keep);
+  if (img->first_channel != 0 || (kept.first == 0 && kept.count == ch)) return;
+  const int first = kept.first, count = kept.count;
+  const size_t n = size_t(img->width) * size_t(img->height);
+  auto pick = [&](auto& px) {
+    for (size_t p = 0; p < n; ++p)
+      for (int c = 0; c < count; ++c) px[p * size_t(count) + size_t(c)] = px[p * size_t(ch) + size_t(first + c)];
+    px.resize(n * size_t(count));
+    px.shrink_to_fit();
+  };
+  if (img->isFloat()) pick(img->pixelsf);
+  else pick(img->pixels8);
+  img->channels = count;
+  img->first_channel = first;
+}
+}  // namespace
+
 bool decodeImageReduced(const std::vector<uint8_t>& bytes, const std::string& what, int halvings, MipFilter filter,
-                        Image* out, std::string* err, uint64_t max_pixels) {
+                        Image* out, std::string* err, uint64_t max_pixels, ChannelRun keep) {
   Image img;
   int left = std::max(0, halvings);
   const char* ext = formatExtension(bytes);
@@ -341,10 +363,13 @@ bool decodeImageReduced(const std::vector<uint8_t>& bytes, const std::string& wh
       return false;
     }
     left -= done;
-  } else if (!decodeImage(bytes, what, &img, err, max_pixels)) {
+  } else if (!decodeImage(bytes, what, &img, err, max_pixels, keep)) {
     return false;
   }
+  keepChannels(&img, keep);
+  const int first_channel = img.first_channel;
   for (; left > 0 && (img.width > 1 || img.height > 1); --left) img = halveImage(img, filter);
+  img.first_channel = first_channel;
   *out = std::move(img);
   return true;
 }

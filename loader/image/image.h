@@ -26,16 +26,22 @@ constexpr uint64_t kDefaultMaxImagePixels = uint64_t(8192) * 8192;
 // Decodes encoded bytes (PNG, JPEG; HDR and EXR as linear float) into `out`,
 // top row first. `what` names the source in messages (namedMessage). The header's size is checked
 // against `max_pixels` before any pixel buffer is allocated. False + `err` on failure,
-// with `out` untouched.
+// with `out` untouched. `keep`: a PNG decode keeps only that run of an RGB(A) image's
+// channels (keptChannels, Image::first_channel), dropping the rest row by row; other
+// formats decode every channel.
 bool decodeImage(const std::vector<uint8_t>& bytes, const std::string& what, Image* out,
-                 std::string* err, uint64_t max_pixels = kDefaultMaxImagePixels);
+                 std::string* err, uint64_t max_pixels = kDefaultMaxImagePixels, ChannelRun keep = {});
 
 // decodeImage, then halved `halvings` times (loader/image/mipmaps.h, by `filter`): a JPEG is
 // decoded at 1/2, 1/4 or 1/8 of its size by libjpeg-turbo for up to three of them (its
 // IDCT's own scaling, in the encoded values), then halved for the rest; other formats are
 // decoded whole, then halved. The limits apply to the full size.
+// `keep`: the channels a caller reads of an RGB(A) image (keptChannels, Image::first_channel);
+// the others are dropped, by the PNG decoder row by row as it decodes, else after the decode
+// (before any halving).
 bool decodeImageReduced(const std::vector<uint8_t>& bytes, const std::string& what, int halvings, MipFilter filter,
-                        Image* out, std::string* err, uint64_t max_pixels = kDefaultMaxImagePixels);
+                        Image* out, std::string* err, uint64_t max_pixels = kDefaultMaxImagePixels,
+                        ChannelRun keep = {});
 
 // The same decode through OpenImageIO, whatever the format (for tests of the two paths).
 bool decodeImageWithOiio(const std::vector<uint8_t>& bytes, const std::string& what, Image* out,

@@ -19,7 +19,10 @@ struct Header {
 };
 
 bool pngHeader(const uint8_t* data, size_t size, Header* out, std::string* reason);
-bool pngDecode(const uint8_t* data, size_t size, uint64_t max_pixels, Image* out, std::string* reason);
+// `keep`: the run of the decoded channels wanted (keptChannels of them); the others are
+// dropped row by row as they are decoded (Image::first_channel says where the kept ones start).
+bool pngDecode(const uint8_t* data, size_t size, uint64_t max_pixels, Image* out, std::string* reason,
+               ChannelRun keep = {});
 // Every row Paeth-filtered, compressed by libdeflate at `level` (0..12); writes to an open
 // file, which the caller closes.
 bool pngEncode(std::FILE* file, int width, int height, int channels, const uint8_t* pixels, int level,

@@ -35,7 +35,10 @@ struct Job {
   size_t allocation_cap = kChunkCap;
   size_t refused = 0;  // the first request over the cap, for the reason
   Header header;
+  ChannelRun keep;  // the channels wanted of the converted rows (keptChannels), all by default
+  int first_channel = 0;  // of the converted rows, the first one in `pixels`
   std::vector<uint8_t>* pixels = nullptr;
+  std::vector<uint8_t>* line = nullptr;  // one converted row, where only some channels are kept
   std::vector<png_bytep>* rows = nullptr;
 };
 
@@ -127,10 +130,32 @@ bool run(png_structp png, png_infop info, Job* job) {
     std::snprintf(job->message, sizeof job->message, "unexpected row size after conversion");
     return false;
   }
-  job->pixels->assign(row * size_t(h), 0);
-  job->rows->resize(size_t(h));
-  for (size_t y = 0; y < size_t(h); ++y) (*job->rows)[y] = job->pixels->data() + y * row;
-  png_read_image(png, job->rows->data());
+  const ChannelRun kept = keptChannels(job->header.channels, job->keep);
+  if (kept.count < job->header.channels && png_get_interlace_type(png, info) == PNG_INTERLACE_NONE) {
+    // Row by row into one row buffer, the kept channels copied out of it: the whole image
+    // at its full channel count never exists, and no second pass narrows it.
+    const size_t ch = size_t(job->header.channels), count = size_t(kept.count), first = size_t(kept.first);
+    job->pixels->resize(size_t(w) * count * size_t(h));
+    job->line->resize(row);
+    for (size_t y = 0; y < size_t(h); ++y) {
+      png_read_row(png, job->line->data(), nullptr);
+      uint8_t* o = job->pixels->data() + y * size_t(w) * count;
+      const uint8_t* in = job->line->data() + first;
+      if (count == 1) {
+        for (size_t x = 0; x < size_t(w); ++x) o[x] = in[x * ch];
+      } else {
+        for (size_t x = 0; x < size_t(w); ++x)
+          for (size_t c = 0; c < count; ++c) o[x * count + c] = in[x * ch + c];
+      }
+    }
+    job->header.channels = kept.count;
+    job->first_channel = kept.first;
+  } else {
+    job->pixels->assign(row * size_t(h), 0);
+    job->rows->resize(size_t(h));
+    for (size_t y = 0; y < size_t(h); ++y) (*job->rows)[y] = job->pixels->data() + y * row;
+    png_read_image(png, job->rows->data());
+  }
   // To IEND: the last IDAT's CRC and the end of the file are checked too.
   png_read_end(png, nullptr);
   return true;
@@ -238,12 +263,15 @@ bool pngHeader(const uint8_t* data, size_t size, Header* out, std::string* reaso
   return true;
 }
 
-bool pngDecode(const uint8_t* data, size_t size, uint64_t max_pixels, Image* out, std::string* reason) {
-  std::vector<uint8_t> pixels;
+bool pngDecode(const uint8_t* data, size_t size, uint64_t max_pixels, Image* out, std::string* reason,
+               ChannelRun keep) {
+  std::vector<uint8_t> pixels, line;
   std::vector<png_bytep> rows;
   Job job;
   job.max_pixels = max_pixels;
+  job.keep = keep;
   job.pixels = &pixels;
+  job.line = &line;
   job.rows = &rows;
   const bool ok = readPng(data, size, &job, reason);
   if (job.over_limit) *reason = overPixelsLimit(job.header.width, job.header.height, max_pixels);
@@ -251,6 +279,7 @@ bool pngDecode(const uint8_t* data, size_t size, uint64_t max_pixels, Image* out
   out->width = job.header.width;
   out->height = job.header.height;
   out->channels = job.header.channels;
+  out->first_channel = job.first_channel;
   out->pixelsf.clear();
   out->pixels8 = std::move(pixels);
   return true;

@@ -162,6 +162,44 @@ TEST(ImageDecoders, AWrongAdler32UnderARightCrcDecodesTheSamePixels) {
   expectFailsCleanly(png, "IDAT CRC over a wrong Adler-32", "CRC error");
 }
 
+// The channels a caller keeps (decodeImageReduced's `keep`): a PNG drops the others row by
+// row as it decodes, an interlaced PNG and a JPEG after the decode; each gives the kept
+// channels of the whole decode, Image::first_channel where they start, and halving keeps it.
+TEST(ImageDecoders, KeptChannelsAreTheWholeDecodesOnEveryPath) {
+  for (const char* seed : {"rgb8.png", "rgba8.png", "rgba8_adam7.png", "rgb16.png", "palette8.png", "grey8.png",
+                           "baseline444.jpg"}) {
+    const auto bytes = bytesOf(kSeeds / seed);
+    Image whole;
+    std::string err;
+    ASSERT_TRUE(decodeImage(bytes, "images[0]", &whole, &err)) << seed << ": " << err;
+    for (const ChannelRun run : {ChannelRun{0, 1}, ChannelRun{1, 2}, ChannelRun{2, 1}, ChannelRun{0, 4}}) {
+      const ChannelRun kept = keptChannels(whole.channels, run);
+      const std::string what = std::string(seed) + " keep " + std::to_string(run.first) + "+" + std::to_string(run.count);
+      Image want = whole;
+      want.channels = kept.count;
+      want.first_channel = kept.first;
+      want.pixels8.clear();
+      for (size_t p = 0; p < size_t(whole.width) * size_t(whole.height); ++p)
+        for (int c = 0; c < kept.count; ++c)
+          want.pixels8.push_back(whole.pixels8[p * size_t(whole.channels) + size_t(kept.first + c)]);
+      Image got;
+      ASSERT_TRUE(decodeImageReduced(bytes, "images[0]", 0, MipFilter::Linear, &got, &err, kDefaultMaxImagePixels, run))
+          << what << ": " << err;
+      EXPECT_EQ(got.channels, want.channels) << what;
+      EXPECT_EQ(got.first_channel, want.first_channel) << what;
+      EXPECT_EQ(got.pixels8, want.pixels8) << what;
+      if (std::string(seed).find(".jpg") != std::string::npos) continue;  // reduced by the IDCT instead
+      Image half;
+      ASSERT_TRUE(decodeImageReduced(bytes, "images[0]", 1, MipFilter::Linear, &half, &err, kDefaultMaxImagePixels, run))
+          << what << ": " << err;
+      const Image want_half = halveImage(want, MipFilter::Linear);
+      EXPECT_EQ(half.channels, want.channels) << what;
+      EXPECT_EQ(half.first_channel, want.first_channel) << what;
+      EXPECT_EQ(half.pixels8, want_half.pixels8) << what;
+    }
+  }
+}
+
 // Found by fuzz_image: a run-length HDR whose second scanline breaks off. OpenImageIO
 // fails on it after the first; the decode must still leave the image as it was.
 TEST(ImageDecoders, HdrThatBreaksHalfWayLeavesNoImage) {
