@@ -303,6 +303,17 @@ UploadLevels uploadLevels(const Image& level0, MipFilter filter, bool chain) {
     w.level = level0.level;
     w.first_channel = level0.first_channel;
     const size_t n = size_t(level0.width) * size_t(level0.height);
+    // Room for the whole texture, its chain's bytes and some slack, first touched only as far
+    // as level 0: once uploaded and freed, this block can take the storage the GL driver
+    // allocates for the next texture of its size (llvmpipe allocates a texture's levels in
+    // one block from the same heap, then zeroes it), on pages already faulted in, where a
+    // fresh block costs a page fault per 4 KiB (docs/performance.md, "One block a texture").
+    size_t bytes = n * 4;
+    for (int lw = level0.width, lh = level0.height; chain && (lw > 1 || lh > 1);) {
+      lw = std::max(1, lw / 2), lh = std::max(1, lh / 2);
+      bytes += (size_t(lw) * size_t(lh) * 4 + 63) / 64 * 64;
+    }
+    w.pixels8.reserve(bytes + (size_t(64) << 10));
     w.pixels8.resize(n * 4);
     const uint8_t* s = level0.pixels8.data();
     uint8_t* d = w.pixels8.data();

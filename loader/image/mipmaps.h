@@ -43,7 +43,10 @@ std::vector<Image> mipChain(const Image& level0, MipFilter filter);
 // four channels, alpha 255: llvmpipe converts three-channel texels one by one at upload (about
 // 5x the time of a four-channel copy, docs/performance.md) and the texture reads the same
 // colours and alpha 1 either way. The chain is made from the widened level, which gives the
-// same colours as mipChain of the source (alpha, averaged as it is, stays 255).
+// same colours as mipChain of the source (alpha, averaged as it is, stays 255). The widened
+// level's buffer is reserved for the whole texture (every level, each rounded up to 64
+// bytes), touched only as far as level 0: freed after the upload, it can hold the driver's
+// storage for the next texture of its size on pages already faulted in.
 // The channels uploadLevels gives an image of `channels` channels: 4 for 8-bit RGB, else its own.
 inline int uploadChannels(int channels, bool is_float) { return !is_float && channels == 3 ? 4 : channels; }
 struct UploadLevels {

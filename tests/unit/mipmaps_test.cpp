@@ -182,5 +182,21 @@ TEST(Mipmaps, UploadLevelsWidenRgbAndKeepTheChainsColours) {
   EXPECT_TRUE(uploadLevels(one, MipFilter::Linear, false).below.empty());
 }
 
+// The widened level's buffer has room for the whole texture (every level, each rounded up
+// to 64 bytes, as llvmpipe lays out a texture's storage), so that, freed after its upload,
+// it can hold the next texture's storage on pages already touched.
+TEST(Mipmaps, TheWidenedLevelHasRoomForTheWholeTexture) {
+  for (auto [w, h] : {std::pair{2048, 2048}, std::pair{130, 66}, std::pair{7, 5}, std::pair{1, 1}})
+    for (bool chain : {true, false}) {
+      const Image img = rgb(w, h, std::vector<uint8_t>(size_t(w) * size_t(h) * 3, 7));
+      const UploadLevels up = uploadLevels(img, MipFilter::Linear, chain);
+      size_t storage = (size_t(w) * size_t(h) * 4 + 63) / 64 * 64;
+      for (const Image& l : up.below) storage += (size_t(l.width) * size_t(l.height) * 4 + 63) / 64 * 64;
+      EXPECT_GE(up.widened.pixels8.capacity(), storage) << w << "x" << h << (chain ? " with" : " without") << " a chain";
+      EXPECT_EQ(up.widened.pixels8.size(), size_t(w) * size_t(h) * 4);
+      EXPECT_EQ(up.below.empty(), !chain || (w == 1 && h == 1));
+    }
+}
+
 }  // namespace
 }  // namespace gp
