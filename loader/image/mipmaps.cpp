@@ -307,7 +307,8 @@ UploadLevels uploadLevels(const Image& level0, MipFilter filter, bool chain) {
     // as level 0: once uploaded and freed, this block can take the storage the GL driver
     // allocates for the next texture of its size (llvmpipe allocates a texture's levels in
     // one block from the same heap, then zeroes it), on pages already faulted in, where a
-    // fresh block costs a page fault per 4 KiB (docs/performance.md, "One block a texture").
+    // fresh block costs a page fault per 4 KiB (docs/performance.md, "`--shading pbr` against
+    // Part 4").
     size_t bytes = n * 4;
     for (int lw = level0.width, lh = level0.height; chain && (lw > 1 || lh > 1);) {
       lw = std::max(1, lw / 2), lh = std::max(1, lh / 2);
