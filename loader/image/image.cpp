@@ -338,8 +338,7 @@ void keepChannels(Image* img, ChannelRun keep) {
   const int first = kept.first, count = kept.count;
   const size_t n = size_t(img->width) * size_t(img->height);
   auto pick = [&](auto& px) {
-    for (size_t p = 0; p < n; ++p)
-      for (int c = 0; c < count; ++c) px[p * size_t(count) + size_t(c)] = px[p * size_t(ch) + size_t(first + c)];
+    codec::pickChannels(px.data(), size_t(ch), size_t(first), size_t(count), n, px.data());
     px.resize(n * size_t(count));
     px.shrink_to_fit();
   };
@@ -367,9 +366,7 @@ bool decodeImageReduced(const std::vector<uint8_t>& bytes, const std::string& wh
     return false;
   }
   keepChannels(&img, keep);
-  const int first_channel = img.first_channel;
   for (; left > 0 && (img.width > 1 || img.height > 1); --left) img = halveImage(img, filter);
-  img.first_channel = first_channel;
   *out = std::move(img);
   return true;
 }

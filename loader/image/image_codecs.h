@@ -5,6 +5,7 @@
 // leaves `out` empty on any failure (libpng's longjmp included).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <string>
@@ -35,6 +36,20 @@ bool jpegDecode(const uint8_t* data, size_t size, uint64_t max_pixels, Image* ou
                 int* halvings = nullptr);
 bool jpegEncode(std::FILE* file, int width, int height, int channels, const uint8_t* pixels, int quality,
                 std::string* reason);
+
+// Channels [first, first + count) of `texels` texels of `channels` channels each, copied to
+// `out` packed (count a texel). `out` may be `in` itself: each texel is written at or before
+// where it was read.
+template <class T>
+void pickChannels(const T* in, size_t channels, size_t first, size_t count, size_t texels, T* out) {
+  in += first;
+  if (count == 1) {
+    for (size_t p = 0; p < texels; ++p) out[p] = in[p * channels];
+    return;
+  }
+  for (size_t p = 0; p < texels; ++p)
+    for (size_t c = 0; c < count; ++c) out[p * count + c] = in[p * channels + c];
+}
 
 // "W x H pixels, over the pixels limit of N": the one wording of the limit.
 std::string overPixelsLimit(int width, int height, uint64_t max_pixels);

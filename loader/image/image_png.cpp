@@ -139,14 +139,7 @@ bool run(png_structp png, png_infop info, Job* job) {
     job->line->resize(row);
     for (size_t y = 0; y < size_t(h); ++y) {
       png_read_row(png, job->line->data(), nullptr);
-      uint8_t* o = job->pixels->data() + y * size_t(w) * count;
-      const uint8_t* in = job->line->data() + first;
-      if (count == 1) {
-        for (size_t x = 0; x < size_t(w); ++x) o[x] = in[x * ch];
-      } else {
-        for (size_t x = 0; x < size_t(w); ++x)
-          for (size_t c = 0; c < count; ++c) o[x * count + c] = in[x * ch + c];
-      }
+      pickChannels(job->line->data(), ch, first, count, size_t(w), job->pixels->data() + y * size_t(w) * count);
     }
     job->header.channels = kept.count;
     job->first_channel = kept.first;

@@ -209,6 +209,7 @@ Image detail::halveImage(const Image& src, MipFilter filter, bool even_fast_path
   dst.height = std::max(1, src.height / 2);
   dst.channels = ch;
   dst.srgb = src.srgb;
+  dst.first_channel = src.first_channel;
   const std::vector<Taps> tx = tapsFor(src.width), ty = tapsFor(src.height);
   const bool is_float = src.isFloat();
   // What each channel holds.

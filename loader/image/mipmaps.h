@@ -27,6 +27,7 @@ enum class MipFilter { SrgbColor,
 // exact box of a destination texel over the source). 8-bit results are rounded to nearest.
 // Each level is made from the previous, quantised one, so halving an image k times gives
 // level k of its chain exactly.
+// The result keeps the source's srgb and first_channel.
 Image halveImage(const Image& src, MipFilter filter);
 
 namespace detail {
