@@ -105,6 +105,41 @@ TEST(Levels, PbrTexturesAreBoundedLikeTheNormalMap) {
     EXPECT_EQ(levelsFor(moved(slot))[size_t(normal.image)], bound);
 }
 
+// The triangles' part of the bound is shared by the images read through one texture
+// coordinate set, each scaled by its own texel density: a copy of the normal map read with
+// KHR_texture_transform's scale 4 (16 times the texels per UV area) is two levels coarser,
+// and one read through a TEXCOORD_1 the primitive lacks is never sampled (level 0).
+TEST(Levels, EachImageScalesTheSharedBoundByItsOwnTexelDensity) {
+  const Scene full = load(nullptr);
+  ASSERT_FALSE(full.materials.empty());
+  const TextureRef normal = full.materials[0].normal_texture;
+  ASSERT_TRUE(normal.present());
+  const int bound = levelsFor(full)[size_t(normal.image)];
+  ASSERT_GE(bound, 1);
+  Scene s = full;
+  const int scaled = int(s.image_sizes.size()), absent = scaled + 1;
+  s.image_sizes.push_back(s.image_sizes[size_t(normal.image)]);
+  s.image_sizes.push_back(s.image_sizes[size_t(normal.image)]);
+  for (Material& m : s.materials) {
+    m.emissive_texture = normal;
+    m.emissive_texture.image = scaled;
+    m.emissive_texture.uv_transform = glm::mat3(glm::vec3(4, 0, 0), glm::vec3(0, 4, 0), glm::vec3(0, 0, 1));
+    m.occlusion_texture = normal;
+    m.occlusion_texture.image = absent;
+    m.occlusion_texture.texcoord = 1;
+  }
+  for (const Mesh& mesh : s.meshes)
+    for (const Primitive& p : mesh.primitives) ASSERT_TRUE(p.texcoords1.empty());
+  const std::vector<int> levels = levelsFor(s);
+  ASSERT_EQ(levels.size(), s.image_sizes.size());
+  EXPECT_EQ(levels[size_t(normal.image)], bound);
+  const auto [w, h] = s.image_sizes[size_t(normal.image)];
+  int most = 0;
+  while ((std::max(w, h) >> (most + 1)) >= 1) ++most;
+  EXPECT_EQ(levels[size_t(scaled)], std::min(bound + 2, most));
+  EXPECT_EQ(levels[size_t(absent)], 0);
+}
+
 TEST(Levels, LevelZeroWhereTheBoundDoesNotHold) {
   Scene scene = load(nullptr);
   // A sampler without mipmaps reads level 0 whatever the distance.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 namespace gp {
 namespace {
@@ -28,6 +29,59 @@ ViewScale scaleOf(const LevelView& v) {
   return s;
 }
 
+// Per view, the smallest (UV area / world area) x depth^2 (orthographic: UV area / world
+// area) over the triangles of one primitive instance and one texture coordinate set, the
+// part of rho^2 that every image read through that set shares: an image's rho^2 is this
+// times its texel count per unit UV area and the view's cos(a) / (fx fy). `level0`: the
+// bound does not hold (a triangle of some area with none in UV, or at or behind the eye).
+struct UvSetBound {
+  bool level0 = false;
+  std::vector<double> min_q;
+};
+
+UvSetBound boundOf(const MeshInstance& inst, const Primitive& prim, const std::vector<glm::vec2>& uv,
+                   const std::vector<LevelView>& views, const std::vector<ViewScale>& scales) {
+  UvSetBound b;
+  b.min_q.assign(views.size(), std::numeric_limits<double>::infinity());
+  const size_t count = prim.positions.size();
+  std::vector<glm::dvec3> world(count);
+  for (size_t i = 0; i < count; ++i) world[i] = glm::dvec3(inst.world * glm::dvec4(glm::dvec3(prim.positions[i]), 1.0));
+  std::vector<double> depth(count);
+  for (size_t v = 0; v < views.size() && !b.level0; ++v) {
+    const bool perspective = scales[v].perspective;
+    // View space looks down -Z: depth is -z.
+    if (perspective)
+      for (size_t i = 0; i < count; ++i) depth[i] = -(views[v].view * glm::dvec4(world[i], 1.0)).z;
+    double& q = b.min_q[v];
+    for (size_t k = 0; k + 2 < prim.indices.size(); k += 3) {
+      const uint32_t i0 = prim.indices[k], i1 = prim.indices[k + 1], i2 = prim.indices[k + 2];
+      if (i0 >= count || i1 >= count || i2 >= count) continue;
+      const glm::dvec3 p0 = world[i0], p1 = world[i1], p2 = world[i2];
+      const double area = 0.5 * glm::length(glm::cross(p1 - p0, p2 - p0));
+      if (!(area > 0.0)) continue;  // degenerate in space: never covers a sample
+      const glm::dvec2 a = uv[i0], c1 = uv[i1], c2 = uv[i2];
+      const double uv_area = 0.5 * std::abs((c1.x - a.x) * (c2.y - a.y) - (c2.x - a.x) * (c1.y - a.y));
+      // Degenerate in UV: every sample reads one texel at the finest level, so nothing may
+      // be left out.
+      if (!(uv_area > 0.0)) {
+        b.level0 = true;
+        break;
+      }
+      double t = uv_area / area;
+      if (perspective) {
+        const double d = std::min({depth[i0], depth[i1], depth[i2]});
+        if (!(d > 0.0)) {
+          b.level0 = true;
+          break;
+        }
+        t *= d * d;
+      }
+      q = std::min(q, t);
+    }
+  }
+  return b;
+}
+
 }  // namespace
 
 std::vector<int> finestUsefulLevels(const Scene& scene, const std::vector<LevelView>& views) {
@@ -42,12 +96,16 @@ std::vector<int> finestUsefulLevels(const Scene& scene, const std::vector<LevelV
     for (const Primitive& prim : scene.meshes[size_t(inst.mesh)].primitives) {
       if (prim.material < 0 || size_t(prim.material) >= scene.materials.size()) continue;
       const Material& mat = scene.materials[size_t(prim.material)];
+      // The triangles' part of the bound, once per texture coordinate set that some
+      // mipmapped image is read through (the pass over the triangles is the cost).
+      std::optional<UvSetBound> bound[2];
       // Every texture a material may read, pbr's among them (an image the chosen shading
       // leaves unread is not decoded at all, so bounding it too changes nothing there).
       for (const TextureRef* ref : {&mat.base_color_texture, &mat.normal_texture, &mat.metallic_roughness_texture,
                                     &mat.occlusion_texture, &mat.emissive_texture}) {
         if (!ref->present() || size_t(ref->image) >= n) continue;
-        const std::vector<glm::vec2>& uv = ref->texcoord == 1 ? prim.texcoords1 : prim.texcoords0;
+        const int set = ref->texcoord == 1 ? 1 : 0;
+        const std::vector<glm::vec2>& uv = set == 1 ? prim.texcoords1 : prim.texcoords0;
         if (uv.size() != prim.positions.size()) continue;  // that set is absent: never sampled
         const size_t img = size_t(ref->image);
         read[img] = true;
@@ -56,45 +114,24 @@ std::vector<int> finestUsefulLevels(const Scene& scene, const std::vector<LevelV
           rho2[img] = -1.0;
           continue;
         }
+        if (rho2[img] < 0.0) continue;
+        // Texels per unit UV area, KHR_texture_transform's scale included; none (a singular
+        // transform) or overflow: level 0.
         const glm::dmat3 t(ref->uv_transform);
         const double uv_scale = std::abs(t[0][0] * t[1][1] - t[0][1] * t[1][0]) * double(w) * double(h);
-        for (size_t v = 0; v < views.size() && rho2[img] >= 0.0; ++v) {
-          const glm::dmat4 to_view = views[v].view * inst.world;
+        if (!(uv_scale > 0.0) || !std::isfinite(uv_scale)) {
+          rho2[img] = -1.0;
+          continue;
+        }
+        if (!bound[set]) bound[set] = boundOf(inst, prim, uv, views, scales);
+        if (bound[set]->level0) {
+          rho2[img] = -1.0;
+          continue;
+        }
+        for (size_t v = 0; v < views.size(); ++v) {
           const ViewScale& s = scales[v];
-          for (size_t k = 0; k + 2 < prim.indices.size(); k += 3) {
-            const uint32_t i0 = prim.indices[k], i1 = prim.indices[k + 1], i2 = prim.indices[k + 2];
-            if (i0 >= prim.positions.size() || i1 >= prim.positions.size() || i2 >= prim.positions.size()) continue;
-            const glm::dvec3 p0 = glm::dvec3(inst.world * glm::dvec4(glm::dvec3(prim.positions[i0]), 1.0));
-            const glm::dvec3 p1 = glm::dvec3(inst.world * glm::dvec4(glm::dvec3(prim.positions[i1]), 1.0));
-            const glm::dvec3 p2 = glm::dvec3(inst.world * glm::dvec4(glm::dvec3(prim.positions[i2]), 1.0));
-            const double area = 0.5 * glm::length(glm::cross(p1 - p0, p2 - p0));
-            const glm::dvec2 a = uv[i0], b = uv[i1], c = uv[i2];
-            const double texels = 0.5 * std::abs((b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y)) * uv_scale;
-            if (!(area > 0.0) || !(texels > 0.0)) {
-              // Degenerate in space: never covers a sample; in UV: every sample reads one
-              // texel at the finest level, so nothing may be left out.
-              if (area > 0.0) {
-                rho2[img] = -1.0;
-                break;
-              }
-              continue;
-            }
-            double r2;
-            if (s.perspective) {
-              // View space looks down -Z: depth is -z.
-              double depth = std::numeric_limits<double>::infinity();
-              for (uint32_t i : {i0, i1, i2})
-                depth = std::min(depth, -(to_view * glm::dvec4(glm::dvec3(prim.positions[i]), 1.0)).z);
-              if (!(depth > 0.0)) {
-                rho2[img] = -1.0;
-                break;
-              }
-              r2 = texels / area * depth * depth * s.cos_corner / (s.fx * s.fy);
-            } else {
-              r2 = texels / area / (s.fx * s.fy);
-            }
-            rho2[img] = std::min(rho2[img], r2);
-          }
+          const double r2 = bound[set]->min_q[v] * uv_scale * (s.perspective ? s.cos_corner : 1.0) / (s.fx * s.fy);
+          rho2[img] = std::min(rho2[img], r2);
         }
       }
     }
