@@ -5,7 +5,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <exception>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <set>
 #include <system_error>
@@ -380,8 +382,6 @@ class SceneBuilder {
     prim->indices = toTriangleList(indices, mode);
     prim->material = gp.material;
     if (prim->normals.empty()) flatNormals(prim);
-    if (gp.material >= 0 && s_->materials[size_t(gp.material)].normal_texture.present())
-      prim->uv_tangents = generateUvTangents(*prim, s_->materials[size_t(gp.material)].normal_texture.texcoord);
     return true;
   }
 
@@ -543,10 +543,21 @@ class SceneBuilder {
     std::string err;
   };
 
+  // The UV-generated tangents of every primitive whose material has a normal map (the frame
+  // the plan may choose for it, docs/technique.md).
+  void generateTangents() {
+    for (Mesh& mesh : s_->meshes)
+      for (Primitive& prim : mesh.primitives)
+        if (prim.material >= 0 && s_->materials[size_t(prim.material)].normal_texture.present())
+          prim.uv_tangents = generateUvTangents(prim, s_->materials[size_t(prim.material)].normal_texture.texcoord);
+  }
+
   // Decodes the jobs on up to one thread per core (the decoders keep no shared state; the
   // modules open once, thread-safely), the largest images first; then the first job that
   // failed, in the order given, is the failure, as when they were decoded one by one.
-  void decodeAll(std::vector<DecodeJob>* jobs) {
+  // `alongside`, when given, runs on this thread first, while the other threads decode (it
+  // must not touch the images).
+  void decodeAll(std::vector<DecodeJob>* jobs, const std::function<void()>& alongside = {}) {
     const auto t0 = std::chrono::steady_clock::now();
     std::vector<size_t> order(jobs->size());
     for (size_t k = 0; k < order.size(); ++k) order[k] = k;
@@ -577,8 +588,18 @@ class SceneBuilder {
         break;  // no more threads: the ones there (and this one) decode the rest
       }
     }
-    work();
+    std::exception_ptr failed;
+    if (alongside) {
+      try {
+        alongside();
+      } catch (...) {
+        failed = std::current_exception();  // rethrown once the other threads are joined
+      }
+    }
+    if (!failed) work();
+    else next = order.size();
     for (std::thread& t : pool) t.join();
+    if (failed) std::rethrow_exception(failed);
     s_->decode_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     for (DecodeJob& j : *jobs) {
       if (!j.ok) fail(idx("images", size_t(j.image)), j.err);
@@ -604,7 +625,8 @@ class SceneBuilder {
       const ChannelRun run = channelsRead(s_->materials, int(i));
       jobs.emplace_back(int(i), &s_->images[i], i < levels_.size() ? std::max(0, levels_[i]) : 0, filter, run);
     }
-    decodeAll(&jobs);
+    // The tangents are made while the images decode: neither reads what the other writes.
+    decodeAll(&jobs, [this] { generateTangents(); });
     for (const DecodeJob& j : jobs) s_->images[size_t(j.image)].srgb = image_srgb_[size_t(j.image)];
   }
 
