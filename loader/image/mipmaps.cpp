@@ -109,6 +109,44 @@ void halveEven(const Image& src, const Decode& decode, const Roles& role, Image*
   }
 }
 
+// The even-sides loop for sRGB colour of three or four channels (alpha plain), the roles fixed:
+// the same operations as halveEven in the same order, so the same bytes (tests/unit/
+// mipmaps_test.cpp), each texel's bytes written at once. halveEven's store of each channel
+// through a uint8_t pointer, which may alias the tables and the encoder, has them read again
+// for every channel; here 1.3 times as fast (2048 x 2048 RGBA: 11.1-11.4 ms against
+// 15.1-15.3 ms, four alternating runs).
+template <int CH>
+void halveEvenSrgb(const Image& src, Image* dst) {
+  static_assert(CH == 3 || CH == 4);
+  const std::array<float, 256>& lin = srgbTables().to_linear;
+  const ThresholdEncoder& srgb = srgbRoundedEncoder();
+  const size_t row_in = size_t(src.width) * CH, row_out = size_t(dst->width) * CH;
+  for (int j = 0; j < dst->height; ++j) {
+    const uint8_t* p0 = src.pixels8.data() + size_t(2 * j) * row_in;
+    const uint8_t* p1 = p0 + row_in;
+    uint8_t* o = dst->pixels8.data() + size_t(j) * row_out;
+    for (int i = 0; i < dst->width; ++i, p0 += 2 * CH, p1 += 2 * CH, o += CH) {
+      uint8_t px[4];
+      for (int c = 0; c < 3; ++c) {
+        float acc = 0.25f * lin[p0[c]];
+        acc += 0.25f * lin[p0[CH + c]];
+        acc += 0.25f * lin[p1[c]];
+        acc += 0.25f * lin[p1[CH + c]];
+        px[c] = srgb(acc);
+      }
+      if constexpr (CH == 4) {
+        // The Plain role's decode, k / 255, as halveImage's table holds it.
+        float acc = 0.25f * (float(p0[3]) / 255.0f);
+        acc += 0.25f * (float(p0[CH + 3]) / 255.0f);
+        acc += 0.25f * (float(p1[3]) / 255.0f);
+        acc += 0.25f * (float(p1[CH + 3]) / 255.0f);
+        px[3] = encodeUnit(acc);
+      }
+      std::memcpy(o, px, CH);
+    }
+  }
+}
+
 // The even-sides loop for data averaged in linear form (every role but sRGB colour), four
 // destination texels at a time in SSE2 (x86-64's baseline): the same operations as halveEven
 // in the same order (each decode is the table's own expression, k / 255 or k * (2 / 255) - 1,
@@ -231,6 +269,14 @@ Image detail::halveImage(const Image& src, MipFilter filter, bool even_fast_path
     // Linear data and normal maps of one, two or four channels: four texels at a time (SSE2),
     // the columns past the last group of four by halveEven.
     const bool normal = role[0] == Role::NormalXyz, linear = role[0] != Role::Srgb;
+    if (!linear && ch == 3) {
+      halveEvenSrgb<3>(src, &dst);
+      return dst;
+    }
+    if (!linear && ch == 4) {
+      halveEvenSrgb<4>(src, &dst);
+      return dst;
+    }
     int done = 0;
     const bool simd = linear && (ch == 1   ? halveEvenLinear<1>(src, normal, &dst, &done)
                                  : ch == 2 ? halveEvenLinear<2>(src, normal, &dst, &done)

@@ -36,8 +36,9 @@ ThresholdEncoder::ThresholdEncoder(const std::array<float, 255>& thresholds) {
     const float lo = float(b) / float(kBuckets), hi = float(b + 1) / float(kBuckets);
     const auto first = std::upper_bound(thresholds.begin(), thresholds.end(), lo);
     start_[size_t(b)] = uint8_t(first - thresholds.begin());
-    // The thresholds inside the bucket, after its start: at most two for the two steps.
-    if (std::lower_bound(thresholds.begin(), thresholds.end(), hi) - first > 2) two_steps_ = false;
+    inside_[size_t(b)] = threshold_[start_[size_t(b)]];
+    // The thresholds inside the bucket, after its start: at most one for the one step.
+    if (std::lower_bound(thresholds.begin(), thresholds.end(), hi) - first > 1) one_step_ = false;
   }
 }
 

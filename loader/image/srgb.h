@@ -20,28 +20,31 @@ T linearToSrgb(T l) {
 }
 
 // An 8-bit encode of linear l by thresholds: k for threshold[k - 1] <= l < threshold[k] (0 for
-// l <= 0 and NaN, 255 for l >= 1), from a bucket of l (4096 over [0, 1]) and then at most two
-// branch-free comparisons (the constructor checks that no bucket holds more thresholds; else a
-// loop). The loop it replaces mispredicted about one comparison in five.
+// l <= 0 and NaN, 255 for l >= 1), from a bucket of l (4096 over [0, 1]): the first k the
+// bucket can give and the one threshold inside it, both read by the bucket alone, then one
+// comparison, so that no load waits on another (sRGB's thresholds are at least 3.0e-4 apart,
+// wider than a bucket; the constructor checks it, and with more thresholds in a bucket the
+// encode walks them in a loop).
 class ThresholdEncoder {
  public:
   explicit ThresholdEncoder(const std::array<float, 255>& thresholds);
   uint8_t operator()(float l) const {
     if (!(l > 0.0f)) return 0;
     if (l >= 1.0f) return 255;
-    int k = start_[size_t(l * float(kBuckets))];
-    if (!two_steps_) return slow(l, k);
-    k += l >= threshold_[size_t(k)] ? 1 : 0;
-    k += l >= threshold_[size_t(k)] ? 1 : 0;
-    return uint8_t(k);
+    const size_t b = size_t(l * float(kBuckets));
+    if (!one_step_) return slow(l, start_[b]);
+    return uint8_t(start_[b] + (l >= inside_[b] ? 1 : 0));
   }
+  bool oneStep() const { return one_step_; }  // no bucket holds two thresholds
 
  private:
   static constexpr int kBuckets = 4096;
   uint8_t slow(float l, int k) const;
   std::array<float, 256> threshold_{};
   std::array<uint8_t, kBuckets + 1> start_{};
-  bool two_steps_ = true;
+  // threshold_[start_[b]]: the bucket's one threshold, or one past it.
+  std::array<float, kBuckets + 1> inside_{};
+  bool one_step_ = true;
 };
 
 // Rounded to nearest in exact arithmetic: threshold[k] = linear((k + 0.5) / 255) (the CPU mip

@@ -115,11 +115,12 @@ TEST(Mipmaps, TheEvenSidesLoopGivesTheGeneralLoopsBytes) {
   EXPECT_EQ(compared, 4 * 3 * 8 * 5);
 }
 
-// The four-texels-at-a-time loop (SSE2) on the cases random texels rarely reach: a normal whose
-// average is zero (+Z), one just past the 1e-6 length, every byte value in every channel.
+// The four-texels-at-a-time loop (SSE2) and the sRGB loop on the cases random texels rarely
+// reach: a normal whose average is zero (+Z), one just past the 1e-6 length, every byte value
+// in every channel.
 TEST(Mipmaps, TheFourTexelLoopGivesTheGeneralLoopsBytesOnEdgeCases) {
-  for (int ch : {1, 2, 4})
-    for (MipFilter f : {MipFilter::NormalMap, MipFilter::Linear}) {
+  for (int ch : {1, 2, 3, 4})
+    for (MipFilter f : {MipFilter::SrgbColor, MipFilter::NormalMap, MipFilter::Linear}) {
       // 64 x 2: 32 destination texels a row, the source's values a ramp over all 256 bytes
       // (column x, channel c: (x * 4 + c * 67) mod 256 in row 0, its mirror in row 1), then
       // pairs that cancel ((0, 255) and (1, 254) in x, y and z).
