@@ -81,15 +81,30 @@ TEST(Levels, ReducedNormalMapRendersWithinTheBaselineTolerance) {
   EXPECT_GT(overPercent(a, c), 0.1);
 }
 
+// The worksheet sample, its normal map's reference and the level bound of that map (at least 1).
+struct NormalMapBound {
+  Scene full;
+  TextureRef normal;
+  int bound = 0;
+};
+
+NormalMapBound normalMapBound() {
+  NormalMapBound b;
+  b.full = load(nullptr);
+  EXPECT_FALSE(b.full.materials.empty());
+  if (b.full.materials.empty()) return b;
+  b.normal = b.full.materials[0].normal_texture;
+  EXPECT_TRUE(b.normal.present());
+  if (b.normal.present()) b.bound = levelsFor(b.full)[size_t(b.normal.image)];
+  EXPECT_GE(b.bound, 1);
+  return b;
+}
+
 // pbr's textures are bounded as the worksheet's are: the worksheet's normal map moved to each
 // of metallicRoughness, occlusion and emissive in turn gets the level it had as a normal map
 // (whose render at that level the test above holds to the baseline tolerance).
 TEST(Levels, PbrTexturesAreBoundedLikeTheNormalMap) {
-  const Scene full = load(nullptr);
-  ASSERT_FALSE(full.materials.empty());
-  const TextureRef normal = full.materials[0].normal_texture;
-  ASSERT_TRUE(normal.present());
-  const int bound = levelsFor(full)[size_t(normal.image)];
+  const auto [full, normal, bound] = normalMapBound();
   ASSERT_GE(bound, 1);
   auto moved = [&](TextureRef Material::*slot) {
     Scene s = full;
@@ -110,11 +125,7 @@ TEST(Levels, PbrTexturesAreBoundedLikeTheNormalMap) {
 // KHR_texture_transform's scale 4 (16 times the texels per UV area) is two levels coarser,
 // and one read through a TEXCOORD_1 the primitive lacks is never sampled (level 0).
 TEST(Levels, EachImageScalesTheSharedBoundByItsOwnTexelDensity) {
-  const Scene full = load(nullptr);
-  ASSERT_FALSE(full.materials.empty());
-  const TextureRef normal = full.materials[0].normal_texture;
-  ASSERT_TRUE(normal.present());
-  const int bound = levelsFor(full)[size_t(normal.image)];
+  const auto [full, normal, bound] = normalMapBound();
   ASSERT_GE(bound, 1);
   Scene s = full;
   const int scaled = int(s.image_sizes.size()), absent = scaled + 1;
