@@ -104,7 +104,10 @@ NormalMapBound normalMapBound() {
 // of metallicRoughness, occlusion and emissive in turn gets the level it had as a normal map
 // (whose render at that level the test above holds to the baseline tolerance).
 TEST(Levels, PbrTexturesAreBoundedLikeTheNormalMap) {
-  const auto [full, normal, bound] = normalMapBound();
+  const NormalMapBound b = normalMapBound();
+  const Scene& full = b.full;
+  const TextureRef& normal = b.normal;
+  const int bound = b.bound;
   ASSERT_GE(bound, 1);
   auto moved = [&](TextureRef Material::*slot) {
     Scene s = full;
@@ -125,7 +128,10 @@ TEST(Levels, PbrTexturesAreBoundedLikeTheNormalMap) {
 // KHR_texture_transform's scale 4 (16 times the texels per UV area) is two levels coarser,
 // and one read through a TEXCOORD_1 the primitive lacks is never sampled (level 0).
 TEST(Levels, EachImageScalesTheSharedBoundByItsOwnTexelDensity) {
-  const auto [full, normal, bound] = normalMapBound();
+  const NormalMapBound b = normalMapBound();
+  const Scene& full = b.full;
+  const TextureRef& normal = b.normal;
+  const int bound = b.bound;
   ASSERT_GE(bound, 1);
   Scene s = full;
   const int scaled = int(s.image_sizes.size()), absent = scaled + 1;
