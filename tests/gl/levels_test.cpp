@@ -81,7 +81,8 @@ TEST(Levels, ReducedNormalMapRendersWithinTheBaselineTolerance) {
   EXPECT_GT(overPercent(a, c), 0.1);
 }
 
-// The worksheet sample, its normal map's reference and the level bound of that map (at least 1).
+// The worksheet sample, its normal map's reference and the level bound of that map (0 where
+// the sample lacks the map; the callers assert at least 1).
 struct NormalMapBound {
   Scene full;
   TextureRef normal;
@@ -96,7 +97,6 @@ NormalMapBound normalMapBound() {
   b.normal = b.full.materials[0].normal_texture;
   EXPECT_TRUE(b.normal.present());
   if (b.normal.present()) b.bound = levelsFor(b.full)[size_t(b.normal.image)];
-  EXPECT_GE(b.bound, 1);
   return b;
 }
 
@@ -105,22 +105,19 @@ NormalMapBound normalMapBound() {
 // (whose render at that level the test above holds to the baseline tolerance).
 TEST(Levels, PbrTexturesAreBoundedLikeTheNormalMap) {
   const NormalMapBound b = normalMapBound();
-  const Scene& full = b.full;
-  const TextureRef& normal = b.normal;
-  const int bound = b.bound;
-  ASSERT_GE(bound, 1);
+  ASSERT_GE(b.bound, 1);
   auto moved = [&](TextureRef Material::*slot) {
-    Scene s = full;
+    Scene s = b.full;
     for (Material& m : s.materials) {
       m.normal_texture = TextureRef{};
       m.base_color_texture = TextureRef{};
-      m.*slot = normal;
+      m.*slot = b.normal;
     }
     return s;
   };
   for (TextureRef Material::*slot :
        {&Material::metallic_roughness_texture, &Material::occlusion_texture, &Material::emissive_texture})
-    EXPECT_EQ(levelsFor(moved(slot))[size_t(normal.image)], bound);
+    EXPECT_EQ(levelsFor(moved(slot))[size_t(b.normal.image)], b.bound);
 }
 
 // The triangles' part of the bound is shared by the images read through one texture
@@ -129,19 +126,16 @@ TEST(Levels, PbrTexturesAreBoundedLikeTheNormalMap) {
 // and one read through a TEXCOORD_1 the primitive lacks is never sampled (level 0).
 TEST(Levels, EachImageScalesTheSharedBoundByItsOwnTexelDensity) {
   const NormalMapBound b = normalMapBound();
-  const Scene& full = b.full;
-  const TextureRef& normal = b.normal;
-  const int bound = b.bound;
-  ASSERT_GE(bound, 1);
-  Scene s = full;
+  ASSERT_GE(b.bound, 1);
+  Scene s = b.full;
   const int scaled = int(s.image_sizes.size()), absent = scaled + 1;
-  s.image_sizes.push_back(s.image_sizes[size_t(normal.image)]);
-  s.image_sizes.push_back(s.image_sizes[size_t(normal.image)]);
+  s.image_sizes.push_back(s.image_sizes[size_t(b.normal.image)]);
+  s.image_sizes.push_back(s.image_sizes[size_t(b.normal.image)]);
   for (Material& m : s.materials) {
-    m.emissive_texture = normal;
+    m.emissive_texture = b.normal;
     m.emissive_texture.image = scaled;
     m.emissive_texture.uv_transform = glm::mat3(glm::vec3(4, 0, 0), glm::vec3(0, 4, 0), glm::vec3(0, 0, 1));
-    m.occlusion_texture = normal;
+    m.occlusion_texture = b.normal;
     m.occlusion_texture.image = absent;
     m.occlusion_texture.texcoord = 1;
   }
@@ -149,11 +143,11 @@ TEST(Levels, EachImageScalesTheSharedBoundByItsOwnTexelDensity) {
     for (const Primitive& p : mesh.primitives) ASSERT_TRUE(p.texcoords1.empty());
   const std::vector<int> levels = levelsFor(s);
   ASSERT_EQ(levels.size(), s.image_sizes.size());
-  EXPECT_EQ(levels[size_t(normal.image)], bound);
-  const auto [w, h] = s.image_sizes[size_t(normal.image)];
+  EXPECT_EQ(levels[size_t(b.normal.image)], b.bound);
+  const auto [w, h] = s.image_sizes[size_t(b.normal.image)];
   int most = 0;
   while ((std::max(w, h) >> (most + 1)) >= 1) ++most;
-  EXPECT_EQ(levels[size_t(scaled)], std::min(bound + 2, most));
+  EXPECT_EQ(levels[size_t(scaled)], std::min(b.bound + 2, most));
   EXPECT_EQ(levels[size_t(absent)], 0);
 }
 
