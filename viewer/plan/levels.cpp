@@ -39,13 +39,12 @@ struct UvSetBound {
   std::vector<double> min_q;
 };
 
-UvSetBound boundOf(const MeshInstance& inst, const Primitive& prim, const std::vector<glm::vec2>& uv,
+// `world`: the primitive's positions in world space.
+UvSetBound boundOf(const Primitive& prim, const std::vector<glm::dvec3>& world, const std::vector<glm::vec2>& uv,
                    const std::vector<LevelView>& views, const std::vector<ViewScale>& scales) {
   UvSetBound b;
   b.min_q.assign(views.size(), std::numeric_limits<double>::infinity());
-  const size_t count = prim.positions.size();
-  std::vector<glm::dvec3> world(count);
-  for (size_t i = 0; i < count; ++i) world[i] = glm::dvec3(inst.world * glm::dvec4(glm::dvec3(prim.positions[i]), 1.0));
+  const size_t count = world.size();
   std::vector<double> depth(count);
   for (size_t v = 0; v < views.size() && !b.level0; ++v) {
     const bool perspective = scales[v].perspective;
@@ -99,6 +98,7 @@ std::vector<int> finestUsefulLevels(const Scene& scene, const std::vector<LevelV
       // The triangles' part of the bound, once per texture coordinate set that some
       // mipmapped image is read through (the pass over the triangles is the cost).
       std::optional<UvSetBound> bound[2];
+      std::vector<glm::dvec3> world;  // its positions in world space, made for the first bound
       // Every texture a material may read, pbr's among them (an image the chosen shading
       // leaves unread is not decoded at all, so bounding it too changes nothing there).
       for (const TextureRef* ref : {&mat.base_color_texture, &mat.normal_texture, &mat.metallic_roughness_texture,
@@ -123,7 +123,11 @@ std::vector<int> finestUsefulLevels(const Scene& scene, const std::vector<LevelV
           rho2[img] = -1.0;
           continue;
         }
-        if (!bound[set]) bound[set] = boundOf(inst, prim, uv, views, scales);
+        if (!bound[set]) {
+          if (world.empty())
+            for (const glm::vec3& p : prim.positions) world.push_back(glm::dvec3(inst.world * glm::dvec4(glm::dvec3(p), 1.0)));
+          bound[set] = boundOf(prim, world, uv, views, scales);
+        }
         if (bound[set]->level0) {
           rho2[img] = -1.0;
           continue;
