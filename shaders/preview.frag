@@ -37,6 +37,14 @@
 //                                      red of the metallicRoughness read, unit 5 unused
 //   EMISSIVE, EMISSIVE_MAP, EMISSIVE_UV1, EMISSIVE_UV_TRANSFORM
 //                                      u_emissive (factor x strength), times unit 6 (sRGB)
+//   MR_IN_ALPHA, ROUGHNESS_TEXEL, METAL_TEXEL
+//                                      (no METALLIC_ROUGHNESS_MAP) roughness and metal are the
+//                                      alpha of other maps' reads: ROUGHNESS_TEXEL and
+//                                      METAL_TEXEL name them (normal_texel.a, emissive_texel.a,
+//                                      base_texel.a), the plan's packing (docs/pbr.md)
+//   OCCLUSION_IN_ALPHA, OCCLUSION_TEXEL
+//                                      (with OCCLUSION_MAP) the occlusion is such an alpha, unit 5
+//                                      unused
 //   VERTEX_COLOR                       COLOR_0 (v_color) multiplies the base colour (pbr only)
 in vec3 v_texdir;
 in vec3 v_position;
@@ -78,7 +86,7 @@ uniform sampler2D u_metallic_roughness_map;  // unit 4
 uniform mat3 u_metallic_roughness_uv_transform;
 #endif
 #ifdef OCCLUSION_MAP
-#ifndef OCCLUSION_FROM_MR
+#if !defined(OCCLUSION_FROM_MR) && !defined(OCCLUSION_IN_ALPHA)
 uniform sampler2D u_occlusion_map;  // unit 5
 #endif
 uniform float u_occlusion_strength;
@@ -173,7 +181,10 @@ vec2 metallicRoughnessUv() {
 }
 #endif
 
-#if defined(OCCLUSION_MAP) && !defined(OCCLUSION_FROM_MR)
+#if defined(OCCLUSION_MAP) && !defined(OCCLUSION_FROM_MR) && !defined(OCCLUSION_IN_ALPHA)
+#define OCCLUSION_OWN_READ
+#endif
+#ifdef OCCLUSION_OWN_READ
 vec2 occlusionUv() {
 #ifdef OCCLUSION_UV1
   vec2 uv = v_texcoord1;
@@ -269,7 +280,7 @@ vec3 specularLight(vec3 dir, float r) {
 #ifdef PBR_IBL
   vec3 rough = u_ibl_intensity *
       textureLod(u_env_rough, u_ibl_rotation_t * vec3(-dir.x, dir.y, dir.z), r * u_env_rough_max_lod).rgb;
-#ifdef METALLIC_ROUGHNESS_MAP
+#if defined(METALLIC_ROUGHNESS_MAP) || defined(MR_IN_ALPHA)
   // r varies per texel: both read outside any branch (implicit derivatives need uniform flow).
   vec3 mirror = environment(dir);
   return r > 0.0 ? rough : mirror;
@@ -354,7 +365,8 @@ void main() {
 #endif
 #ifdef HAS_NORMAL_MAP
     // Linear data: [0,1] -> [-1,1], xy scaled by normalTexture.scale, normalised.
-    vec3 t = texture(u_normal_map, normalUv()).rgb * 2.0 - 1.0;
+    vec4 normal_texel = texture(u_normal_map, normalUv());
+    vec3 t = normal_texel.rgb * 2.0 - 1.0;
     // An exact 0.5 texel (or scale 0 on a flat texel) is a zero vector: take the unbumped normal.
     t = safeNormalize(vec3(t.xy * u_normal_scale, t.z), vec3(0.0, 0.0, 1.0));
 #if defined(TANGENT_WORKSHEET)
@@ -370,7 +382,8 @@ void main() {
 #endif
     vec4 base = u_base_color_factor;
 #ifdef HAS_BASE_COLOR_MAP
-    base *= texture(u_base_color_map, baseColorUv());
+    vec4 base_texel = texture(u_base_color_map, baseColorUv());
+    base *= base_texel;
 #endif
 #ifdef VERTEX_COLOR
     base *= v_color;
@@ -385,11 +398,17 @@ void main() {
     color = base.rgb;  // linear; the one encode below
 #elif defined(PBR)
     // glTF 2.0 Appendix B under image-based light, split sum (docs/pbr.md).
+#ifdef EMISSIVE_MAP
+    vec4 emissive_texel = texture(u_emissive_map, emissiveUv());
+#endif
     float metallic = u_metallic, roughness = u_roughness;
 #ifdef METALLIC_ROUGHNESS_MAP
     vec4 mr = texture(u_metallic_roughness_map, metallicRoughnessUv());
     metallic *= mr.b;
     roughness *= mr.g;
+#elif defined(MR_IN_ALPHA)
+    metallic *= METAL_TEXEL;
+    roughness *= ROUGHNESS_TEXEL;
 #endif
     metallic = clamp(metallic, 0.0, 1.0);
     roughness = clamp(roughness, 0.0, 1.0);
@@ -401,8 +420,10 @@ void main() {
     vec3 diffuse = base.rgb * (1.0 - metallic) * (1.0 - (0.04 * ab.x + ab.y)) * irradiance(n) / 3.14159265358979;
     color = diffuse + specular;
 #ifdef OCCLUSION_MAP
-#ifdef OCCLUSION_FROM_MR
+#if defined(OCCLUSION_FROM_MR)
     float occlusion = mr.r;  // the same texel the metallicRoughness read gave
+#elif defined(OCCLUSION_IN_ALPHA)
+    float occlusion = OCCLUSION_TEXEL;
 #else
     float occlusion = texture(u_occlusion_map, occlusionUv()).r;
 #endif
@@ -411,7 +432,7 @@ void main() {
 #ifdef EMISSIVE
     vec3 emissive = u_emissive;
 #ifdef EMISSIVE_MAP
-    emissive *= texture(u_emissive_map, emissiveUv()).rgb;
+    emissive *= emissive_texel.rgb;
 #endif
     color += emissive;
 #endif

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <stdexcept>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -339,9 +340,13 @@ std::vector<Image> mipChain(const Image& level0, MipFilter filter) {
   return levels;
 }
 
-UploadLevels uploadLevels(const Image& level0, MipFilter filter, bool chain) {
+UploadLevels uploadLevels(const Image& level0, MipFilter filter, bool chain, const AlphaChannel& alpha) {
   UploadLevels out;
-  if (uploadChannels(level0.channels, level0.isFloat()) != level0.channels) {
+  const Image* a = alpha.image;
+  if (a && (level0.isFloat() || level0.channels < 3 || a->isFloat() || a->width != level0.width ||
+            a->height != level0.height || alpha.channel < 0 || alpha.channel >= a->channels))
+    throw std::invalid_argument("uploadLevels: the alpha channel's image does not match level 0");
+  if (a || uploadChannels(level0.channels, level0.isFloat()) != level0.channels) {
     Image& w = out.widened;
     w.width = level0.width;
     w.height = level0.height;
@@ -365,11 +370,23 @@ UploadLevels uploadLevels(const Image& level0, MipFilter filter, bool chain) {
     w.pixels8.resize(n * 4);
     const uint8_t* s = level0.pixels8.data();
     uint8_t* d = w.pixels8.data();
-    for (size_t p = 0; p < n; ++p, s += 3, d += 4) {
-      d[0] = s[0];
-      d[1] = s[1];
-      d[2] = s[2];
-      d[3] = 255;
+    const size_t step = size_t(level0.channels);
+    if (a) {
+      const uint8_t* from = a->pixels8.data() + alpha.channel;
+      const size_t a_step = size_t(a->channels);
+      for (size_t p = 0; p < n; ++p, s += step, d += 4, from += a_step) {
+        d[0] = s[0];
+        d[1] = s[1];
+        d[2] = s[2];
+        d[3] = *from;
+      }
+    } else {
+      for (size_t p = 0; p < n; ++p, s += 3, d += 4) {
+        d[0] = s[0];
+        d[1] = s[1];
+        d[2] = s[2];
+        d[3] = 255;
+      }
     }
   }
   if (chain) out.below = mipChain(out.level0(level0), filter);

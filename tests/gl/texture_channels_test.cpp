@@ -26,21 +26,25 @@ const char* kRgbPng =
 const char* kGreyPng =
     "data:image/png;base64,iVBORw0KGgoAAAANSUhEUgAAAAIAAAACCAAAAABX3VL4AAAADklEQVR42mPQuMPQ8B8ABj0ChMiBiN4AAAAASUVORK5CYII=";
 
-// A quad facing +Z with texture coordinates 0..1, its material `material`, images 0 and 1
-// the PNGs given.
-std::string quad(const std::string& material, const char* image0, const char* image1) {
+// A quad facing +Z with texture coordinates 0..1, its material the first of `materials`
+// (glTF objects, comma-separated), texture k the image k of `images` (data URIs).
+std::string quadOf(const std::string& materials, const std::vector<std::string>& images) {
   // POSITION (4 x VEC3), NORMAL (4 x VEC3), TEXCOORD_0 (4 x VEC2), indices (6 x u16).
   const char* buffer =
       "data:application/octet-stream;base64,"
       "AACAvwAAgL8AAAAAAACAPwAAgL8AAAAAAACAPwAAgD8AAAAAAACAvwAAgD8AAAAAAAAAAAAAAAAAAIA/AAAAAAAAAAAAAIA/"
       "AAAAAAAAAAAAAIA/AAAAAAAAAAAAAIA/AAAAAAAAgD8AAIA/AACAPwAAgD8AAAAAAAAAAAAAAAAAAAEAAgAAAAIAAwA=";
+  std::string textures, uris;
+  for (size_t k = 0; k < images.size(); ++k) {
+    textures += (k ? ", " : "") + std::string("{\"source\": ") + std::to_string(k) + "}";
+    uris += (k ? ", " : "") + std::string("{\"uri\": \"") + images[k] + "\"}";
+  }
   return std::string(
              "{\"asset\": {\"version\": \"2.0\"}, \"scene\": 0, \"scenes\": [{\"nodes\": [0]}],"
              "\"nodes\": [{\"mesh\": 0}], \"meshes\": [{\"primitives\": [{\"attributes\": {\"POSITION\": 0,"
              "\"NORMAL\": 1, \"TEXCOORD_0\": 2}, \"indices\": 3, \"material\": 0}]}],"
              "\"materials\": [") +
-         material + "], \"textures\": [{\"source\": 0}, {\"source\": 1}], \"images\": [{\"uri\": \"" + image0 +
-         "\"}, {\"uri\": \"" + image1 + "\"}], \"buffers\": [{\"uri\": \"" + buffer +
+         materials + "], \"textures\": [" + textures + "], \"images\": [" + uris + "], \"buffers\": [{\"uri\": \"" + buffer +
          "\", \"byteLength\": 140}], \"bufferViews\": [{\"buffer\": 0, \"byteOffset\": 0, \"byteLength\": 48}, "
          "{\"buffer\": 0, \"byteOffset\": 48, \"byteLength\": 48}, {\"buffer\": 0, \"byteOffset\": 96, \"byteLength\": "
          "32}, {\"buffer\": 0, \"byteOffset\": 128, \"byteLength\": 12}], \"accessors\": [{\"bufferView\": 0, "
@@ -48,6 +52,11 @@ std::string quad(const std::string& material, const char* image0, const char* im
          "{\"bufferView\": 1, \"componentType\": 5126, \"count\": 4, \"type\": \"VEC3\"}, {\"bufferView\": 2, "
          "\"componentType\": 5126, \"count\": 4, \"type\": \"VEC2\"}, {\"bufferView\": 3, \"componentType\": 5123, "
          "\"count\": 6, \"type\": \"SCALAR\"}]}";
+}
+
+// The quad with `material` and images 0 and 1 the PNGs given.
+std::string quad(const std::string& material, const char* image0, const char* image1) {
+  return quadOf(material, {image0, image1});
 }
 
 Scene load(const std::string& text) {
@@ -183,6 +192,115 @@ TEST(TextureChannels, AnOrmTextureIsReadOnce) {
   Scene none = packed;
   none.materials[0].occlusion_texture = TextureRef();
   EXPECT_NE(draw(none).rgba, a.rgba);
+}
+
+// The plan's packing (viewer/plan/plan.h): a material with five images of one size, read the
+// same way, reads roughness from the normal map's alpha, metal from the emissive map's and
+// the occlusion from the (opaque) base colour's; neither map has a texture of its own, and
+// the picture is the one of the five read apart (images named twice are not packed).
+TEST(TextureChannels, ScalarMapsRideInTheAlphaOfTheMapsBesideThem) {
+  ASSERT_TRUE(test::ensureContext());
+  const std::string five =
+      "{\"pbrMetallicRoughness\": {\"baseColorTexture\": {\"index\": 0}, \"metallicRoughnessTexture\": {\"index\": 1}},"
+      " \"normalTexture\": {\"index\": 2}, \"occlusionTexture\": {\"index\": 3}, \"emissiveTexture\": {\"index\": 4},"
+      " \"emissiveFactor\": [0.5, 0.5, 0.5]}";
+  std::vector<std::string> rgb5(5, kRgbPng);
+  const Scene packed = load(quadOf(five, rgb5));
+  // An unused second material names the metallicRoughness and occlusion images again.
+  const Scene apart = load(quadOf(five + ", {\"pbrMetallicRoughness\": {\"metallicRoughnessTexture\": {\"index\": 1}},"
+                                         " \"occlusionTexture\": {\"index\": 3}}",
+                                  rgb5));
+  RenderSettings rs;
+  rs.shading = Shading::Pbr;
+  const ScenePlan plan = planFor(packed, rs, true);
+  const ShaderKey& k = plan.primitives.at(0).key;
+  EXPECT_EQ(k.roughness_host, AlphaHost::Normal);
+  EXPECT_EQ(k.metal_host, AlphaHost::Emissive);
+  EXPECT_EQ(k.occlusion_host, AlphaHost::BaseColor);
+  EXPECT_FALSE(k.metallic_roughness_map);
+  EXPECT_TRUE(k.occlusion_map);
+  EXPECT_NE(k.defines().find("#define ROUGHNESS_TEXEL normal_texel.a"), std::string::npos);
+  EXPECT_EQ(plan.texture(1), nullptr);
+  EXPECT_EQ(plan.texture(3), nullptr);
+  ASSERT_TRUE(plan.texture(0) && plan.texture(2) && plan.texture(4));
+  EXPECT_EQ(plan.texture(2)->alpha, (AlphaSource{1, 1}));
+  EXPECT_EQ(plan.texture(4)->alpha, (AlphaSource{1, 2}));
+  EXPECT_EQ(plan.texture(0)->alpha, (AlphaSource{3, 0}));
+  EXPECT_EQ(plan.texture(2)->format, TextureFormat::RGBA8);
+  EXPECT_EQ(plan.carriers(1), (std::vector<int>{2, 4}));
+  const ScenePlan apart_plan = planFor(apart, rs, true);
+  EXPECT_TRUE(apart_plan.primitives.at(0).key.metallic_roughness_map);
+  EXPECT_EQ(apart_plan.primitives.at(0).key.occlusion_host, AlphaHost::Own);
+  EXPECT_TRUE(apart_plan.texture(1) && apart_plan.texture(3));
+  // The compiled variant samples neither map.
+  Renderer r;
+  std::string err;
+  Scene s = packed;
+  PrepareInfo info;
+  prepareEnvironment(&s, rs, PrepareOptions{}, &info);
+  ASSERT_TRUE(r.init(&err) && r.setScene(s, rs, &err)) << err;
+  int compiled = 0;
+  for (const ShaderKey& c : r.compiledKeys())
+    if (c.pbr) {
+      ++compiled;
+      const std::vector<std::string> u = r.activeUniforms(c);
+      EXPECT_EQ(std::find(u.begin(), u.end(), "u_metallic_roughness_map"), u.end());
+      EXPECT_EQ(std::find(u.begin(), u.end(), "u_occlusion_map"), u.end());
+      EXPECT_NE(std::find(u.begin(), u.end(), "u_normal_map"), u.end());
+    }
+  EXPECT_EQ(compiled, 1);
+  glFinish();
+  const test::Pixels a = draw(packed), b = draw(apart);
+  ASSERT_EQ(a.rgba.size(), b.rgba.size());
+  int worst = 0;
+  for (size_t i = 0; i < a.rgba.size(); ++i) worst = std::max(worst, std::abs(int(a.rgba[i]) - int(b.rgba[i])));
+  EXPECT_LE(worst, 1) << "the packed picture is not the one of five reads";
+  // And the packed maps matter in it: without the occlusion, or roughness and metal, another.
+  Scene no_occlusion = packed;
+  no_occlusion.materials[0].occlusion_texture = TextureRef();
+  EXPECT_NE(draw(no_occlusion).rgba, a.rgba);
+  Scene no_mr = packed;
+  no_mr.materials[0].metallic_roughness_texture = TextureRef();
+  EXPECT_NE(draw(no_mr).rgba, a.rgba);
+}
+
+// What stops the packing: a blended base colour's alpha is read (the occlusion keeps its
+// texture); another sampler on the metallicRoughness map, or one image for two maps, keeps
+// roughness and metal in their own; without an emissive map, the base colour takes metal.
+TEST(TextureChannels, PackingNeedsAFreeAlphaAndTheSameReads) {
+  std::vector<std::string> rgb5(5, kRgbPng);
+  auto material = [](const std::string& extra_mr, const std::string& tail) {
+    return "{\"pbrMetallicRoughness\": {\"baseColorTexture\": {\"index\": 0}, \"metallicRoughnessTexture\": {\"index\": 1" +
+           extra_mr + "}}, \"normalTexture\": {\"index\": 2}, \"occlusionTexture\": {\"index\": 3}" + tail + "}";
+  };
+  const std::string emissive = ", \"emissiveTexture\": {\"index\": 4}, \"emissiveFactor\": [1, 1, 1]";
+  RenderSettings rs;
+  rs.shading = Shading::Pbr;
+  auto keyOf = [&](const Scene& s) { return planFor(s, rs, true).primitives.at(0).key; };
+  ShaderKey k = keyOf(load(quadOf(material("", emissive + ", \"alphaMode\": \"BLEND\""), rgb5)));
+  EXPECT_EQ(k.roughness_host, AlphaHost::Normal);
+  EXPECT_EQ(k.metal_host, AlphaHost::Emissive);
+  EXPECT_EQ(k.occlusion_host, AlphaHost::Own);
+  Scene moved = load(quadOf(material("", emissive), rgb5));
+  moved.materials[0].metallic_roughness_texture.sampler.wrap_s = 0x812F;  // CLAMP_TO_EDGE
+  k = keyOf(moved);
+  EXPECT_TRUE(k.metallic_roughness_map);
+  EXPECT_EQ(k.roughness_host, AlphaHost::Own);
+  EXPECT_EQ(k.occlusion_host, AlphaHost::Normal);
+  Scene shared = load(quadOf(material("", emissive), rgb5));
+  shared.materials[0].emissive_texture.image = 1;  // the metallicRoughness image, named twice
+  k = keyOf(shared);
+  EXPECT_TRUE(k.metallic_roughness_map);
+  EXPECT_EQ(k.occlusion_host, AlphaHost::Normal);
+  k = keyOf(load(quadOf(material("", ""), rgb5)));
+  EXPECT_EQ(k.roughness_host, AlphaHost::Normal);
+  EXPECT_EQ(k.metal_host, AlphaHost::BaseColor);
+  EXPECT_EQ(k.occlusion_host, AlphaHost::Own);
+  // The worksheet path packs nothing.
+  rs.shading = Shading::Worksheet;
+  k = keyOf(load(quadOf(material("", emissive), rgb5)));
+  EXPECT_EQ(k.roughness_host, AlphaHost::Own);
+  EXPECT_EQ(k.occlusion_host, AlphaHost::Own);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 
 #include "image/mipmaps.h"
 
@@ -181,6 +182,51 @@ TEST(Mipmaps, UploadLevelsWidenRgbAndKeepTheChainsColours) {
   }
   Image one = rgb(4, 4, std::vector<uint8_t>(48, 9));
   EXPECT_TRUE(uploadLevels(one, MipFilter::Linear, false).below.empty());
+}
+
+// A packed scalar map (viewer/plan/plan.h): its channel becomes the alpha of an RGB or RGBA
+// level, texel for texel, and every level's alpha is the level of that channel's own chain
+// (plain data, as a one-channel image of it halves), the colours those of the host's chain.
+TEST(Mipmaps, AnAlphaChannelFromAnotherImageHalvesAsItsOwnChain) {
+  uint32_t state = 4242u;
+  auto next = [&] { return uint8_t((state = state * 1664525u + 1013904223u) >> 24); };
+  for (MipFilter f : {MipFilter::SrgbColor, MipFilter::NormalMap})
+    for (int host_channels : {3, 4})
+      for (auto [w, h] : {std::pair{64, 64}, std::pair{130, 66}, std::pair{7, 5}}) {
+        const size_t n = size_t(w) * size_t(h);
+        Image host = Image::eightBit(w, h, host_channels, std::vector<uint8_t>(n * size_t(host_channels)));
+        Image guest = Image::eightBit(w, h, 2, std::vector<uint8_t>(n * 2));  // a kept green and blue run
+        for (uint8_t& b : host.pixels8) b = next();
+        for (uint8_t& b : guest.pixels8) b = next();
+        Image own = Image::eightBit(w, h, 1, std::vector<uint8_t>(n));  // the blue alone
+        for (size_t p = 0; p < n; ++p) own.pixels8[p] = guest.pixels8[p * 2 + 1];
+        const UploadLevels up = uploadLevels(host, f, true, {&guest, 1});
+        const UploadLevels plain = uploadLevels(host, f, true);
+        const std::vector<Image> alpha_chain = mipChain(own, MipFilter::Linear);
+        ASSERT_EQ(up.below.size(), alpha_chain.size());
+        for (size_t l = 0; l <= alpha_chain.size(); ++l) {
+          const Image& got = l == 0 ? up.level0(host) : up.below[l - 1];
+          const Image& colours = l == 0 ? plain.level0(host) : plain.below[l - 1];
+          const Image& alpha = l == 0 ? own : alpha_chain[l - 1];
+          ASSERT_EQ(got.channels, 4);
+          const size_t m = size_t(got.width) * size_t(got.height);
+          ASSERT_EQ(m, size_t(alpha.width) * size_t(alpha.height));
+          for (size_t p = 0; p < m; ++p) {
+            for (size_t c = 0; c < 3; ++c)
+              ASSERT_EQ(got.pixels8[p * 4 + c], colours.pixels8[p * size_t(colours.channels) + c])
+                  << "filter " << int(f) << ", " << host_channels << " channels, level " << l << ", texel " << p;
+            ASSERT_EQ(got.pixels8[p * 4 + 3], alpha.pixels8[p])
+                << "filter " << int(f) << ", " << host_channels << " channels, level " << l << ", texel " << p;
+          }
+        }
+      }
+  // An image of another size, a channel it lacks, or a grey host: refused.
+  const Image host = rgb(4, 4, std::vector<uint8_t>(48, 9));
+  const Image small = Image::eightBit(2, 4, 1, std::vector<uint8_t>(8, 1));
+  const Image one = Image::eightBit(4, 4, 1, std::vector<uint8_t>(16, 1));
+  EXPECT_THROW(uploadLevels(host, MipFilter::Linear, true, {&small, 0}), std::invalid_argument);
+  EXPECT_THROW(uploadLevels(host, MipFilter::Linear, true, {&one, 1}), std::invalid_argument);
+  EXPECT_THROW(uploadLevels(one, MipFilter::Linear, true, {&one, 0}), std::invalid_argument);
 }
 
 // The widened level's buffer has room for the whole texture (every level, each rounded up

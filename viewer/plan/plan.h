@@ -42,6 +42,20 @@ struct PrimitivePlan {
   bool generate_tangents = false;
 };
 
+// The image channel a texture's alpha is made of, texel for texel, in place of its own (the
+// packing of planFor): `component` of image `image` as glTF reads it (0 red: occlusion;
+// 1 green: roughness; 2 blue: metal). image -1: the texture's own alpha.
+struct AlphaSource {
+  int image = -1;
+  int component = 0;
+  bool operator==(const AlphaSource&) const = default;
+};
+
+// The channel of the decoded texels of `a.image` (Scene::images, the run the loader kept of it)
+// that holds glTF's component `a.component`: a grey image's first, else its place in the run;
+// -1 where the image holds no such channel.
+int packedChannel(const Scene& scene, const AlphaSource& a);
+
 struct TexturePlan {
   int image = -1;
   bool srgb = false;  // sampled as sRGB (base colour, emissive)
@@ -49,6 +63,7 @@ struct TexturePlan {
   Sampler sampler;  // of its first use: the texture is keyed by image
   bool mipmaps = false;  // levels below 0 are made (a mipmapped min filter)
   TextureFormat format = TextureFormat::Unknown;  // from the header (Scene::image_headers)
+  AlphaSource alpha;  // what its alpha carries (a packed scalar map), else its own
 };
 
 struct ScenePlan {
@@ -59,10 +74,18 @@ struct ScenePlan {
   ShaderKey background_key;  // the background quad's variant (when background_pass)
   // The plan of image `image` among textures, nullptr when no variant samples it.
   const TexturePlan* texture(int image) const;
+  // The images whose texture's alpha carries image `image` (packed), in texture order.
+  std::vector<int> carriers(int image) const;
 };
 
 // `rough_environment`: the prefiltered cube is there to read (roughEnvironment, or what the
 // renderer uploaded).
+// Packing (docs/pbr.md, "Reads"): a pbr material's roughness and metal (both into two hosts,
+// or neither) and its occlusion (one host) are read from the alpha of its normal, emissive
+// or (opaque) base colour map's texture, that map's RGB unchanged, where the two images have
+// the same size, texture coordinate set, transform and sampler, are 8-bit, the host has three
+// or four channels and each image is named by that one texture reference alone: the same
+// texels at every level, one texture read and one upload fewer each.
 ScenePlan planFor(const Scene& scene, const RenderSettings& settings, bool rough_environment);
 
 }  // namespace gp

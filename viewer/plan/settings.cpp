@@ -110,6 +110,15 @@ std::string ShaderKey::defines() const {
   if (occlusion_uv1) d += "#define OCCLUSION_UV1\n";
   if (occlusion_uv_transform) d += "#define OCCLUSION_UV_TRANSFORM\n";
   if (occlusion_from_mr) d += "#define OCCLUSION_FROM_MR\n";
+  // The texel variable of preview.frag that holds a host map's read.
+  auto texel = [](AlphaHost h) {
+    return h == AlphaHost::Normal ? "normal_texel.a" : h == AlphaHost::Emissive ? "emissive_texel.a" : "base_texel.a";
+  };
+  if (roughness_host != AlphaHost::Own)
+    d += std::string("#define MR_IN_ALPHA\n#define ROUGHNESS_TEXEL ") + texel(roughness_host) + "\n#define METAL_TEXEL " +
+         texel(metal_host) + "\n";
+  if (occlusion_host != AlphaHost::Own)
+    d += std::string("#define OCCLUSION_IN_ALPHA\n#define OCCLUSION_TEXEL ") + texel(occlusion_host) + "\n";
   if (emissive) d += "#define EMISSIVE\n";
   if (emissive_map) d += "#define EMISSIVE_MAP\n";
   if (emissive_uv1) d += "#define EMISSIVE_UV1\n";

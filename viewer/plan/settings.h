@@ -59,8 +59,16 @@ struct RenderSettings {
   int spp = 0;
 };
 
+// Where a scalar map of the pbr model is read (plan/plan.h, planFor): its own texture, or the
+// alpha of another map's texture that carries it (an RGB map's free fourth channel; one read
+// fewer per fragment).
+enum class AlphaHost { Own,
+                       Normal,
+                       Emissive,
+                       BaseColor };
+
 // The shader variant of one draw: derived from the scene and the settings by
-// primitiveShaderKey / backgroundShaderKey (pure functions).
+// primitiveShaderKey / backgroundShaderKey (pure functions), then planFor's packing.
 struct ShaderKey {
   EnvKind env = EnvKind::BuiltIn;
   bool normal_map = false;  // Part 4 with a usable normal map (needs TEXCOORD_0)
@@ -96,6 +104,10 @@ struct ShaderKey {
   // OCCLUSION_FROM_MR: the occlusion map is the metallicRoughness map's image read the same
   // way (an ORM texture, glTF's packing): its red comes from that one read, no second one.
   bool occlusion_from_mr = false;
+  // planFor's packing: roughness and metal (the two or neither) and the occlusion read from
+  // another map's alpha (MR_IN_ALPHA, OCCLUSION_IN_ALPHA); metallic_roughness_map is then
+  // false (no read of unit 4), occlusion_map stays true (its strength applies).
+  AlphaHost roughness_host = AlphaHost::Own, metal_host = AlphaHost::Own, occlusion_host = AlphaHost::Own;
   bool emissive = false;  // EMISSIVE: factor x strength is not black
   bool emissive_map = false;  // EMISSIVE_MAP (unit 6)
   bool emissive_uv1 = false;  // EMISSIVE_UV1

@@ -299,7 +299,15 @@ void Renderer::prepareTexture(TextureJob* job) const {
   const Image& img = scene_->images[size_t(job->plan.image)];
   const MipFilter filter = job->plan.srgb ? MipFilter::SrgbColor : job->plan.normal_map ? MipFilter::NormalMap
                                                                                         : MipFilter::Linear;
-  job->levels = uploadLevels(img, filter, job->plan.mipmaps);
+  // A packed map's channel (plan.h): read here, on any thread (a metallicRoughness image by
+  // two hosts at once), freed by setScene once every job is done.
+  const AlphaSource& from = job->plan.alpha;
+  AlphaChannel alpha;
+  if (from.image >= 0) {
+    const Image& a = scene_->images[size_t(from.image)];
+    alpha = {&a, packedChannel(*scene_, from)};
+  }
+  job->levels = uploadLevels(img, filter, job->plan.mipmaps, alpha);
   if (job->levels.widened.width > 0) freeTexels(job->plan.image);  // the widened copy is uploaded
 }
 
@@ -349,7 +357,8 @@ void Renderer::uploadTexture(TextureJob* job) {
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, sampler.mag_filter);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, sampler.wrap_s);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, sampler.wrap_t);
-  textures_.emplace(job->plan.image, std::move(tex));
+  textures_.insert_or_assign(job->plan.image, std::move(tex));
+  texture_alpha_[job->plan.image] = job->plan.alpha;
   ++uploads_.textures;
   job->levels = UploadLevels();  // the CPU copies are not kept
   freeTexels(job->plan.image);
@@ -475,6 +484,7 @@ bool Renderer::setScene(const Scene& scene, const RenderSettings& settings, std:
   scene_ = &scene;
   meshes_.clear();
   textures_.clear();
+  texture_alpha_.clear();
   brdf_lut_.reset();
   // An environment with the key of the one uploaded (a batch's shared --env,
   // loader/environment/env_cache.h) stays uploaded, its prefiltered levels too where they are read.
@@ -612,15 +622,28 @@ bool Renderer::configure(const RenderSettings& settings, std::string* err) {
       glBindVertexArray(0);
     }
   std::vector<TextureJob> jobs;  // the plan's textures not uploaded yet
-  for (const TexturePlan& t : plan_.textures)
-    if (!textures_.count(t.image)) {
-      const Image& img = scene.images[size_t(t.image)];
-      if (free_images_ == scene_ && img.pixels8.empty() && img.pixelsf.empty()) {
-        *err = "image " + std::to_string(t.image) + " was freed after the first upload (freeImagesOnUpload)";
+  for (const TexturePlan& t : plan_.textures) {
+    // Uploaded already, unless this plan packs into its alpha what the upload did not (a plan
+    // that packs nothing there reads no alpha of it).
+    const auto uploaded = texture_alpha_.find(t.image);
+    if (uploaded != texture_alpha_.end() && (t.alpha.image < 0 || uploaded->second == t.alpha)) continue;
+    const Image& img = scene.images[size_t(t.image)];
+    if (free_images_ == scene_ && img.pixels8.empty() && img.pixelsf.empty()) {
+      *err = "image " + std::to_string(t.image) + " was freed after the first upload (freeImagesOnUpload)";
+      return false;
+    }
+    if (t.alpha.image >= 0) {
+      // The plan packs by the headers; the decoded images must agree (uploadLevels' rule).
+      const Image& a = scene.images[size_t(t.alpha.image)];
+      if (a.isFloat() || img.isFloat() || img.channels < 3 || a.width != img.width || a.height != img.height ||
+          packedChannel(scene, t.alpha) < 0) {
+        *err = "image " + std::to_string(t.alpha.image) + " does not match image " + std::to_string(t.image) +
+               ", whose texture's alpha the plan packs it into";
         return false;
       }
-      jobs.push_back({t, {}});
     }
+    jobs.push_back({t, {}});
+  }
   // The textures' levels are made on the other cores while this one compiles the variants,
   // then on all of them; each is uploaded here as it is ready.
   bool compiled = true;
@@ -632,6 +655,8 @@ bool Renderer::configure(const RenderSettings& settings, std::string* err) {
           for (const GpuPrimitive& gp : gm.primitives) compiled = compiled && program(gp.key, err);
         if (compiled && plan_.background_pass) compiled = program(plan_.background_key, err);
       });
+  for (const TextureJob& job : jobs)
+    if (job.plan.alpha.image >= 0) freeTexels(job.plan.alpha.image);
   if (failed < jobs.size()) {
     *err = "out of memory while making the levels of image " + std::to_string(jobs[failed].plan.image);
     return false;
@@ -767,7 +792,7 @@ void Renderer::drawPbrUniforms(const Program& p, const GpuPrimitive& gp, const M
   };
   if (!mat) return;
   bind(gp.key.metallic_roughness_map, GL_TEXTURE4, mat->metallic_roughness_texture, p.u_metallic_roughness_uv_transform);
-  bind(gp.key.occlusion_map && !gp.key.occlusion_from_mr, GL_TEXTURE5, mat->occlusion_texture, p.u_occlusion_uv_transform);
+  bind(gp.key.occlusion_map && !gp.key.occlusion_from_mr && gp.key.occlusion_host == AlphaHost::Own, GL_TEXTURE5, mat->occlusion_texture, p.u_occlusion_uv_transform);
   bind(gp.key.emissive_map, GL_TEXTURE6, mat->emissive_texture, p.u_emissive_uv_transform);
   if (p.u_occlusion_strength >= 0) glUniform1f(p.u_occlusion_strength, mat->occlusion_strength);
   if (p.u_emissive >= 0) {

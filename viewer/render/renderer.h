@@ -143,6 +143,7 @@ class Renderer {
   std::map<ShaderKey, Program> programs_;
   std::vector<GpuMesh> meshes_;
   std::map<int, gl::Texture> textures_;  // by image index
+  std::map<int, AlphaSource> texture_alpha_;  // by image index: what each texture's alpha carries
   gl::Texture env_cube_;
   gl::Texture env_rough_;  // the prefiltered levels (--roughness, pbr), unit 3
   float env_rough_max_lod_ = 0.0f;

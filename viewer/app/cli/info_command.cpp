@@ -86,9 +86,18 @@ std::string sceneInfoJson(const Scene& scene, const Options& options) {
     const ChannelRun run = channelsRead(scene.materials, int(i));
     // The texture the plan uploads of it: its format and whether it has mipmaps; null when
     // no variant of these options samples it.
+    // A packed map (plan.h) has none: "in_alpha_of" names the textures whose alpha carries it;
+    // such a texture's "alpha" names the image and component it carries.
     const TexturePlan* t = plan.texture(int(i));
     Json texture = t ? Json({{"format", textureFormatName(t->format)}, {"srgb", t->srgb}, {"mipmaps", t->mipmaps}})
                      : Json(nullptr);
+    if (t && t->alpha.image >= 0)
+      texture["alpha"] = Json({{"image", t->alpha.image}, {"component", std::string(1, "RGBA"[t->alpha.component])}});
+    if (const std::vector<int> hosts = plan.carriers(int(i)); !t && !hosts.empty()) {
+      Json in = Json::array();
+      for (int h : hosts) in.push_back(h);
+      texture = Json({{"in_alpha_of", in}});
+    }
     images.push_back({{"index", i}, {"width", scene.image_sizes[i].first}, {"height", scene.image_sizes[i].second}, {"level", i < levels.size() ? levels[i] : 0}, {"channels_read", std::string("RGBA").substr(size_t(run.first), size_t(run.count))}, {"texture", texture}});
   }
   j["images"] = images;
