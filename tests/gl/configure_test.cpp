@@ -63,8 +63,13 @@ void checkScene(const std::string& path, const std::function<void(Scene*)>& edit
   SCOPED_TRACE(path);
   ASSERT_TRUE(test::ensureContext());
   std::string err;
+  // Loaded as the window loads (for every key: the maps of pbr too).
   auto load = [&] {
-    Scene s = test::loadSource(path);
+    LoadOptions o;
+    planLoad(settingsOf(4, Shading::Pbr, TangentFrameRequest::Auto, BackgroundMode::Env), &o);
+    Scene s;
+    LoadError e;
+    EXPECT_TRUE(loadScene(std::string(GP_SOURCE_DIR) + "/" + path, o, &s, &e)) << e.message;
     if (edit) edit(&s);
     return s;
   };
@@ -133,6 +138,9 @@ TEST(Configure, GltfAndUvTangentFrames) {
 TEST(Configure, RoughMetals) { checkScene("samples/rough/rough.gltf"); }
 TEST(Configure, PbrSpheres) { checkScene("samples/pbr/pbr_spheres.gltf"); }
 TEST(Configure, SecondTextureCoordinateSet) { checkScene("tests/data/assets/texcoord1.gltf"); }
+// pbr packs roughness, metal and occlusion into the alpha of the normal, emissive and base
+// colour textures the worksheet keys uploaded without them: the switch uploads them again.
+TEST(Configure, MapsPackedIntoAnotherTexturesAlpha) { checkScene("tests/data/assets/packed_maps.gltf"); }
 
 TEST(Configure, NeedsAScene) {
   ASSERT_TRUE(test::ensureContext());

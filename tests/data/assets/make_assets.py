@@ -389,8 +389,28 @@ def make_mirrored():
     g.write("mirrored.gltf")
 
 
+def make_packed_maps():
+    # A pbr material with five 4 x 4 maps of one size read the same way: the plan packs its
+    # roughness and metal into the normal and emissive maps' alpha and its occlusion into the
+    # base colour's (viewer/plan/plan.h); tests/gl/configure_test.cpp switches to it and back.
+    g = Gltf()
+
+    def texture(seed):
+        rows = [[tuple((x * 67 + y * 29 + c * 101 + seed * 53) % 256 for c in range(3)) for x in range(4)]
+                for y in range(4)]
+        return g.add("textures", {"source": g.image(png(4, 4, rows, 3))})
+    base, mr, normal, occlusion, emissive = (texture(k) for k in range(5))
+    mat = g.add("materials", {"pbrMetallicRoughness": {"baseColorTexture": {"index": base},
+                                                       "metallicRoughnessTexture": {"index": mr}},
+                              "normalTexture": {"index": normal}, "occlusionTexture": {"index": occlusion},
+                              "emissiveTexture": {"index": emissive}, "emissiveFactor": [0.6, 0.6, 0.6]})
+    m = g.add("meshes", {"primitives": [quad(g, material=mat, normals=[(0, 0, 1)] * 4)]})
+    g.add("scenes", {"nodes": [g.add("nodes", {"mesh": m, "rotation": [0.2588, 0, 0, 0.9659]})]})
+    g.write("packed_maps.gltf")
+
+
 if __name__ == "__main__":
     for make in (make_modes, make_points_lines, make_sparse, make_skin_morph, make_no_scenes, make_extensions,
                  make_quantized, make_texture_transform, make_texcoord1, make_double_sided, make_alpha,
-                 make_unlit, make_cameras, make_samplers, make_mirrored):
+                 make_unlit, make_cameras, make_samplers, make_mirrored, make_packed_maps):
         make()
