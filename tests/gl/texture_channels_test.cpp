@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -97,6 +98,21 @@ test::Pixels draw(Scene s) {
   return px;
 }
 
+// The active uniforms of each variant the renderer compiles for `s` under `rs` that `pick` takes.
+std::vector<std::vector<std::string>> uniformsOfCompiled(Scene s, const RenderSettings& rs,
+                                                         const std::function<bool(const ShaderKey&)>& pick) {
+  PrepareInfo info;
+  prepareEnvironment(&s, rs, PrepareOptions{}, &info);
+  Renderer r;
+  std::string err;
+  EXPECT_TRUE(r.init(&err) && r.setScene(s, rs, &err)) << err;
+  std::vector<std::vector<std::string>> out;
+  for (const ShaderKey& k : r.compiledKeys())
+    if (pick(k)) out.push_back(r.activeUniforms(k));
+  glFinish();  // llvmpipe done before the renderer goes
+  return out;
+}
+
 const std::string kMrOcclusion =
     "{\"pbrMetallicRoughness\": {\"metallicRoughnessTexture\": {\"index\": 0}}, \"occlusionTexture\": {\"index\": 1}}";
 
@@ -170,22 +186,12 @@ TEST(TextureChannels, AnOrmTextureIsReadOnce) {
   moved.materials[0].occlusion_texture.uv_transform[2][0] = 0.5f;
   EXPECT_FALSE(keyOf(moved).occlusion_from_mr);
   // The variant has no occlusion sampler, and the picture is the one of two reads.
-  Renderer r;
-  std::string err;
-  Scene s = packed;
-  PrepareInfo info;
-  prepareEnvironment(&s, rs, PrepareOptions{}, &info);
-  ASSERT_TRUE(r.init(&err) && r.setScene(s, rs, &err)) << err;
-  bool compiled = false;
-  for (const ShaderKey& k : r.compiledKeys())
-    if (k.occlusion_from_mr) {
-      compiled = true;
-      const std::vector<std::string> u = r.activeUniforms(k);
-      EXPECT_EQ(std::find(u.begin(), u.end(), "u_occlusion_map"), u.end());
-      EXPECT_NE(std::find(u.begin(), u.end(), "u_occlusion_strength"), u.end());
-    }
-  EXPECT_TRUE(compiled);
-  glFinish();
+  const auto compiled = uniformsOfCompiled(packed, rs, [](const ShaderKey& k) { return k.occlusion_from_mr; });
+  EXPECT_FALSE(compiled.empty());
+  for (const std::vector<std::string>& u : compiled) {
+    EXPECT_EQ(std::find(u.begin(), u.end(), "u_occlusion_map"), u.end());
+    EXPECT_NE(std::find(u.begin(), u.end(), "u_occlusion_strength"), u.end());
+  }
   const test::Pixels a = draw(packed), b = draw(apart);
   EXPECT_EQ(a.rgba, b.rgba);
   // And occlusion matters in this picture: without it, another one.
@@ -233,23 +239,12 @@ TEST(TextureChannels, ScalarMapsRideInTheAlphaOfTheMapsBesideThem) {
   EXPECT_EQ(apart_plan.primitives.at(0).key.occlusion_host, AlphaHost::Own);
   EXPECT_TRUE(apart_plan.texture(1) && apart_plan.texture(3));
   // The compiled variant samples neither map.
-  Renderer r;
-  std::string err;
-  Scene s = packed;
-  PrepareInfo info;
-  prepareEnvironment(&s, rs, PrepareOptions{}, &info);
-  ASSERT_TRUE(r.init(&err) && r.setScene(s, rs, &err)) << err;
-  int compiled = 0;
-  for (const ShaderKey& c : r.compiledKeys())
-    if (c.pbr) {
-      ++compiled;
-      const std::vector<std::string> u = r.activeUniforms(c);
-      EXPECT_EQ(std::find(u.begin(), u.end(), "u_metallic_roughness_map"), u.end());
-      EXPECT_EQ(std::find(u.begin(), u.end(), "u_occlusion_map"), u.end());
-      EXPECT_NE(std::find(u.begin(), u.end(), "u_normal_map"), u.end());
-    }
-  EXPECT_EQ(compiled, 1);
-  glFinish();
+  const auto compiled = uniformsOfCompiled(packed, rs, [](const ShaderKey& c) { return c.pbr; });
+  ASSERT_EQ(compiled.size(), 1u);
+  const std::vector<std::string>& u = compiled[0];
+  EXPECT_EQ(std::find(u.begin(), u.end(), "u_metallic_roughness_map"), u.end());
+  EXPECT_EQ(std::find(u.begin(), u.end(), "u_occlusion_map"), u.end());
+  EXPECT_NE(std::find(u.begin(), u.end(), "u_normal_map"), u.end());
   const test::Pixels a = draw(packed), b = draw(apart);
   ASSERT_EQ(a.rgba.size(), b.rgba.size());
   int worst = 0;
