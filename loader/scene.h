@@ -248,6 +248,7 @@ struct Scene {
   struct ImageHeader {
     int channels = 0;
     bool is_float = false;
+    bool idct_scaled = false;  // ImageProbe::idct_scaled: how a reduced decode rounds its sides
   };
   std::vector<ImageHeader> image_headers;
   std::vector<Material> materials;

@@ -958,7 +958,7 @@ class Validator {
       std::string field;
       const std::string problem = imageProblem(i, &probes_[i], &field);
       if (problem.empty()) v_.image_sizes[i] = {probes_[i].width, probes_[i].height};
-      if (problem.empty()) v_.image_headers[i] = {probes_[i].channels, probes_[i].is_float};
+      if (problem.empty()) v_.image_headers[i] = {probes_[i].channels, probes_[i].is_float, probes_[i].idct_scaled};
       if (problem.empty()) {
         if (v_.image_used[i]) addDecoded(imageBytes(probes_[i]), idx("images", i));
         const auto& bytes = m_.images[i].image;

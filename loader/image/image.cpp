@@ -403,6 +403,7 @@ bool probeImage(const std::vector<uint8_t>& bytes, const std::string& what, Imag
   out->height = h.height;
   out->channels = h.channels;
   out->is_float = false;
+  out->idct_scaled = std::strcmp(ext, "png") != 0;
   return true;
 }
 

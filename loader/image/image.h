@@ -50,6 +50,9 @@ bool decodeImageWithOiio(const std::vector<uint8_t>& bytes, const std::string& w
 struct ImageProbe {
   int width = 0, height = 0, channels = 0;
   bool is_float = false;  // HDR or EXR: decodes to linear float
+  // JPEG: a reduced decode scales in the IDCT (1/2, 1/4, 1/8, sides rounded up); any other
+  // format is decoded whole, then halved (sides rounded down).
+  bool idct_scaled = false;
 };
 
 // Reads only the header of encoded bytes (PNG, JPEG, HDR, EXR): size, channels and

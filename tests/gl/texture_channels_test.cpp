@@ -260,8 +260,9 @@ TEST(TextureChannels, ScalarMapsRideInTheAlphaOfTheMapsBesideThem) {
 }
 
 // What stops the packing: a blended base colour's alpha is read (the occlusion keeps its
-// texture); another sampler on the metallicRoughness map, or one image for two maps, keeps
-// roughness and metal in their own; without an emissive map, the base colour takes metal.
+// texture); another sampler on the metallicRoughness map, one image for two maps, or one
+// image a JPEG and the other not, keeps roughness and metal in their own; without an
+// emissive map, the base colour takes metal.
 TEST(TextureChannels, PackingNeedsAFreeAlphaAndTheSameReads) {
   std::vector<std::string> rgb5(5, kRgbPng);
   auto material = [](const std::string& extra_mr, const std::string& tail) {
@@ -285,6 +286,11 @@ TEST(TextureChannels, PackingNeedsAFreeAlphaAndTheSameReads) {
   Scene shared = load(quadOf(material("", emissive), rgb5));
   shared.materials[0].emissive_texture.image = 1;  // the metallicRoughness image, named twice
   k = keyOf(shared);
+  EXPECT_TRUE(k.metallic_roughness_map);
+  EXPECT_EQ(k.occlusion_host, AlphaHost::Normal);
+  Scene jpeg = load(quadOf(material("", emissive), rgb5));
+  jpeg.image_headers[1].idct_scaled = true;  // reduced as a JPEG is: its sides rounded up
+  k = keyOf(jpeg);
   EXPECT_TRUE(k.metallic_roughness_map);
   EXPECT_EQ(k.occlusion_host, AlphaHost::Normal);
   k = keyOf(load(quadOf(material("", ""), rgb5)));

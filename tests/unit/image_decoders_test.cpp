@@ -41,6 +41,28 @@ void expectFailsCleanly(const std::vector<uint8_t>& bytes, const std::string& wh
   EXPECT_TRUE(img.pixels8.empty() && img.pixelsf.empty()) << why;
 }
 
+// The probe's idct_scaled says how a reduced decode rounds odd sides: a JPEG's (in the IDCT)
+// up, any other's (decoded, then halved) down. The plan packs two images into one texture
+// only where they reduce alike (viewer/plan/plan.h).
+TEST(ImageDecoders, TheProbeSaysHowAReducedDecodeRoundsItsSides) {
+  int odd = 0;
+  for (const auto& e : fs::directory_iterator(kSeeds)) {
+    const std::string ext = e.path().extension().string();
+    if ((ext != ".png" && ext != ".jpg") || e.path().filename() == "truncated.jpg") continue;
+    const auto bytes = bytesOf(e.path());
+    ImageProbe probe;
+    Image half;
+    std::string err;
+    ASSERT_TRUE(probeImage(bytes, e.path().filename().string(), &probe, &err)) << err;
+    ASSERT_TRUE(decodeImageReduced(bytes, e.path().filename().string(), 1, MipFilter::Linear, &half, &err)) << err;
+    EXPECT_EQ(probe.idct_scaled, ext == ".jpg") << e.path();
+    EXPECT_EQ(half.width, probe.idct_scaled ? (probe.width + 1) / 2 : std::max(1, probe.width / 2)) << e.path();
+    EXPECT_EQ(half.height, probe.idct_scaled ? (probe.height + 1) / 2 : std::max(1, probe.height / 2)) << e.path();
+    odd += probe.width % 2 || probe.height % 2;
+  }
+  EXPECT_GT(odd, 0) << "no seed of an odd side: the rounding is not checked";
+}
+
 TEST(ImageDecoders, SeedsDecodeAsOpenImageIoDecodesThem) {
   int png = 0, jpeg = 0;
   for (const auto& e : fs::directory_iterator(kSeeds)) {

@@ -66,7 +66,10 @@ void packIntoAlpha(const Scene& scene, const Material& mat, const std::vector<in
            !scene.image_headers[i].is_float && scene.image_headers[i].channels > 0;
   };
   auto same = [&](const TextureRef& a, const TextureRef& b) {
-    return scene.image_sizes[size_t(a.image)] == scene.image_sizes[size_t(b.image)] && a.texcoord == b.texcoord &&
+    // Of one size, and reduced the same way (so of one size at the level the loader decodes).
+    const size_t i = size_t(a.image), j = size_t(b.image);
+    return scene.image_sizes[i] == scene.image_sizes[j] &&
+           scene.image_headers[i].idct_scaled == scene.image_headers[j].idct_scaled && a.texcoord == b.texcoord &&
            a.sampler.min_filter == b.sampler.min_filter && a.sampler.mag_filter == b.sampler.mag_filter &&
            a.sampler.wrap_s == b.sampler.wrap_s && a.sampler.wrap_t == b.sampler.wrap_t &&
            a.has_uv_transform == b.has_uv_transform && (!a.has_uv_transform || a.uv_transform == b.uv_transform);
@@ -133,7 +136,7 @@ ScenePlan planFor(const Scene& scene, const RenderSettings& settings, bool rough
     plan.textures.push_back(t);
     return &plan.textures.back();
   };
-  std::vector<int> uses(scene.images.size() > scene.image_sizes.size() ? scene.images.size() : scene.image_sizes.size(), 0);
+  std::vector<int> uses(scene.image_sizes.size(), 0);
   for (const Material& m : scene.materials)
     for (const TextureRef* t : {&m.base_color_texture, &m.normal_texture, &m.metallic_roughness_texture,
                                 &m.occlusion_texture, &m.emissive_texture})

@@ -83,7 +83,8 @@ struct ScenePlan {
 // Packing (docs/pbr.md, "Reads"): a pbr material's roughness and metal (both into two hosts,
 // or neither) and its occlusion (one host) are read from the alpha of its normal, emissive
 // or (opaque) base colour map's texture, that map's RGB unchanged, where the two images have
-// the same size, texture coordinate set, transform and sampler, are 8-bit, the host has three
+// the same size, texture coordinate set, transform and sampler, are 8-bit, reduce alike (both
+// JPEG or neither: Scene::ImageHeader::idct_scaled), the host has three
 // or four channels and each image is named by that one texture reference alone: the same
 // texels at every level, one texture read and one upload fewer each.
 ScenePlan planFor(const Scene& scene, const RenderSettings& settings, bool rough_environment);
