@@ -789,6 +789,7 @@ TEST(NumericsNanAudit, EveryLoadableTestSceneHasNoNanOrInf) {
       "samples/hdr/hdr.gltf", "samples/nissibeach/nissibeach.gltf", "samples/rough/rough.gltf",
       "samples/worksheet/worksheet.gltf", "tests/data/assets/alpha.gltf", "tests/data/assets/double_sided.gltf",
       "tests/data/assets/mirrored.gltf", "tests/data/assets/no_scenes.gltf", "tests/data/assets/ortho_camera.gltf",
+      "tests/data/assets/packed_maps.gltf",
       "tests/data/assets/points_lines.gltf", "tests/data/assets/quad_modes.gltf",
       "tests/data/assets/quantized.gltf", "tests/data/assets/samplers.gltf", "tests/data/assets/scaled_camera.gltf",
       "tests/data/assets/skin_morph.gltf", "tests/data/assets/sparse.gltf", "tests/data/assets/texcoord1.gltf",

@@ -92,7 +92,9 @@ bool infoVariants(const std::string& scene, const std::string& args, Seen* seen)
   const auto j = nlohmann::json::parse(r.output);
   std::set<std::string>* out = &seen->variants;
   for (const auto& im : j.at("images"))
-    if (!im.at("texture").is_null()) seen->textures[im.at("index").get<int>()] = im.at("texture").at("format").get<std::string>();
+    // A packed map's texture is {"in_alpha_of": [...]}: no texture of its own, no format.
+    if (!im.at("texture").is_null() && im.at("texture").contains("format"))
+      seen->textures[im.at("index").get<int>()] = im.at("texture").at("format").get<std::string>();
   for (const auto& p : j.at("primitives")) out->insert(joined(p.at("shader_defines")));
   if (!j.contains("background_shader_defines")) {
     ADD_FAILURE() << scene << ": info prints no background_shader_defines";
