@@ -344,7 +344,9 @@ UploadLevels uploadLevels(const Image& level0, MipFilter filter, bool chain, con
   UploadLevels out;
   const Image* a = alpha.image;
   if (a && (level0.isFloat() || level0.channels < 3 || a->isFloat() || a->width != level0.width ||
-            a->height != level0.height || alpha.channel < 0 || alpha.channel >= a->channels))
+            a->height != level0.height || alpha.channel < 0 || alpha.channel >= a->channels ||
+            a->pixels8.size() != size_t(a->width) * size_t(a->height) * size_t(a->channels) ||
+            level0.pixels8.size() != size_t(level0.width) * size_t(level0.height) * size_t(level0.channels)))
     throw std::invalid_argument("uploadLevels: the alpha channel's image does not match level 0");
   if (a || uploadChannels(level0.channels, level0.isFloat()) != level0.channels) {
     Image& w = out.widened;

@@ -55,7 +55,8 @@ struct UploadLevels {
   std::vector<Image> below;  // levels 1 .. (empty without a chain)
   const Image& level0(const Image& source) const { return widened.width > 0 ? widened : source; }
 };
-// `alpha` (optional): an 8-bit image of level0's size whose channel `channel` (of its own
+// `alpha` (optional; std::invalid_argument where it does not fit, texels missing among them):
+// an 8-bit image of level0's size whose channel `channel` (of its own
 // channels) becomes the alpha of level 0, texel for texel, in place of level0's own (the
 // plan's packing of a scalar map into an RGB map's free channel, viewer/plan/plan.h). Level 0
 // is then four channels whatever level0's three or four; the chain averages that alpha as it

@@ -142,6 +142,23 @@ TEST(Configure, SecondTextureCoordinateSet) { checkScene("tests/data/assets/texc
 // colour textures the worksheet keys uploaded without them: the switch uploads them again.
 TEST(Configure, MapsPackedIntoAnotherTexturesAlpha) { checkScene("tests/data/assets/packed_maps.gltf"); }
 
+// Loaded for the worksheet (the pbr maps not decoded), the packed scene cannot switch to pbr:
+// configure says which image it lacks, and reads no texel that is not there.
+TEST(Configure, APackedMapNotDecodedIsAnError) {
+  ASSERT_TRUE(test::ensureContext());
+  Scene s = test::loadSource("tests/data/assets/packed_maps.gltf");
+  ASSERT_TRUE(s.images[1].pixels8.empty()) << "the worksheet load decoded the metallicRoughness map";
+  const RenderSettings pbr = settingsOf(4, Shading::Pbr, TangentFrameRequest::Auto, BackgroundMode::Env);
+  PrepareInfo info;
+  prepareEnvironment(&s, pbr, PrepareOptions{}, &info);
+  Renderer r;
+  std::string err;
+  ASSERT_TRUE(r.init(&err) && r.setScene(s, test::worksheetSettings(), &err)) << err;
+  EXPECT_FALSE(r.configure(pbr, &err));
+  EXPECT_NE(err.find("has no decoded texels"), std::string::npos) << err;
+  glFinish();
+}
+
 TEST(Configure, NeedsAScene) {
   ASSERT_TRUE(test::ensureContext());
   Renderer r;

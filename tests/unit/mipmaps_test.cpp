@@ -227,6 +227,9 @@ TEST(Mipmaps, AnAlphaChannelFromAnotherImageHalvesAsItsOwnChain) {
   EXPECT_THROW(uploadLevels(host, MipFilter::Linear, true, {&small, 0}), std::invalid_argument);
   EXPECT_THROW(uploadLevels(host, MipFilter::Linear, true, {&one, 1}), std::invalid_argument);
   EXPECT_THROW(uploadLevels(one, MipFilter::Linear, true, {&one, 0}), std::invalid_argument);
+  Image freed = one;  // its size kept, its texels gone
+  freed.pixels8.clear();
+  EXPECT_THROW(uploadLevels(host, MipFilter::Linear, true, {&freed, 0}), std::invalid_argument);
 }
 
 // The widened level's buffer has room for the whole texture (every level, each rounded up
