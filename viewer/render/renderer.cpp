@@ -300,7 +300,7 @@ void Renderer::prepareTexture(TextureJob* job) const {
   const MipFilter filter = job->plan.srgb ? MipFilter::SrgbColor : job->plan.normal_map ? MipFilter::NormalMap
                                                                                         : MipFilter::Linear;
   // A packed map's channel (plan.h): read here, on any thread (a metallicRoughness image by
-  // two hosts at once), freed by setScene once every job is done.
+  // two hosts at once), freed by configure once every job is done.
   const AlphaSource& from = job->plan.alpha;
   AlphaChannel alpha;
   if (from.image >= 0) {
