@@ -62,6 +62,7 @@ struct Sampler {
   int mag_filter = 0x2601;  // GL_LINEAR
   int wrap_s = 0x2901;  // GL_REPEAT
   int wrap_t = 0x2901;
+  bool operator==(const Sampler&) const = default;
 };
 
 struct TextureRef {
@@ -73,6 +74,13 @@ struct TextureRef {
   bool has_uv_transform = false;
   bool present() const { return image >= 0; }
 };
+
+// Whether two texture references read texel coordinates alike: the same texture coordinate
+// set and KHR_texture_transform (an ORM image read once, a map packed into another's alpha).
+inline bool readAlike(const TextureRef& a, const TextureRef& b) {
+  return a.texcoord == b.texcoord && a.has_uv_transform == b.has_uv_transform &&
+         (!a.has_uv_transform || a.uv_transform == b.uv_transform);
+}
 
 enum class AlphaMode { Opaque,
                        Mask,

@@ -69,10 +69,8 @@ void packIntoAlpha(const Scene& scene, const Material& mat, const std::vector<in
     // Of one size, and reduced the same way (so of one size at the level the loader decodes).
     const size_t i = size_t(a.image), j = size_t(b.image);
     return scene.image_sizes[i] == scene.image_sizes[j] &&
-           scene.image_headers[i].idct_scaled == scene.image_headers[j].idct_scaled && a.texcoord == b.texcoord &&
-           a.sampler.min_filter == b.sampler.min_filter && a.sampler.mag_filter == b.sampler.mag_filter &&
-           a.sampler.wrap_s == b.sampler.wrap_s && a.sampler.wrap_t == b.sampler.wrap_t &&
-           a.has_uv_transform == b.has_uv_transform && (!a.has_uv_transform || a.uv_transform == b.uv_transform);
+           scene.image_headers[i].idct_scaled == scene.image_headers[j].idct_scaled && readAlike(a, b) &&
+           a.sampler == b.sampler;
   };
   // The hosts: maps this variant reads whose alpha nothing reads (an opaque base colour).
   std::vector<AlphaHost> hosts;

@@ -49,8 +49,7 @@ ShaderKey shaderKeyFor(const Primitive& prim, const Material* mat, EnvKind env, 
     k.occlusion_uv_transform = k.occlusion_map && mat->occlusion_texture.has_uv_transform;
     if (k.occlusion_map && k.metallic_roughness_map) {  // both imply a material
       const TextureRef &o = mat->occlusion_texture, &m = mat->metallic_roughness_texture;
-      k.occlusion_from_mr = o.image == m.image && o.texcoord == m.texcoord && o.has_uv_transform == m.has_uv_transform &&
-                            (!o.has_uv_transform || o.uv_transform == m.uv_transform);
+      k.occlusion_from_mr = o.image == m.image && readAlike(o, m);
     }
     if (k.occlusion_from_mr) k.occlusion_uv1 = k.occlusion_uv_transform = false;  // the metallicRoughness read's
     const glm::vec3 e = mat ? mat->emissive_factor * mat->emissive_strength : glm::vec3(0.0f);
