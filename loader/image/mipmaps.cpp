@@ -340,13 +340,19 @@ std::vector<Image> mipChain(const Image& level0, MipFilter filter) {
   return levels;
 }
 
+bool alphaChannelFits(const Image& level0, const AlphaChannel& alpha) {
+  const Image* a = alpha.image;
+  auto whole = [](const Image& img) {
+    return !img.isFloat() && img.pixels8.size() == size_t(img.width) * size_t(img.height) * size_t(img.channels);
+  };
+  return a && whole(level0) && whole(*a) && (level0.channels == 3 || level0.channels == 4) &&
+         a->width == level0.width && a->height == level0.height && alpha.channel >= 0 && alpha.channel < a->channels;
+}
+
 UploadLevels uploadLevels(const Image& level0, MipFilter filter, bool chain, const AlphaChannel& alpha) {
   UploadLevels out;
   const Image* a = alpha.image;
-  if (a && (level0.isFloat() || level0.channels < 3 || a->isFloat() || a->width != level0.width ||
-            a->height != level0.height || alpha.channel < 0 || alpha.channel >= a->channels ||
-            a->pixels8.size() != size_t(a->width) * size_t(a->height) * size_t(a->channels) ||
-            level0.pixels8.size() != size_t(level0.width) * size_t(level0.height) * size_t(level0.channels)))
+  if (a && !alphaChannelFits(level0, alpha))
     throw std::invalid_argument("uploadLevels: the alpha channel's image does not match level 0");
   if (a || uploadChannels(level0.channels, level0.isFloat()) != level0.channels) {
     Image& w = out.widened;
@@ -372,23 +378,15 @@ UploadLevels uploadLevels(const Image& level0, MipFilter filter, bool chain, con
     w.pixels8.resize(n * 4);
     const uint8_t* s = level0.pixels8.data();
     uint8_t* d = w.pixels8.data();
-    const size_t step = size_t(level0.channels);
-    if (a) {
-      const uint8_t* from = a->pixels8.data() + alpha.channel;
-      const size_t a_step = size_t(a->channels);
-      for (size_t p = 0; p < n; ++p, s += step, d += 4, from += a_step) {
-        d[0] = s[0];
-        d[1] = s[1];
-        d[2] = s[2];
-        d[3] = *from;
-      }
-    } else {
-      for (size_t p = 0; p < n; ++p, s += 3, d += 4) {
-        d[0] = s[0];
-        d[1] = s[1];
-        d[2] = s[2];
-        d[3] = 255;
-      }
+    // The alpha: the other image's channel, else 255 (one byte read in place for every texel).
+    static const uint8_t kOpaque = 255;
+    const uint8_t* from = a ? a->pixels8.data() + alpha.channel : &kOpaque;
+    const size_t step = size_t(level0.channels), a_step = a ? size_t(a->channels) : 0;
+    for (size_t p = 0; p < n; ++p, s += step, d += 4, from += a_step) {
+      d[0] = s[0];
+      d[1] = s[1];
+      d[2] = s[2];
+      d[3] = *from;
     }
   }
   if (chain) out.below = mipChain(out.level0(level0), filter);

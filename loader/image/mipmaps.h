@@ -66,5 +66,8 @@ struct AlphaChannel {
   int channel = 0;
 };
 UploadLevels uploadLevels(const Image& level0, MipFilter filter, bool chain, const AlphaChannel& alpha = {});
+// Whether `alpha` fits `level0` as uploadLevels requires: both 8-bit with all their texels,
+// of one size, level0 of three or four channels, the channel one of the image's.
+bool alphaChannelFits(const Image& level0, const AlphaChannel& alpha);
 
 }  // namespace gp

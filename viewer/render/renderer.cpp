@@ -635,15 +635,12 @@ bool Renderer::configure(const RenderSettings& settings, std::string* err) {
     if (t.alpha.image >= 0) {
       // The plan packs by the headers; the decoded images must agree (uploadLevels' rule).
       const Image& a = scene.images[size_t(t.alpha.image)];
-      if (a.pixels8.size() != size_t(a.width) * size_t(a.height) * size_t(a.channels) || a.pixels8.empty()) {
-        *err = "image " + std::to_string(t.alpha.image) + ", which the plan packs into the alpha of image " +
-               std::to_string(t.image) + ", has no decoded texels (not decoded, or freed after the first upload)";
-        return false;
-      }
-      if (a.isFloat() || img.isFloat() || img.channels < 3 || a.width != img.width || a.height != img.height ||
-          packedChannel(scene, t.alpha) < 0) {
-        *err = "image " + std::to_string(t.alpha.image) + " does not match image " + std::to_string(t.image) +
-               ", whose texture's alpha the plan packs it into";
+      if (!alphaChannelFits(img, {&a, packedChannel(scene, t.alpha)})) {
+        *err = "image " + std::to_string(t.alpha.image) +
+               (a.pixels8.empty() && a.pixelsf.empty()
+                    ? ", which the plan packs into the alpha of image " + std::to_string(t.image) +
+                          ", has no decoded texels (not decoded, or freed after the first upload)"
+                    : " does not match image " + std::to_string(t.image) + ", whose texture's alpha the plan packs it into");
         return false;
       }
     }

@@ -93,11 +93,8 @@ std::string sceneInfoJson(const Scene& scene, const Options& options) {
                      : Json(nullptr);
     if (t && t->alpha.image >= 0)
       texture["alpha"] = Json({{"image", t->alpha.image}, {"component", std::string(1, "RGBA"[t->alpha.component])}});
-    if (const std::vector<int> hosts = plan.carriers(int(i)); !t && !hosts.empty()) {
-      Json in = Json::array();
-      for (int h : hosts) in.push_back(h);
-      texture = Json({{"in_alpha_of", in}});
-    }
+    if (const std::vector<int> hosts = plan.carriers(int(i)); !t && !hosts.empty())
+      texture = Json({{"in_alpha_of", hosts}});
     images.push_back({{"index", i}, {"width", scene.image_sizes[i].first}, {"height", scene.image_sizes[i].second}, {"level", i < levels.size() ? levels[i] : 0}, {"channels_read", std::string("RGBA").substr(size_t(run.first), size_t(run.count))}, {"texture", texture}});
   }
   j["images"] = images;
